@@ -8,7 +8,8 @@ Each step (one camera frame, the measurements since the last frame):
     state, path, cap, traction --NMPC--> (accel, steer rate)
 
 The queries are the current leg's terrains (or a generic ``road`` when the leg names none),
-its avoid list, the landmark that ends it, and ``other``. The goal lies far along the preferred
+its avoid list, the hazards and obstacles never driven into, the landmark that ends it, and
+``other``. The goal lies far along the preferred
 terrain inside a forward sector, next to the previous goal direction, with the car's half width
 kept clear of everything else. The speed cap is the leg's speed, lowered where the path curves
 more than the lateral-acceleration limit allows, where the preferred terrain is uncertain, and
@@ -32,7 +33,7 @@ from adverbnav.control.mpc import Mpc, MpcSettings
 from adverbnav.control.vehicle import NU, Measurement, Vehicle
 from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.perception import postprocess
-from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
+from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings, find_blob
 from adverbnav.perception.segmenter import Segmenter, TruthAware
 from adverbnav.plan import Leg, Plan
 
@@ -50,6 +51,9 @@ class NavigatorSettings:
     """Control period (s); one camera frame per step."""
     hazards: tuple[str, ...] = ("drop", "water")
     """Terrains always queried and never driven on, whatever the plan says."""
+    obstacles: tuple[str, ...] = ("rock", "orange cone", "barrier")
+    """Objects always queried and never driven into: named, they do not pass for road
+    (a grey rock on grey asphalt is 'other' only to a model that has seen it as such)."""
     grid_x_m: tuple[float, float] = (0.0, 10.0)
     """Forward extent of the bird's-eye grid (m, vehicle frame)."""
     grid_y_m: tuple[float, float] = (-6.0, 6.0)
@@ -103,8 +107,12 @@ class NavigatorSettings:
     )
     """Landmark detection: a blob big enough to be near (its ground distance is a poor
     guess from a camera this low, so the range gate is wide)."""
-    landmark_ahead_max_m: float = 5.0
-    """A sighted landmark is taken to be at most this far ahead (m)."""
+    landmark_ahead_max_m: float = 15.0
+    """A sighted landmark is taken to be at most this far ahead (m); later sightings refine it."""
+    landmark_trusted_m: float = 10.0
+    """Sightings this near refine where a sighted landmark stands (m)."""
+    landmark_sightings: int = 5
+    """Latest trusted sightings whose median places a tracked landmark."""
 
 
 @dataclass(frozen=True)
@@ -190,6 +198,7 @@ class Navigator:
         self._control_failures = 0
         self._detector = self._new_detector()
         self._landmark_at: float | None = None
+        self._sightings: list[float] = []
         self._odometer = 0.0
         self._fallback: list[str] = []
         self._passed: str | None = None
@@ -202,9 +211,10 @@ class Navigator:
         return self.plan.legs[self.leg_index]
 
     def queries(self) -> list[str]:
-        """Text queries for the current leg: terrains, avoid, hazards, landmark, fallback
-        terrains, 'other'. Hazards (a cliff's drop, water) are always asked for: a robot never
-        drives into them, and naming them keeps the segmenter from calling them road.
+        """Text queries for the current leg: terrains, avoid, hazards, obstacles, landmark,
+        fallback terrains, 'other'. Hazards (a cliff's drop, water) and obstacles are always
+        asked for: a robot never drives into them, and naming them keeps the segmenter from
+        calling them road.
 
         The fallback terrains are the previous leg's, followed until the new leg's terrain
         is in steady view ("after the sculpture take the sandy road": keep to the asphalt
@@ -215,6 +225,7 @@ class Navigator:
         queries = self._preferred_terrain()
         queries += [a for a in leg.avoid if a not in queries]
         queries += [h for h in self.settings.hazards if h not in queries]
+        queries += [o for o in self.settings.obstacles if o not in queries]
         if leg.until and leg.until not in queries:
             queries.append(leg.until)
         if self._passed and self._passed not in queries:
@@ -343,15 +354,16 @@ class Navigator:
         leg = self.leg
         if not leg.until or self.status != "driving":
             return
+        index = queries.index(leg.until)
         if self._landmark_at is None:
-            seen = self._detector.update(class_map, queries.index(leg.until), self.camera)
+            seen = self._detector.update(class_map, index, self.camera)
             if seen is None:
                 return
             events.append(NavEvent(t, "landmark", leg.until, self.leg_index, seen.distance_m))
-            ahead = min(
-                seen.distance_m - self._forward_offset(), self.settings.landmark_ahead_max_m
-            )
-            self._landmark_at = self._odometer + max(ahead, 0.0)
+            self._landmark_at = self._odometer + self._ahead(seen.distance_m)
+            self._sightings = []
+        else:
+            self._track_landmark(class_map, index)
         remaining = self._landmark_at - self._odometer
         if self.leg_index + 1 < len(self.plan.legs):
             if remaining > 0.0:
@@ -376,6 +388,27 @@ class Navigator:
         if remaining <= braking + self.settings.stop_margin_m:
             self.status = "stopping"
             events.append(NavEvent(t, "stop", f"reached '{leg.until}'", self.leg_index))
+
+    def _ahead(self, distance_m: float) -> float:
+        """How far the car still has to drive to be level with a landmark seen this far."""
+        return float(
+            np.clip(distance_m - self._forward_offset(), 0.0, self.settings.landmark_ahead_max_m)
+        )
+
+    def _track_landmark(self, class_map: np.ndarray, index: int) -> None:
+        """Refine where a sighted landmark stands from sightings near enough to trust.
+
+        From a low camera the ground distance of a blob's bottom edge is coarse far away,
+        good nearby, and now and then off in either direction; once sightings come within
+        ``landmark_trusted_m`` the landmark stands at the median of the positions the last
+        few of them imply.
+        """
+        s = self.settings
+        need = max(1, round(s.landmarks.min_pixels * class_map.size / (320 * 240)))
+        sighting = find_blob(class_map, index, self.camera)
+        if sighting.pixels >= need and sighting.distance_m <= s.landmark_trusted_m:
+            self._sightings.append(self._odometer + self._ahead(sighting.distance_m))
+            self._landmark_at = float(np.median(self._sightings[-s.landmark_sightings :]))
 
     def _forward_offset(self) -> float:
         """How far ahead of the rear axle the car's front is (m): distances end there."""

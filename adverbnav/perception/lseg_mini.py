@@ -4,13 +4,13 @@ LSeg (Li et al., ICLR 2022) embeds every pixel in the space of a frozen text enc
 scores a pixel against each query by cosine similarity, so the label set is free text chosen
 at run time. Ours keeps that design at robot scale: the frozen text encoder is
 all-MiniLM-L6-v2 (:mod:`adverbnav.perception.text_encoder`), the image side is a small U-Net
-giving 64-d unit pixel embeddings at 1/4 of a 160x120 internal input, and a learned
+giving 64-d unit pixel embeddings at 1/2 of a 160x120 internal input, and a learned
 Linear(384->64) maps text into that space; logits = learned scale x cosine.
 
 The trained network (image encoder, text projection and scale; built and trained in
 :mod:`adverbnav.perception.train`) is one ONNX file: inputs ``image`` (uint8 [1, 120, 160, 3]
 RGB) and ``text`` (float32 [Q, 384] MiniLM embeddings), output ``probs`` (float32
-[1, Q, 30, 40], softmax over Q). Probabilities are upsampled bilinearly to the frame size
+[1, Q, 60, 80], softmax over Q). Probabilities are upsampled bilinearly to the frame size
 (a convex combination, so they still sum to 1 over the queries).
 """
 

@@ -1,8 +1,8 @@
 """Training ``lseg-mini`` on simulator frames, and exporting it to ONNX.
 
 Network (LSeg's design at robot scale): a small U-Net (3x3 conv + BN + ReLU, down to 1/16,
-one dilated block, decoder back to 1/4 with skips, 1x1 head) gives L2-normalised 64-d pixel
-embeddings of a 160x120 input; a learned Linear(384->64) maps frozen MiniLM sentence
+one dilated block, decoder back to 1/2 with skips, 1x1 head) gives L2-normalised 64-d pixel
+embeddings of a 160x120 input at 80x60 (small landmarks and thin borders keep a few cells); a learned Linear(384->64) maps frozen MiniLM sentence
 embeddings into that space; logits = learned scale x cosine(pixel, text).
 
 Data: frames of random simulator worlds (``adverbnav.sim.dataset.generate_frames``). Each
@@ -111,7 +111,7 @@ def _conv(cin: int, cout: int, stride: int = 1, dilation: int = 1) -> nn.Sequent
 
 
 class LSegNet(nn.Module):
-    """Image -> unit pixel embeddings at 1/4 resolution; text -> the same space; a scale."""
+    """Image -> unit pixel embeddings at 1/2 resolution; text -> the same space; a scale."""
 
     def __init__(self, embed_dim: int = 64, text_dim: int = EMBED_DIM) -> None:
         super().__init__()
@@ -121,14 +121,15 @@ class LSegNet(nn.Module):
         self.enc4 = nn.Sequential(_conv(96, 160, 2), _conv(160, 160, dilation=2))
         self.dec3 = _conv(160 + 96, 96)
         self.dec2 = _conv(96 + 48, 64)
-        self.head = nn.Conv2d(64, embed_dim, 1)
+        self.dec1 = _conv(64 + 24, 32)
+        self.head = nn.Conv2d(32, embed_dim, 1)
         self.text_proj = nn.Linear(text_dim, embed_dim)
         self.log_scale = nn.Parameter(torch.tensor(math.log(10.0)))
         self.register_buffer("mean", torch.tensor(MEAN).view(1, 3, 1, 1) * 255.0)
         self.register_buffer("std", torch.tensor(STD).view(1, 3, 1, 1) * 255.0)
 
     def pixel_embeddings(self, image: torch.Tensor) -> torch.Tensor:
-        """uint8/float [B, 3, H, W] in 0..255 -> unit embeddings [B, D, H/4, W/4]."""
+        """uint8/float [B, 3, H, W] in 0..255 -> unit embeddings [B, D, H/2, W/2]."""
         x = (image.float() - self.mean) / self.std
         e1 = self.enc1(x)
         e2 = self.enc2(e1)
@@ -138,7 +139,9 @@ class LSegNet(nn.Module):
         d3 = self.dec3(torch.cat([d3, e3], dim=1))
         d2 = F.interpolate(d3, size=e2.shape[-2:], mode="bilinear", align_corners=False)
         d2 = self.dec2(torch.cat([d2, e2], dim=1))
-        return F.normalize(self.head(d2).float(), dim=1)
+        d1 = F.interpolate(d2, size=e1.shape[-2:], mode="bilinear", align_corners=False)
+        d1 = self.dec1(torch.cat([d1, e1], dim=1))
+        return F.normalize(self.head(d1).float(), dim=1)
 
     def text_embeddings(self, text: torch.Tensor) -> torch.Tensor:
         """MiniLM embeddings [Q, 384] -> unit joint-space embeddings [Q, D]."""
@@ -149,7 +152,7 @@ class LSegNet(nn.Module):
         return self.log_scale.exp().clamp(1.0, 100.0)
 
     def forward(self, image: torch.Tensor, text: torch.Tensor) -> torch.Tensor:
-        """Logits [B, Q, H/4, W/4] of every pixel against every text row."""
+        """Logits [B, Q, H/2, W/2] of every pixel against every text row."""
         pixels = self.pixel_embeddings(image)
         texts = self.text_embeddings(text)
         return self.scale() * torch.einsum("bdhw,qd->bqhw", pixels, texts)
