@@ -156,20 +156,17 @@ def unseen_phrasings(weights: Path, frames: list, min_cover: float = 0.1) -> dic
 
 
 def speed(seg: LSegMini, frames: list, weights: Path) -> dict:
-    """Wall time per frame with 2 threads, and CPU time per frame with 1 thread.
-
-    On a shared machine wall time includes waiting for the CPU; the process CPU time of a
-    single-threaded session is what one idle core would take.
-    """
+    """Wall time per frame with 2 threads and with 1 thread (run it on an idle machine: on a
+    shared one wall time includes waiting for the CPU)."""
     queries = ["asphalt road", "sandy road", "parked car", "other"]
     one = LSegMini(LSegMiniSettings(weights=weights, threads=1))
-    times, cpu = [], []
-    for model, sink, clock in ((seg, times, time.perf_counter), (one, cpu, time.process_time)):
+    times, single = [], []
+    for model, sink in ((seg, times), (one, single)):
         model.segment(frames[0].image, queries)
         for frame in frames[:200]:
-            start = clock()
+            start = time.perf_counter()
             model.segment(frame.image, queries)
-            sink.append(1000 * (clock() - start))
+            sink.append(1000 * (time.perf_counter() - start))
     code = (
         "import time, numpy as np; t = time.perf_counter();"
         "from adverbnav.perception.segmenter import create;"
@@ -186,13 +183,13 @@ def speed(seg: LSegMini, frames: list, weights: Path) -> dict:
     result = {
         "ms_per_frame_median": float(np.median(times)),
         "ms_per_frame_p90": float(np.percentile(times, 90)),
-        "cpu_ms_per_frame_1_thread": float(np.mean(cpu)),
+        "ms_per_frame_1_thread_median": float(np.median(single)),
         "load_s_median": float(np.median(loads)),
     }
     print(
         f"\nspeed: {result['ms_per_frame_median']:.1f} ms median "
         f"(p90 {result['ms_per_frame_p90']:.1f}) wall per 320x240 frame, 4 queries, 2 threads; "
-        f"{result['cpu_ms_per_frame_1_thread']:.1f} ms CPU per frame with 1 thread; "
+        f"{result['ms_per_frame_1_thread_median']:.1f} ms with 1 thread; "
         f"load + first frame {result['load_s_median']:.2f} s (median of 3 fresh processes)"
     )
     return result

@@ -31,6 +31,8 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--max-steps", str(args.max_steps)]
     if args.no_bf16:
         line.append("--no-bf16")
+    if args.balance:
+        line += ["--balance", str(args.balance)]
     return line
 
 
@@ -41,6 +43,8 @@ def _train_seg(args: argparse.Namespace) -> int:
 
     if args.max_steps is not None and args.max_steps < 1:
         raise ConfigError(f"--max-steps must be at least 1, got {args.max_steps}.")
+    if not 0.0 <= args.balance <= 2.0:
+        raise ConfigError(f"--balance must lie between 0 and 2, got {args.balance}.")
     settings = TrainSettings(
         n_images=args.n_images,
         epochs=args.epochs,
@@ -50,6 +54,7 @@ def _train_seg(args: argparse.Namespace) -> int:
         render_size=args.size,
         max_steps=args.max_steps,
         bf16=not args.no_bf16,
+        balance=args.balance,
     )
     result = train(Path(args.out), settings, command=_command_line(args))
     print(
@@ -74,4 +79,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     cmd.add_argument("--size", type=_size, default=(320, 240), help="render size WxH (320x240)")
     cmd.add_argument("--max-steps", type=int, help="stop after this many steps (quick checks)")
     cmd.add_argument("--no-bf16", action="store_true", help="train in float32 (slower)")
+    cmd.add_argument(
+        "--balance",
+        type=float,
+        default=0.0,
+        help="class balance: pixel weight = (query's share of the image) ** -B (default 0: off)",
+    )
     cmd.set_defaults(func=_train_seg)

@@ -82,6 +82,12 @@ class TrainSettings:
     """Train under bfloat16 autocast (much faster on CPUs with AMX / AVX512-BF16)."""
     max_steps: int | None = None
     """Stop after this many steps (for quick checks); None = all epochs."""
+    balance: float = 0.0
+    """Pixel weights (share of the image's scored pixels its query covers) ** -balance, so a
+    small landmark or a strip of water is not drowned by the road and the sky; 0 = plain
+    per-pixel cross-entropy."""
+    max_weight: float = 10.0
+    """Largest pixel weight relative to the batch mean (with ``balance`` > 0)."""
 
 
 @dataclass(frozen=True)
@@ -464,7 +470,7 @@ def train(
                 mode="bilinear",
                 align_corners=False,
             )
-            loss = F.cross_entropy(logits, target_t[:, ::2, ::2], ignore_index=-100)
+            loss = _loss(logits, target_t[:, ::2, ::2], settings)
             optimiser.zero_grad(set_to_none=True)
             loss.backward()
             optimiser.step()
@@ -490,6 +496,22 @@ def train(
     final = float(np.mean(losses[-100:])) if losses else float("nan")
     log(f"wrote {out} after {step} steps in {seconds:.0f} s (loss {final:.3f})")
     return TrainResult(out, step, seconds, final, parameters, losses)
+
+
+def _loss(logits: torch.Tensor, target: torch.Tensor, settings: TrainSettings) -> torch.Tensor:
+    """Per-pixel cross-entropy over each image's label set, optionally class-balanced."""
+    if settings.balance <= 0.0:
+        return F.cross_entropy(logits, target, ignore_index=-100)
+    per_pixel = F.cross_entropy(logits, target, ignore_index=-100, reduction="none")
+    scored = target >= 0
+    b, q = logits.shape[:2]
+    index = torch.where(scored, target, q) + (q + 1) * torch.arange(b)[:, None, None]
+    counts = torch.bincount(index.ravel(), minlength=b * (q + 1)).view(b, q + 1).float()
+    share = counts / counts[:, :q].sum(dim=1, keepdim=True).clamp(min=1.0)
+    weight = share.clamp(min=1e-6).pow(-settings.balance).view(-1)[index] * scored
+    weight = weight / weight[scored].mean().clamp(min=1e-12)
+    weight = weight.clamp(max=settings.max_weight)
+    return (per_pixel * weight).sum() / weight.sum().clamp(min=1e-12)
 
 
 def write_text_cache(weights: Path, encoder: TextEncoder, vocabulary: Sequence[str]) -> Path:

@@ -202,3 +202,41 @@ def test_demo_is_the_main_job_end_to_end(tmp_path):
     folder = Path(out.stdout.strip().splitlines()[-1].removeprefix("Run folder: "))
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["success"] and summary["legs_completed"] == 3
+
+
+def _landmark_map(camera, distance_m, width_px=14, height_px=12):
+    """A class map (road 0, parked car 1) with the car's blob standing ``distance_m`` ahead."""
+    class_map = np.zeros((camera.height, camera.width), dtype=np.int16)
+    u, v = camera.ground_to_pixel(np.array([[distance_m, 0.0]]))[0]
+    bottom = int(round(v - 0.5))
+    left = int(round(u)) - width_px // 2
+    class_map[bottom - height_px + 1 : bottom + 1, left : left + width_px] = 1
+    return class_map
+
+
+def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
+    from adverbnav.geometry.camera import Camera
+    from adverbnav.navigator import Navigator
+
+    camera = Camera()
+    plan = RulesParser().parse("Drive on the road until the parked car, then drive slowly.")
+    nav = Navigator(plan, camera, create("oracle"))
+    nav.reset(np.zeros(5))
+    queries = ["road", "parked car"]
+    events = []
+    far = _landmark_map(camera, 30.0)
+    for frame in range(3):  # fires after 3 frames; its distance is capped at 15 m
+        nav._check_landmark(far, queries, 0.1 * frame, events)
+    assert [e.kind for e in events] == ["landmark"]
+    ahead = nav._landmark_at - nav._odometer
+    assert ahead == pytest.approx(nav.settings.landmark_ahead_max_m)
+    nav._odometer = 8.0  # drove 8 m: the parked car now stands about 6 m ahead, and says so
+    for _ in range(4):
+        nav._check_landmark(_landmark_map(camera, 6.0), queries, 2.0, events)
+    nav._check_landmark(_landmark_map(camera, 1.5), queries, 2.1, events)  # one stray blob
+    assert nav._landmark_at - nav._odometer == pytest.approx(6.0 - nav._forward_offset(), abs=0.6)
+    assert nav.leg_index == 0
+    nav._odometer += 6.0
+    nav._check_landmark(np.zeros_like(far), queries, 5.0, events)
+    assert nav.leg_index == 1
+    assert events[-1].kind == "leg_switch"

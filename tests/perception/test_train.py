@@ -101,3 +101,23 @@ def test_bad_training_arguments(tmp_path):
         _run(["train-seg", "--out", str(tmp_path / "x.onnx"), "--max-steps", "0"])
     with pytest.raises(ConfigError):
         train(tmp_path / "x.onnx", TrainSettings(n_images=0))
+
+
+def test_balanced_loss_weighs_a_small_class_up_and_off_is_plain_cross_entropy():
+    import torch
+    from torch.nn import functional as F
+
+    from adverbnav.perception.train import _loss
+
+    target = torch.zeros(1, 10, 10, dtype=torch.long)
+    target[0, :2, :2] = 1  # a 4-pixel landmark among 96 road pixels
+    target[0, 9, 9] = -100  # not scored
+    logits = torch.zeros(1, 2, 10, 10)
+    logits[0, 0] = 3.0  # confident road everywhere: right on the road, wrong on the landmark
+    plain = _loss(logits, target, TrainSettings())
+    assert plain == pytest.approx(float(F.cross_entropy(logits, target, ignore_index=-100)))
+    balanced = _loss(logits, target, TrainSettings(balance=0.5))
+    assert balanced > 1.5 * plain  # the missed landmark now weighs as much as it should
+    # the unscored pixel never counts, whatever its logits
+    logits[0, :, 9, 9] = torch.tensor([-50.0, 50.0])
+    assert _loss(logits, target, TrainSettings(balance=0.5)) == pytest.approx(float(balanced))
