@@ -212,6 +212,10 @@ def landmarks(
 ) -> dict:
     """Drive past landmarks (recall within 15 m) and along roads (false triggers).
 
+    A trigger on the road drive is false when no landmark of the queried kind stands within
+    25 m; it is a phantom when, besides, the kind covers fewer than 30 true pixels of the
+    frame (nothing of it in view).
+
     ``truth`` replaces the segmenter by the true labels, to check the detector and this
     benchmark apart from the model.
     """
@@ -269,7 +273,7 @@ def landmarks(
                 per_kind[mark.kind][0] += 1
                 fired_far += event_distance > 15.0
     # false triggers: drive along roads with a query for a landmark kind that is not near
-    false, frames_driven = 0, 0
+    false, phantom, frames_driven = 0, 0, 0
     steps_total = int(drive_minutes * 60 / dt)
     while frames_driven < steps_total:
         world_seed += 1
@@ -291,6 +295,8 @@ def landmarks(
             if detector.update(pooled.class_map, 2, camera) is not None:
                 near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
                 false += not near
+                in_view = int((frame.labels == CLASS_IDS[kind]).sum()) >= 30
+                phantom += not near and not in_view
             s += speed_mps * dt
             frames_driven += 1
     minutes = frames_driven * dt / 60
@@ -308,13 +314,17 @@ def landmarks(
         "false_triggers": false,
         "minutes_driven": minutes,
         "false_per_10_min": 10 * false / max(minutes, 1e-9),
+        "phantom_triggers": phantom,
+        "phantom_per_10_min": 10 * phantom / max(minutes, 1e-9),
     }
     print(
         f"\nlandmarks: recall {result['recall']:.3f} over {tries} drive-bys "
         f"({fired_far} fired while still beyond 15 m, median true distance at the event "
         f"{result['true_distance_at_event_median_m']} m); "
         f"{false} false triggers in {minutes:.1f} min driven "
-        f"({result['false_per_10_min']:.2f} per 10 min)"
+        f"({result['false_per_10_min']:.2f} per 10 min); {phantom} of them with no such landmark "
+        f"in the frame at all ({result['phantom_per_10_min']:.2f} per 10 min; the others saw a "
+        "real one farther than 25 m)"
     )
     return result
 
