@@ -9,11 +9,11 @@ Each step (one camera frame, the measurements since the last frame):
 
 The queries are the current leg's terrains (or a generic ``road`` when the leg names none),
 its avoid list, the hazards and obstacles never driven into, the landmark that ends it, and
-``other``. The goal lies far along the preferred
-terrain inside a forward sector, next to the previous goal direction, with the car's half width
-kept clear of everything else. The speed cap is the leg's speed, lowered where the path curves
-more than the lateral-acceleration limit allows, where the preferred terrain is uncertain, and
-when it has not been seen for a while (then a safe stop).
+``other``. The goal lies far along the preferred terrain inside a forward sector, next to the
+previous goal direction, with the car's half width kept clear of everything else. The speed
+cap is the leg's speed, lowered where the path curves more than the lateral-acceleration limit
+allows, where the preferred terrain is uncertain, and when it has not been seen for a while
+(then a safe stop).
 
 The navigator sees only what a robot would: frames, measurements, its camera calibration and
 the Plan. It never imports the simulator.
@@ -404,9 +404,11 @@ class Navigator:
         few of them imply.
         """
         s = self.settings
-        need = max(1, round(s.landmarks.min_pixels * class_map.size / (320 * 240)))
         sighting = find_blob(class_map, index, self.camera)
-        if sighting.pixels >= need and sighting.distance_m <= s.landmark_trusted_m:
+        if (
+            sighting.pixels >= s.landmarks.pixels_needed(class_map.size)
+            and sighting.distance_m <= s.landmark_trusted_m
+        ):
             self._sightings.append(self._odometer + self._ahead(sighting.distance_m))
             self._landmark_at = float(np.median(self._sightings[-s.landmark_sightings :]))
 

@@ -48,6 +48,10 @@ class LandmarkSettings:
                 f"{self.min_pixels}, {self.max_distance_m}, {self.rearm_frames}."
             )
 
+    def pixels_needed(self, map_size: int) -> int:
+        """``min_pixels`` scaled from a 320x240 map to a map of ``map_size`` pixels."""
+        return max(1, round(self.min_pixels * map_size / (320 * 240)))
+
 
 @dataclass(frozen=True)
 class Sighting:
@@ -143,7 +147,7 @@ class LandmarkDetector:
             raise ConfigError(
                 f"LandmarkDetector.update needs a 2-D class map, got shape {class_map.shape}."
             )
-        need = max(1, round(cfg.min_pixels * class_map.size / (320 * 240)))
+        need = cfg.pixels_needed(class_map.size)
         sighting = find_blob(class_map, query_index, camera)
         self.last_sighting = sighting
         seen = sighting.pixels >= need and (

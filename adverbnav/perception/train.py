@@ -2,8 +2,9 @@
 
 Network (LSeg's design at robot scale): a small U-Net (3x3 conv + BN + ReLU, down to 1/16,
 one dilated block, decoder back to 1/2 with skips, 1x1 head) gives L2-normalised 64-d pixel
-embeddings of a 160x120 input at 80x60 (small landmarks and thin borders keep a few cells); a learned Linear(384->64) maps frozen MiniLM sentence
-embeddings into that space; logits = learned scale x cosine(pixel, text).
+embeddings of a 160x120 input at 80x60 (small landmarks and thin borders keep a few cells);
+a learned Linear(384->64) maps frozen MiniLM sentence embeddings into that space;
+logits = learned scale x cosine(pixel, text).
 
 Data: frames of random simulator worlds (``adverbnav.sim.dataset.generate_frames``). Each
 image gets its own label set: a random subset of the classes it shows (the road surfaces
