@@ -272,7 +272,7 @@ class Navigator:
         pooled = postprocess.pool(scores)
         timings["postprocess"] = _ms(clock)
 
-        self._check_landmark(pooled.class_map, queries, t, events)
+        self._check_landmark(pooled, queries, t, events)
 
         clock = time.perf_counter()
         cells = self.grid.project(scores)
@@ -348,7 +348,7 @@ class Navigator:
         return LandmarkDetector(self.settings.landmarks)
 
     def _check_landmark(
-        self, class_map: np.ndarray, queries: list[str], t: float, events: list[NavEvent]
+        self, pooled: postprocess.PooledResult, queries: list[str], t: float, events: list[NavEvent]
     ) -> None:
         """Sight the leg's landmark, then end the leg once the car has driven up to it."""
         leg = self.leg
@@ -356,14 +356,14 @@ class Navigator:
             return
         index = queries.index(leg.until)
         if self._landmark_at is None:
-            seen = self._detector.update(class_map, index, self.camera)
+            seen = self._detector.update(pooled.class_map, index, self.camera, pooled.confidence)
             if seen is None:
                 return
             events.append(NavEvent(t, "landmark", leg.until, self.leg_index, seen.distance_m))
             self._landmark_at = self._odometer + self._ahead(seen.distance_m)
             self._sightings = []
         else:
-            self._track_landmark(class_map, index)
+            self._track_landmark(pooled, index)
         remaining = self._landmark_at - self._odometer
         if self.leg_index + 1 < len(self.plan.legs):
             if remaining > 0.0:
@@ -395,7 +395,7 @@ class Navigator:
             np.clip(distance_m - self._forward_offset(), 0.0, self.settings.landmark_ahead_max_m)
         )
 
-    def _track_landmark(self, class_map: np.ndarray, index: int) -> None:
+    def _track_landmark(self, pooled: postprocess.PooledResult, index: int) -> None:
         """Refine where a sighted landmark stands from sightings near enough to trust.
 
         From a low camera the ground distance of a blob's bottom edge is coarse far away,
@@ -404,9 +404,9 @@ class Navigator:
         few of them imply.
         """
         s = self.settings
-        sighting = find_blob(class_map, index, self.camera)
+        sighting = find_blob(pooled.class_map, index, self.camera, pooled.confidence)
         if (
-            sighting.pixels >= s.landmarks.pixels_needed(class_map.size)
+            sighting.counts(s.landmarks, pooled.class_map.size)
             and sighting.distance_m <= s.landmark_trusted_m
         ):
             self._sightings.append(self._odometer + self._ahead(sighting.distance_m))

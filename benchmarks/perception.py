@@ -12,7 +12,7 @@ Prints tables and optionally writes JSON:
   event fired), and false triggers per 10 minutes of driving along roads with a landmark
   query whose kind is not within 25 m.
 
-    python benchmarks/perception.py --n 300 --seed 1000 --json perception.json --out figs/
+    python benchmarks/perception.py --n 600 --seed 1000 --json perception.json --out figs/
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, LSegMini, LSegMiniSe
 from adverbnav.perception.segmenter import register
 from adverbnav.perception.synonyms import HELD_OUT_NAMES
 from adverbnav.sim.classes import CLASS_IDS, GROUPS, LANDMARKS, TERRAIN_MATERIALS
-from adverbnav.sim.dataset import generate_frames
+from adverbnav.sim.dataset import DatasetConfig, generate_frames
 
 
 class _AllRoad:
@@ -71,8 +71,11 @@ def road_vs_other(weights: Path, n: int, seed: int, out: Path | None) -> dict:
     return to_json(result)
 
 
-def _frames(n: int, seed: int) -> list:
-    return list(generate_frames(n, seed, (320, 240)))
+def _frames(n: int, seed: int, per_world: int) -> list:
+    """``n`` evaluation frames, ``per_world`` from each random world (few frames per world
+    means many worlds: with the generator's 48, 300 frames come from only 7 worlds, and one
+    world's dirt road decides that material's IoU)."""
+    return list(generate_frames(n, seed, (320, 240), DatasetConfig(frames_per_world=per_world)))
 
 
 def terrain_miou(seg: LSegMini, frames: list) -> dict:
@@ -207,32 +210,69 @@ def _truth_scores(labels: np.ndarray, queries: list[str]) -> np.ndarray:
     return out
 
 
+MIN_SCORES = (0.0, 0.55, 0.65, 0.75)
+"""Landmark score gates compared side by side (0 = off); the detector's default is one."""
+
+
+def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
+    """Queries of one drive and the landmark's index among them.
+
+    ``reference``: road, grass, LANDMARK, other (the reference's kind of label set);
+    ``navigator``: what the navigator asks on a leg "drive on the road until the LANDMARK" -
+    road, its hazards and obstacles (which claim rocks and cones, as they do when it drives),
+    the landmark, other.
+    """
+    if query_set == "reference":
+        return ["road", "grass", kind, "other"], 2
+    from adverbnav.navigator import GENERIC_TERRAIN, OTHER, NavigatorSettings
+
+    settings = NavigatorSettings()
+    queries = [GENERIC_TERRAIN, *settings.hazards, *settings.obstacles]
+    if kind not in queries:
+        queries.append(kind)
+    return [*queries, OTHER], queries.index(kind)
+
+
 def landmarks(
-    weights: Path, n_passes: int, seed: int, drive_minutes: float, truth: bool = False
+    weights: Path,
+    n_passes: int,
+    seed: int,
+    drive_minutes: float,
+    truth: bool = False,
+    query_set: str = "navigator",
 ) -> dict:
     """Drive past landmarks (recall within 15 m) and along roads (false triggers).
 
     A trigger on the road drive is false when no landmark of the queried kind stands within
     25 m; it is a phantom when, besides, the kind covers fewer than 30 true pixels of the
-    frame (nothing of it in view).
+    frame (nothing of it in view). The same frames feed one detector per score gate in
+    :data:`MIN_SCORES`, so the gates are compared on identical drives; the headline figures
+    are the detector's default gate.
 
     ``truth`` replaces the segmenter by the true labels, to check the detector and this
-    benchmark apart from the model.
+    benchmark apart from the model. ``query_set``: see :func:`_landmark_queries`.
     """
+    from dataclasses import replace
+
     from adverbnav.geometry.camera import Camera
-    from adverbnav.perception.landmarks import LandmarkDetector
+    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
     from adverbnav.perception.postprocess import pool
     from adverbnav.sim.random_world import random_scenario
     from adverbnav.sim.render import Lighting, Renderer
     from adverbnav.sim.world import World
 
+    default = LandmarkSettings()
+    gates = sorted({*MIN_SCORES, default.min_score})
+    settings = [replace(default, min_score=g) for g in gates]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
     rng = np.random.default_rng(seed)
     dt, speed_mps = 0.1, 2.0
-    hits, tries, fired_far = 0, 0, 0
-    estimates: list[tuple[float, float]] = []
+    hits = np.zeros(len(gates), int)
+    fired_far = np.zeros(len(gates), int)
+    estimates: list[list[tuple[float, float]]] = [[] for _ in gates]
     per_kind: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
+    tries = 0
     world_seed = seed
     while tries < n_passes:
         world_seed += 1
@@ -246,10 +286,10 @@ def landmarks(
             lateral = (rng.uniform(2.0, 4.0) + mark.radius) * rng.choice([-1.0, 1.0])
             ux, uy = math.cos(heading), math.sin(heading)
             px, py = mark.x - lateral * uy, mark.y + lateral * ux  # closest point of approach
-            queries = ["road", "grass", mark.kind, "other"]
-            detector = LandmarkDetector()
+            queries, index = _landmark_queries(mark.kind, query_set)
+            detectors = [LandmarkDetector(s) for s in settings]
             light = Lighting.sample(rng, 1.0, 2.0, 0.0)
-            event_distance = None
+            event_distance: list[float | None] = [None] * len(gates)
             for step in range(int(40.0 / speed_mps / dt)):
                 along = -30.0 + step * speed_mps * dt
                 x, y = px + along * ux, py + along * uy
@@ -260,20 +300,24 @@ def landmarks(
                     else seg.segment(frame.image, queries)
                 )
                 pooled = pool(scores)
-                event = detector.update(pooled.class_map, 2, camera)
-                if event is not None and event_distance is None:
-                    event_distance = math.hypot(mark.x - x, mark.y - y) - mark.radius
-                    estimates.append((event_distance, event.distance_m))
+                for g, detector in enumerate(detectors):
+                    event = detector.update(pooled.class_map, index, camera, pooled.confidence)
+                    if event is not None and event_distance[g] is None:
+                        event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
+                        estimates[g].append((event_distance[g], event.distance_m))
                 if along > 2.0:
                     break
             tries += 1
             per_kind[mark.kind][1] += 1
-            if event_distance is not None:
-                hits += 1
-                per_kind[mark.kind][0] += 1
-                fired_far += event_distance > 15.0
+            for g, distance in enumerate(event_distance):
+                if distance is not None:
+                    hits[g] += 1
+                    fired_far[g] += distance > 15.0
+            per_kind[mark.kind][0] += event_distance[gates.index(default.min_score)] is not None
     # false triggers: drive along roads with a query for a landmark kind that is not near
-    false, phantom, frames_driven = 0, 0, 0
+    false = np.zeros(len(gates), int)
+    phantom = np.zeros(len(gates), int)
+    frames_driven = 0
     steps_total = int(drive_minutes * 60 / dt)
     while frames_driven < steps_total:
         world_seed += 1
@@ -282,8 +326,8 @@ def landmarks(
         road = max(world.roads.values(), key=lambda r: r.length)
         light = Lighting.sample(rng, 1.0, 2.0, 0.0)
         kind = str(rng.choice(LANDMARKS))
-        detector = LandmarkDetector()
-        queries = ["road", "grass", kind, "other"]
+        detectors = [LandmarkDetector(s) for s in settings]
+        queries, index = _landmark_queries(kind, query_set)
         s = 0.0
         while s < road.length and frames_driven < steps_total:
             x, y, h = road.place(s, 0.0)
@@ -292,46 +336,70 @@ def landmarks(
                 _truth_scores(frame.labels, queries) if truth else seg.segment(frame.image, queries)
             )
             pooled = pool(scores)
-            if detector.update(pooled.class_map, 2, camera) is not None:
-                near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
-                false += not near
-                in_view = int((frame.labels == CLASS_IDS[kind]).sum()) >= 30
-                phantom += not near and not in_view
+            for g, detector in enumerate(detectors):
+                if detector.update(pooled.class_map, index, camera, pooled.confidence) is not None:
+                    near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
+                    false[g] += not near
+                    in_view = int((frame.labels == CLASS_IDS[kind]).sum()) >= 30
+                    phantom[g] += not near and not in_view
             s += speed_mps * dt
             frames_driven += 1
     minutes = frames_driven * dt / 60
+    table = []
+    for g, gate in enumerate(gates):
+        pairs = estimates[g]
+        table.append(
+            {
+                "min_score": gate,
+                "recall": float(hits[g] / max(tries, 1)),
+                "fired_beyond_15m": int(fired_far[g]),
+                "true_distance_at_event_median_m": (
+                    float(np.median([t for t, _ in pairs])) if pairs else None
+                ),
+                "distance_error_median_m": (
+                    float(np.median([abs(t - e) for t, e in pairs])) if pairs else None
+                ),
+                "false_triggers": int(false[g]),
+                "false_per_10_min": float(10 * false[g] / max(minutes, 1e-9)),
+                "phantom_triggers": int(phantom[g]),
+                "phantom_per_10_min": float(10 * phantom[g] / max(minutes, 1e-9)),
+            }
+        )
     result = {
+        "query_set": query_set,
+        "queries_example": _landmark_queries("parked car", query_set)[0],
         "passes": tries,
-        "recall": hits / max(tries, 1),
-        "fired_beyond_15m": fired_far,
-        "true_distance_at_event_median_m": (
-            float(np.median([t for t, _ in estimates])) if estimates else None
-        ),
-        "distance_error_median_m": (
-            float(np.median([abs(t - e) for t, e in estimates])) if estimates else None
-        ),
-        "per_kind": {k: {"hits": v[0], "passes": v[1]} for k, v in per_kind.items() if v[1]},
-        "false_triggers": false,
         "minutes_driven": minutes,
-        "false_per_10_min": 10 * false / max(minutes, 1e-9),
-        "phantom_triggers": phantom,
-        "phantom_per_10_min": 10 * phantom / max(minutes, 1e-9),
+        **table[gates.index(default.min_score)],
+        "per_kind": {k: {"hits": v[0], "passes": v[1]} for k, v in per_kind.items() if v[1]},
+        "by_min_score": table,
     }
     print(
-        f"\nlandmarks: recall {result['recall']:.3f} over {tries} drive-bys "
-        f"({fired_far} fired while still beyond 15 m, median true distance at the event "
-        f"{result['true_distance_at_event_median_m']} m); "
-        f"{false} false triggers in {minutes:.1f} min driven "
-        f"({result['false_per_10_min']:.2f} per 10 min); {phantom} of them with no such landmark "
-        f"in the frame at all ({result['phantom_per_10_min']:.2f} per 10 min; the others saw a "
-        "real one farther than 25 m)"
+        f"\nlandmarks, {query_set} queries ({', '.join(result['queries_example'])}): "
+        f"{tries} drive-bys (recall within 15 m), {minutes:.1f} min of road driving "
+        "(false = no such landmark within 25 m; phantom = none in the frame at all)"
     )
+    print(f"  {'min_score':>9s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
+          f"{'phantom':>8s}")  # fmt: skip
+    for row in table:
+        mark = "  <- default" if row["min_score"] == default.min_score else ""
+        print(
+            f"  {row['min_score']:9.2f} {row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
+            f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
+            f"{row['phantom_triggers']:8d}{mark}"
+        )
     return result
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--n", type=int, default=300, help="frames for the Dice/IoU parts")
+    parser.add_argument("--n", type=int, default=600, help="frames for the Dice/IoU parts")
+    parser.add_argument(
+        "--frames-per-world",
+        type=int,
+        default=12,
+        help="terrain/unseen/speed frames drawn from each random world (default 12)",
+    )
     parser.add_argument("--seed", type=int, default=1000, help="seed of the evaluation frames")
     parser.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
     parser.add_argument("--passes", type=int, default=24, help="landmark drive-bys")
@@ -344,13 +412,25 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="landmark part on the true labels instead of the model (checks the detector)",
     )
+    parser.add_argument(
+        "--landmark-queries",
+        default="navigator,reference",
+        help="landmark query sets: navigator (road, hazards, obstacles, LANDMARK, other) "
+        "and/or reference (road, grass, LANDMARK, other)",
+    )
     parser.add_argument("--json", type=Path, help="write all figures as JSON")
     parser.add_argument("--out", type=Path, help="folder for the road Dice-by-coverage figure")
     args = parser.parse_args(argv)
     parts = set(args.parts.split(","))
-    report: dict = {"n": args.n, "seed": args.seed, "weights": args.weights.name}
+    report: dict = {
+        "n": args.n,
+        "seed": args.seed,
+        "frames_per_world": args.frames_per_world,
+        "weights": args.weights.name,
+    }
     seg = LSegMini(LSegMiniSettings(weights=args.weights))
-    frames = _frames(args.n, args.seed) if parts & {"terrain", "unseen", "speed"} else []
+    needs_frames = parts & {"terrain", "unseen", "speed"}
+    frames = _frames(args.n, args.seed, args.frames_per_world) if needs_frames else []
     if "road" in parts:
         report["road_vs_other"] = road_vs_other(args.weights, args.n, args.seed, args.out)
     if "terrain" in parts:
@@ -360,9 +440,18 @@ def main(argv: list[str] | None = None) -> int:
     if "speed" in parts:
         report["speed"] = speed(seg, frames, args.weights)
     if "landmarks" in parts:
-        report["landmarks"] = landmarks(
-            args.weights, args.passes, args.seed, args.drive_minutes, args.truth_landmarks
-        )
+        for query_set in args.landmark_queries.split(","):
+            if query_set not in ("navigator", "reference"):
+                parser.error(f"--landmark-queries: '{query_set}' is not navigator or reference")
+            key = "landmarks" if query_set == "navigator" else f"landmarks_{query_set}"
+            report[key] = landmarks(
+                args.weights,
+                args.passes,
+                args.seed,
+                args.drive_minutes,
+                args.truth_landmarks,
+                query_set,
+            )
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(report, indent=1), encoding="utf-8")

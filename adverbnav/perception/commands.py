@@ -33,6 +33,8 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line.append("--no-bf16")
     if args.balance:
         line += ["--balance", str(args.balance)]
+    if args.terrain_negatives:
+        line += ["--terrain-negatives", str(args.terrain_negatives)]
     return line
 
 
@@ -45,6 +47,10 @@ def _train_seg(args: argparse.Namespace) -> int:
         raise ConfigError(f"--max-steps must be at least 1, got {args.max_steps}.")
     if not 0.0 <= args.balance <= 2.0:
         raise ConfigError(f"--balance must lie between 0 and 2, got {args.balance}.")
+    if not 0.0 <= args.terrain_negatives <= 1.0:
+        raise ConfigError(
+            f"--terrain-negatives must lie between 0 and 1, got {args.terrain_negatives}."
+        )
     settings = TrainSettings(
         n_images=args.n_images,
         epochs=args.epochs,
@@ -55,6 +61,7 @@ def _train_seg(args: argparse.Namespace) -> int:
         max_steps=args.max_steps,
         bf16=not args.no_bf16,
         balance=args.balance,
+        terrain_negatives=args.terrain_negatives,
     )
     result = train(Path(args.out), settings, command=_command_line(args))
     print(
@@ -84,5 +91,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=float,
         default=0.0,
         help="class balance: pixel weight = (query's share of the image) ** -B (default 0: off)",
+    )
+    cmd.add_argument(
+        "--terrain-negatives",
+        type=float,
+        default=0.0,
+        help="share of label sets that also name every terrain material not in view (default 0)",
     )
     cmd.set_defaults(func=_train_seg)

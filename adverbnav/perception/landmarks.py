@@ -2,7 +2,8 @@
 
 A landmark counts as seen in a frame when its query wins a connected blob of at least
 ``min_pixels`` pixels whose bottom edge (where the object stands on the ground) projects to
-within ``max_distance_m`` of the car. It fires when it was seen in ``k`` of the last ``m``
+within ``max_distance_m`` of the car and, when the scores are given, whose mean score of the
+query reaches ``min_score`` (a blob that wins only narrowly is a guess, not a sighting). It fires when it was seen in ``k`` of the last ``m``
 frames, once: it re-arms only after ``rearm_frames`` frames without a sighting (or on
 ``reset()``), so one landmark gives one event.
 """
@@ -38,10 +39,14 @@ class LandmarkSettings:
     """Farthest ground distance (m) of the blob's bottom edge that counts as a sighting."""
     rearm_frames: int = 20
     """Frames without a sighting after which the same landmark may fire again."""
+    min_score: float = 0.65
+    """Least mean score of the query over the blob (checked where ``update`` gets scores)."""
 
     def __post_init__(self) -> None:
         if not 1 <= self.k <= self.m:
             raise ConfigError(f"Landmark k={self.k} must lie between 1 and m={self.m}.")
+        if not 0.0 <= self.min_score <= 1.0:
+            raise ConfigError(f"Landmark min_score={self.min_score} must lie in [0, 1].")
         if self.min_pixels < 1 or self.max_distance_m <= 0 or self.rearm_frames < 1:
             raise ConfigError(
                 "Landmark min_pixels, max_distance_m and rearm_frames must be positive; got "
@@ -65,6 +70,13 @@ class Sighting:
     """Vehicle-frame ground point (x forward, y left; m) under the bottom edge; NaN if none."""
     distance_m: float
     """Ground distance from the rear axle to ``ground`` (m); inf when it misses the ground."""
+    score: float = math.nan
+    """Mean score of the query over the blob; NaN when no scores were given."""
+
+    def counts(self, settings: LandmarkSettings, map_size: int) -> bool:
+        """Whether this blob is big and sure enough to be a sighting (distance aside)."""
+        sure = math.isnan(self.score) or self.score >= settings.min_score
+        return sure and self.pixels >= settings.pixels_needed(map_size)
 
 
 @dataclass(frozen=True)
@@ -83,11 +95,18 @@ class LandmarkEvent:
     """Index of the firing frame (counted by ``update`` calls since the last reset)."""
 
 
-def find_blob(class_map: np.ndarray, query_index: int, camera: Camera | None = None) -> Sighting:
+def find_blob(
+    class_map: np.ndarray,
+    query_index: int,
+    camera: Camera | None = None,
+    scores: np.ndarray | None = None,
+) -> Sighting:
     """The largest 8-connected blob of ``query_index`` and where its bottom meets the ground.
 
     ``camera`` is a :class:`adverbnav.geometry.camera.Camera`; pixel coordinates are scaled
     when the class map's size differs from the camera's. Without a camera the distance is inf.
+    ``scores`` (the query's score per pixel, shaped like ``class_map``, e.g. the pooled
+    confidence) gives the blob's mean score.
     """
     import cv2
 
@@ -97,7 +116,16 @@ def find_blob(class_map: np.ndarray, query_index: int, camera: Camera | None = N
     n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
     best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
     area = int(stats[best, cv2.CC_STAT_AREA])
-    rows, cols = np.nonzero(labels == best)
+    blob = labels == best
+    rows, cols = np.nonzero(blob)
+    score = math.nan
+    if scores is not None:
+        scores = np.asarray(scores)
+        if scores.shape != mask.shape:
+            raise ConfigError(
+                f"Landmark scores of shape {scores.shape} do not match the class map's {mask.shape}."
+            )
+        score = float(scores[blob].mean())
     bottom_row = int(rows.max())
     u = float(cols[rows == bottom_row].mean())
     v = float(bottom_row) + 0.5  # the lower edge of the bottom row (pixel centres are integers)
@@ -111,13 +139,13 @@ def find_blob(class_map: np.ndarray, query_index: int, camera: Camera | None = N
         if np.all(np.isfinite(point)):
             ground = (float(point[0]), float(point[1]))
             distance = float(math.hypot(*ground))
-    return Sighting(area, (u, v), ground, distance)
+    return Sighting(area, (u, v), ground, distance, score)
 
 
 class LandmarkDetector:
     """Feeds on one post-processed class map per frame; returns an event when a landmark fires.
 
-    ``update(class_map, query_index, camera) -> LandmarkEvent | None``.
+    ``update(class_map, query_index, camera, scores) -> LandmarkEvent | None``.
     """
 
     def __init__(self, settings: LandmarkSettings | None = None) -> None:
@@ -134,9 +162,17 @@ class LandmarkDetector:
         self.last_sighting: Sighting | None = None
 
     def update(
-        self, class_map: np.ndarray, query_index: int, camera: Camera | None = None
+        self,
+        class_map: np.ndarray,
+        query_index: int,
+        camera: Camera | None = None,
+        scores: np.ndarray | None = None,
     ) -> LandmarkEvent | None:
-        """Add one frame; the event when the landmark fires in it, else None."""
+        """Add one frame; the event when the landmark fires in it, else None.
+
+        ``scores``: the query's score per pixel (e.g. ``pool(...).confidence``, which inside
+        the query's blob is its pooled score); without it the ``min_score`` gate is off.
+        """
         cfg = self.settings
         if self._query is not None and query_index != self._query:
             self.reset()
@@ -147,10 +183,9 @@ class LandmarkDetector:
             raise ConfigError(
                 f"LandmarkDetector.update needs a 2-D class map, got shape {class_map.shape}."
             )
-        need = cfg.pixels_needed(class_map.size)
-        sighting = find_blob(class_map, query_index, camera)
+        sighting = find_blob(class_map, query_index, camera, scores)
         self.last_sighting = sighting
-        seen = sighting.pixels >= need and (
+        seen = sighting.counts(cfg, class_map.size) and (
             camera is None or sighting.distance_m <= cfg.max_distance_m
         )
         self._window.append(seen)

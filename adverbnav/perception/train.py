@@ -9,7 +9,8 @@ logits = learned scale x cosine(pixel, text).
 Data: frames of random simulator worlds (``adverbnav.sim.dataset.generate_frames``). Each
 image gets its own label set: a random subset of the classes it shows (the road surfaces
 sometimes merged into ``road``), the rest of its pixels named by an ``other`` query, sometimes
-a few classes it does not show; every class is named by a random synonym from
+a few classes it does not show (with ``--terrain-negatives``, in a share of images every
+terrain material it does not show); every class is named by a random synonym from
 :data:`adverbnav.perception.synonyms.TRAIN_NAMES`. Loss: per-pixel cross-entropy over the
 image's own label set. Held-out synonyms are never used. Seeded: the same seed, data size and
 thread count give the same weights.
@@ -89,6 +90,10 @@ class TrainSettings:
     per-pixel cross-entropy."""
     max_weight: float = 10.0
     """Largest pixel weight relative to the batch mean (with ``balance`` > 0)."""
+    terrain_negatives: float = 0.0
+    """Share of images whose label set also names every terrain material they do not show,
+    as the navigator's and the benchmark's many-terrain queries do; without them mud rarely
+    meets the query ``dirt road`` unless both are in view, and the two stay confused."""
 
 
 @dataclass(frozen=True)
@@ -249,6 +254,12 @@ def _sim_tables() -> tuple[dict[int, str], dict[str, list[str]]]:
     return table, groups
 
 
+def _terrain_materials() -> tuple[str, ...]:
+    from adverbnav.sim.classes import TERRAIN_MATERIALS
+
+    return TERRAIN_MATERIALS
+
+
 def render_frames(
     n: int,
     seed: int,
@@ -290,9 +301,17 @@ class LabelSetSampler:
     """A class counts as shown when it covers at least this fraction of the image."""
 
     def __init__(
-        self, class_names: dict[int, str], groups: dict[str, list[str]], seed: int
+        self,
+        class_names: dict[int, str],
+        groups: dict[str, list[str]],
+        seed: int,
+        negatives: Sequence[str] = (),
+        negatives_share: float = 0.0,
     ) -> None:
         self.class_names = dict(class_names)
+        self.negatives = [n for n in negatives if n in self.class_names.values()]
+        """Classes named all at once (those not shown) in ``negatives_share`` of label sets."""
+        self.negatives_share = negatives_share
         self.groups = {
             g: [m for m in members if m in self.class_names.values()]
             for g, members in groups.items()
@@ -363,9 +382,13 @@ class LabelSetSampler:
             | {g for g in self.groups if g not in blocked}
         )
         absent = [a for a in absent if not any(m in blocked for m in self.groups.get(a, []))]
-        n_distract = int(rng.integers(0, 3)) if absent else 0
-        for k in rng.permutation(absent)[:n_distract]:
-            queries.append(self._name(str(k), used))
+        if self.negatives_share > 0.0 and rng.random() < self.negatives_share:
+            distractors = [a for a in absent if a in self.negatives]
+        else:
+            n_distract = int(rng.integers(0, 3)) if absent else 0
+            distractors = [str(k) for k in rng.permutation(absent)[:n_distract]]
+        for k in distractors:
+            queries.append(self._name(k, used))
         target = lookup[labels]
         return queries, target
 
@@ -405,7 +428,13 @@ def train(
         )
         log(f"rendered in {time.perf_counter() - start:.0f} s")
     n = len(frames.images)
-    sampler = LabelSetSampler(frames.class_names, frames.groups, settings.seed + 1)
+    sampler = LabelSetSampler(
+        frames.class_names,
+        frames.groups,
+        settings.seed + 1,
+        negatives=_terrain_materials() if settings.terrain_negatives > 0.0 else (),
+        negatives_share=settings.terrain_negatives,
+    )
     vocabulary = sampler.names
     encoder = TextEncoder()
     text_table = torch.from_numpy(encoder.encode(vocabulary).copy())

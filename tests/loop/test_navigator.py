@@ -204,14 +204,20 @@ def test_demo_is_the_main_job_end_to_end(tmp_path):
     assert summary["success"] and summary["legs_completed"] == 3
 
 
-def _landmark_map(camera, distance_m, width_px=14, height_px=12):
-    """A class map (road 0, parked car 1) with the car's blob standing ``distance_m`` ahead."""
+def _landmark_map(camera, distance_m, width_px=14, height_px=12, score=0.9):
+    """A pooled frame (road 0, parked car 1) with the car's blob standing ``distance_m`` ahead,
+    won with pooled score ``score``."""
+    from adverbnav.perception.postprocess import PooledResult
+
     class_map = np.zeros((camera.height, camera.width), dtype=np.int16)
-    u, v = camera.ground_to_pixel(np.array([[distance_m, 0.0]]))[0]
-    bottom = int(round(v - 0.5))
-    left = int(round(u)) - width_px // 2
-    class_map[bottom - height_px + 1 : bottom + 1, left : left + width_px] = 1
-    return class_map
+    if distance_m is not None:
+        u, v = camera.ground_to_pixel(np.array([[distance_m, 0.0]]))[0]
+        bottom = int(round(v - 0.5))
+        left = int(round(u)) - width_px // 2
+        class_map[bottom - height_px + 1 : bottom + 1, left : left + width_px] = 1
+    confidence = np.where(class_map == 1, score, 0.95).astype(np.float32)
+    shape = class_map.shape
+    return PooledResult(class_map, confidence, np.zeros(shape, bool), np.full(shape, 8, np.int16))
 
 
 def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
@@ -234,9 +240,11 @@ def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
     for _ in range(4):
         nav._check_landmark(_landmark_map(camera, 6.0), queries, 2.0, events)
     nav._check_landmark(_landmark_map(camera, 1.5), queries, 2.1, events)  # one stray blob
+    for _ in range(4):  # a narrow win is no sighting (min_score)
+        nav._check_landmark(_landmark_map(camera, 2.0, score=0.5), queries, 2.2, events)
     assert nav._landmark_at - nav._odometer == pytest.approx(6.0 - nav._forward_offset(), abs=0.6)
     assert nav.leg_index == 0
     nav._odometer += 6.0
-    nav._check_landmark(np.zeros_like(far), queries, 5.0, events)
+    nav._check_landmark(_landmark_map(camera, None), queries, 5.0, events)
     assert nav.leg_index == 1
     assert events[-1].kind == "leg_switch"

@@ -67,6 +67,21 @@ def test_small_or_far_blobs_are_not_sightings():
     assert detector.update(near, 2, camera) is not None
 
 
+def test_a_blob_that_wins_only_narrowly_is_not_a_sighting():
+    camera = Camera()
+    seen = _map_with_object(camera, 9.0)
+    sure = np.where(seen == 2, 0.8, 0.9).astype(np.float32)
+    narrow = np.where(seen == 2, 0.5, 0.9).astype(np.float32)
+    detector = LandmarkDetector(LandmarkSettings(k=1, m=1, min_score=0.65))
+    assert detector.update(seen, 2, camera, narrow) is None
+    assert detector.last_sighting.score == pytest.approx(0.5)
+    assert detector.update(seen, 2, camera, sure) is not None
+    # without scores the gate is off: the class map alone decides
+    assert LandmarkDetector(LandmarkSettings(k=1, m=1)).update(seen, 2, camera) is not None
+    with pytest.raises(ConfigError, match="scores of shape"):
+        detector.update(seen, 2, camera, narrow[:10])
+
+
 def test_switching_to_another_landmark_query_starts_afresh():
     camera = Camera()
     detector = LandmarkDetector(LandmarkSettings(k=2, m=3))
@@ -83,5 +98,7 @@ def test_settings_are_checked():
         LandmarkSettings(k=4, m=3)
     with pytest.raises(ConfigError):
         LandmarkSettings(min_pixels=0)
+    with pytest.raises(ConfigError, match="min_score"):
+        LandmarkSettings(min_score=1.5)
     with pytest.raises(ConfigError):
         LandmarkDetector().update(np.zeros((2, 3, 4)), 1)

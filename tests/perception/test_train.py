@@ -49,6 +49,31 @@ def test_label_sets_name_shown_classes_with_training_synonyms_only(frames):
     assert pairs > 0
 
 
+def test_terrain_negatives_name_every_terrain_material_out_of_view(frames):
+    from adverbnav.sim.classes import TERRAIN_MATERIALS
+
+    names_of = {m: set(synonyms.training_names(m)) for m in TERRAIN_MATERIALS}
+    always = LabelSetSampler(
+        frames.class_names, frames.groups, seed=0, negatives=TERRAIN_MATERIALS, negatives_share=1.0
+    )
+    plain = LabelSetSampler(frames.class_names, frames.groups, seed=0)
+    id_of = {name: i for i, name in frames.class_names.items()}
+    counts = {"always": 0, "plain": 0}
+    for labels in frames.labels:
+        shown = {frames.class_names[int(i)] for i in np.unique(labels)}
+        out_of_view = [m for m in TERRAIN_MATERIALS if m not in shown]
+        for key, sampler in (("always", always), ("plain", plain)):
+            queries, target = sampler.sample(labels)
+            named = [m for m in out_of_view if names_of[m] & set(queries)]
+            counts[key] += len(named)
+            if key == "always":
+                assert len(named) == len(out_of_view)
+                for m in out_of_view:  # a negative never claims a pixel
+                    q = queries.index(next(iter(names_of[m] & set(queries))))
+                    assert not (target == q).any() and not (labels == id_of[m]).any()
+    assert counts["always"] > 3 * counts["plain"]
+
+
 def test_a_few_training_steps_reduce_nothing_to_nan_and_are_reproducible(frames, tmp_path):
     settings = TrainSettings(n_images=12, epochs=1, batch_size=4, max_steps=3, seed=5)
     quiet = lambda message: None  # noqa: E731
@@ -95,6 +120,8 @@ def test_train_seg_command_writes_weights_and_text_cache(tmp_path, capsys):
 
 
 def test_bad_training_arguments(tmp_path):
+    with pytest.raises(ConfigError, match="--terrain-negatives"):
+        _run(["train-seg", "--out", str(tmp_path / "w.onnx"), "--terrain-negatives", "1.5"])
     with pytest.raises(ConfigError, match=".onnx"):
         _run(["train-seg", "--out", str(tmp_path / "x.pt")])
     with pytest.raises(ConfigError, match="max-steps"):
