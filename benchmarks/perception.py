@@ -214,6 +214,17 @@ MIN_SCORES = (0.0, 0.55, 0.65, 0.75)
 """Landmark score gates compared side by side (0 = off); the detector's default is one."""
 
 
+def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
+    """Share of the largest 8-connected blob of ``mask`` that ``truly`` covers."""
+    import cv2
+
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    if n < 2:
+        return 0.0
+    blob = labels == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    return float(truly[blob].mean())
+
+
 def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
     """Queries of one drive and the landmark's index among them.
 
@@ -245,7 +256,10 @@ def landmarks(
 
     A trigger on the road drive is false when no landmark of the queried kind stands within
     25 m; it is a phantom when, besides, the kind covers fewer than 30 true pixels of the
-    frame (nothing of it in view). The same frames feed one detector per score gate in
+    frame (nothing of it in view). Apart from distance, a trigger is on a wrong object when
+    less than half of its blob is truly that landmark (a blue tent taken for a parked car),
+    whereas a real landmark farther than 25 m whose blob's bottom edge projects too near (a
+    pixel or two near the horizon is many metres) is false but not a wrong object. The same frames feed one detector per score gate in
     :data:`MIN_SCORES`, so the gates are compared on identical drives; the headline figures
     are the detector's default gate.
 
@@ -317,6 +331,7 @@ def landmarks(
     # false triggers: drive along roads with a query for a landmark kind that is not near
     false = np.zeros(len(gates), int)
     phantom = np.zeros(len(gates), int)
+    wrong = np.zeros(len(gates), int)
     frames_driven = 0
     steps_total = int(drive_minutes * 60 / dt)
     while frames_driven < steps_total:
@@ -340,8 +355,9 @@ def landmarks(
                 if detector.update(pooled.class_map, index, camera, pooled.confidence) is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
                     false[g] += not near
-                    in_view = int((frame.labels == CLASS_IDS[kind]).sum()) >= 30
-                    phantom[g] += not near and not in_view
+                    truly = frame.labels == CLASS_IDS[kind]
+                    phantom[g] += not near and int(truly.sum()) < 30
+                    wrong[g] += _blob_share(pooled.class_map == index, truly) < 0.5
             s += speed_mps * dt
             frames_driven += 1
     minutes = frames_driven * dt / 60
@@ -363,6 +379,8 @@ def landmarks(
                 "false_per_10_min": float(10 * false[g] / max(minutes, 1e-9)),
                 "phantom_triggers": int(phantom[g]),
                 "phantom_per_10_min": float(10 * phantom[g] / max(minutes, 1e-9)),
+                "wrong_object_triggers": int(wrong[g]),
+                "wrong_object_per_10_min": float(10 * wrong[g] / max(minutes, 1e-9)),
             }
         )
     result = {
@@ -377,16 +395,18 @@ def landmarks(
     print(
         f"\nlandmarks, {query_set} queries ({', '.join(result['queries_example'])}): "
         f"{tries} drive-bys (recall within 15 m), {minutes:.1f} min of road driving "
-        "(false = no such landmark within 25 m; phantom = none in the frame at all)"
+        "(false = no such landmark within 25 m; phantom = none in the frame at all; "
+        "wrong = the blob is mostly something else)"
     )
     print(f"  {'min_score':>9s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
-          f"{'phantom':>8s}")  # fmt: skip
+          f"{'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for row in table:
         mark = "  <- default" if row["min_score"] == default.min_score else ""
         print(
             f"  {row['min_score']:9.2f} {row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
-            f"{row['phantom_triggers']:8d}{mark}"
+            f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "
+            f"{row['wrong_object_per_10_min']:8.2f}{mark}"
         )
     return result
 

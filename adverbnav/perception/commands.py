@@ -35,6 +35,8 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--balance", str(args.balance)]
     if args.terrain_negatives:
         line += ["--terrain-negatives", str(args.terrain_negatives)]
+    if args.landmark_negatives:
+        line += ["--landmark-negatives", str(args.landmark_negatives)]
     return line
 
 
@@ -47,10 +49,12 @@ def _train_seg(args: argparse.Namespace) -> int:
         raise ConfigError(f"--max-steps must be at least 1, got {args.max_steps}.")
     if not 0.0 <= args.balance <= 2.0:
         raise ConfigError(f"--balance must lie between 0 and 2, got {args.balance}.")
-    if not 0.0 <= args.terrain_negatives <= 1.0:
-        raise ConfigError(
-            f"--terrain-negatives must lie between 0 and 1, got {args.terrain_negatives}."
-        )
+    for flag, share in (
+        ("--terrain-negatives", args.terrain_negatives),
+        ("--landmark-negatives", args.landmark_negatives),
+    ):
+        if not 0.0 <= share <= 1.0:
+            raise ConfigError(f"{flag} must lie between 0 and 1, got {share}.")
     settings = TrainSettings(
         n_images=args.n_images,
         epochs=args.epochs,
@@ -62,6 +66,7 @@ def _train_seg(args: argparse.Namespace) -> int:
         bf16=not args.no_bf16,
         balance=args.balance,
         terrain_negatives=args.terrain_negatives,
+        landmark_negatives=args.landmark_negatives,
     )
     result = train(Path(args.out), settings, command=_command_line(args))
     print(
@@ -97,5 +102,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=float,
         default=0.0,
         help="share of label sets that also name every terrain material not in view (default 0)",
+    )
+    cmd.add_argument(
+        "--landmark-negatives",
+        type=float,
+        default=0.0,
+        help="share of label sets that also name every landmark not in view (default 0)",
     )
     cmd.set_defaults(func=_train_seg)

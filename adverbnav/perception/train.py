@@ -94,6 +94,9 @@ class TrainSettings:
     """Share of images whose label set also names every terrain material they do not show,
     as the navigator's and the benchmark's many-terrain queries do; without them mud rarely
     meets the query ``dirt road`` unless both are in view, and the two stay confused."""
+    landmark_negatives: float = 0.0
+    """Share of images whose label set also names every landmark they do not show, so a blue
+    tent learns to be ``other`` when only ``parked car`` is asked for."""
 
 
 @dataclass(frozen=True)
@@ -254,10 +257,14 @@ def _sim_tables() -> tuple[dict[int, str], dict[str, list[str]]]:
     return table, groups
 
 
-def _terrain_materials() -> tuple[str, ...]:
-    from adverbnav.sim.classes import TERRAIN_MATERIALS
+def _negative_sets(settings: TrainSettings) -> list[tuple[tuple[str, ...], float]]:
+    from adverbnav.sim.classes import LANDMARKS, TERRAIN_MATERIALS
 
-    return TERRAIN_MATERIALS
+    sets = [
+        (TERRAIN_MATERIALS, settings.terrain_negatives),
+        (LANDMARKS, settings.landmark_negatives),
+    ]
+    return [(names, share) for names, share in sets if share > 0.0]
 
 
 def render_frames(
@@ -305,13 +312,15 @@ class LabelSetSampler:
         class_names: dict[int, str],
         groups: dict[str, list[str]],
         seed: int,
-        negatives: Sequence[str] = (),
-        negatives_share: float = 0.0,
+        negatives: Sequence[tuple[Sequence[str], float]] = (),
     ) -> None:
         self.class_names = dict(class_names)
-        self.negatives = [n for n in negatives if n in self.class_names.values()]
-        """Classes named all at once (those not shown) in ``negatives_share`` of label sets."""
-        self.negatives_share = negatives_share
+        self.negatives = [
+            ([n for n in names if n in self.class_names.values()], share)
+            for names, share in negatives
+        ]
+        """(classes, share): in ``share`` of label sets every one of these classes that the
+        image does not show is named too."""
         self.groups = {
             g: [m for m in members if m in self.class_names.values()]
             for g, members in groups.items()
@@ -382,9 +391,13 @@ class LabelSetSampler:
             | {g for g in self.groups if g not in blocked}
         )
         absent = [a for a in absent if not any(m in blocked for m in self.groups.get(a, []))]
-        if self.negatives_share > 0.0 and rng.random() < self.negatives_share:
-            distractors = [a for a in absent if a in self.negatives]
-        else:
+        distractors: list[str] = []
+        chosen = False
+        for names, share in self.negatives:
+            if share > 0.0 and rng.random() < share:
+                chosen = True
+                distractors += [a for a in absent if a in names]
+        if not chosen:
             n_distract = int(rng.integers(0, 3)) if absent else 0
             distractors = [str(k) for k in rng.permutation(absent)[:n_distract]]
         for k in distractors:
@@ -432,8 +445,7 @@ def train(
         frames.class_names,
         frames.groups,
         settings.seed + 1,
-        negatives=_terrain_materials() if settings.terrain_negatives > 0.0 else (),
-        negatives_share=settings.terrain_negatives,
+        negatives=_negative_sets(settings),
     )
     vocabulary = sampler.names
     encoder = TextEncoder()

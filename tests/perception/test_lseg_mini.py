@@ -130,3 +130,13 @@ def test_shipped_weights_are_small_and_know_every_listed_phrase_without_minilm()
     ]
     seg.text_features([*phrases, *synonyms.OTHER_NAMES])
     assert not seg._encoder.loaded
+
+
+def test_the_readme_names_the_command_that_made_the_shipped_weights():
+    from pathlib import Path
+
+    from adverbnav.perception.lseg_mini import weights_info
+
+    command = weights_info()["command"]
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    assert command.startswith("adverbnav train-seg ") and f"`{command}`" in readme

@@ -54,7 +54,7 @@ def test_terrain_negatives_name_every_terrain_material_out_of_view(frames):
 
     names_of = {m: set(synonyms.training_names(m)) for m in TERRAIN_MATERIALS}
     always = LabelSetSampler(
-        frames.class_names, frames.groups, seed=0, negatives=TERRAIN_MATERIALS, negatives_share=1.0
+        frames.class_names, frames.groups, seed=0, negatives=[(TERRAIN_MATERIALS, 1.0)]
     )
     plain = LabelSetSampler(frames.class_names, frames.groups, seed=0)
     id_of = {name: i for i, name in frames.class_names.items()}
