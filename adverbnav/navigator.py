@@ -401,10 +401,12 @@ class Navigator:
         From a low camera the ground distance of a blob's bottom edge is coarse far away,
         good nearby, and now and then off in either direction; once sightings come within
         ``landmark_trusted_m`` the landmark stands at the median of the positions the last
-        few of them imply.
+        few of them imply. The score gate guards the first sighting only: near a landmark
+        already sighted, a blob of its query is far likelier to be it, and the median handles
+        a stray one (gating these too left one study-2 run with the far estimate alone).
         """
         s = self.settings
-        sighting = find_blob(pooled.class_map, index, self.camera, pooled.confidence)
+        sighting = find_blob(pooled.class_map, index, self.camera)
         if (
             sighting.counts(s.landmarks, pooled.class_map.size)
             and sighting.distance_m <= s.landmark_trusted_m

@@ -9,8 +9,8 @@ logits = learned scale x cosine(pixel, text).
 Data: frames of random simulator worlds (``adverbnav.sim.dataset.generate_frames``). Each
 image gets its own label set: a random subset of the classes it shows (the road surfaces
 sometimes merged into ``road``), the rest of its pixels named by an ``other`` query, sometimes
-a few classes it does not show (with ``--terrain-negatives``, in a share of images every
-terrain material it does not show); every class is named by a random synonym from
+a few classes it does not show (with ``--terrain-negatives`` / ``--landmark-negatives``, in a
+share of images every terrain material / landmark it does not show); every class is named by a random synonym from
 :data:`adverbnav.perception.synonyms.TRAIN_NAMES`. Loss: per-pixel cross-entropy over the
 image's own label set. Held-out synonyms are never used. Seeded: the same seed, data size and
 thread count give the same weights.

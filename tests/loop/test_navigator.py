@@ -240,8 +240,6 @@ def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
     for _ in range(4):
         nav._check_landmark(_landmark_map(camera, 6.0), queries, 2.0, events)
     nav._check_landmark(_landmark_map(camera, 1.5), queries, 2.1, events)  # one stray blob
-    for _ in range(4):  # a narrow win is no sighting (min_score)
-        nav._check_landmark(_landmark_map(camera, 2.0, score=0.5), queries, 2.2, events)
     assert nav._landmark_at - nav._odometer == pytest.approx(6.0 - nav._forward_offset(), abs=0.6)
     assert nav.leg_index == 0
     nav._odometer += 6.0
