@@ -110,7 +110,10 @@ def _study(args: argparse.Namespace) -> int:
         plan = parser.parse(args.instruction or study.PAPER2_INSTRUCTION)
         print(plan.readback(), flush=True)
         done = [0]
-        total = args.seeds * len(study.VARIANTS)
+        variants = tuple(v.strip() for v in args.variants.split(",") if v.strip())
+        for variant in variants:
+            study.ablate(plan, variant)  # an unknown variant is one sentence before any run
+        total = args.seeds * len(variants)
 
         def report(summary: dict) -> None:
             done[0] += 1
@@ -121,7 +124,7 @@ def _study(args: argparse.Namespace) -> int:
             )
 
         table = study.paper2(plan, args.seeds, args.seed_start, args.workers, args.executor,
-                             args.segmenter, on_done=report)  # fmt: skip
+                             args.segmenter, variants, on_done=report)  # fmt: skip
         print(f"\n{'variant':<12}{'success':>9}  failures")
         for variant, row in table.items():
             causes = ", ".join(f"{k}: {v}" for k, v in row["failures"].items()) or "-"
@@ -201,6 +204,11 @@ def build_parser() -> argparse.ArgumentParser:
     study_cmd.add_argument("--workers", type=int, default=1, help="local worker processes")
     study_cmd.add_argument("--executor", choices=("local", "ray"), default="local")
     study_cmd.add_argument("--segmenter", default="lseg-mini")
+    study_cmd.add_argument(
+        "--variants",
+        default="full,no_adverbs,no_terrain",
+        help="comma-separated paper2 variants (default: all three)",
+    )
     study_cmd.add_argument("--instruction", help="override the study's instruction")
     study_cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
     study_cmd.add_argument("--json", help="write the table as JSON")

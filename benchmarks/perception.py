@@ -269,7 +269,11 @@ def landmarks(
     from dataclasses import replace
 
     from adverbnav.geometry.camera import Camera
-    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
+    from adverbnav.perception.landmarks import (
+        LandmarkDetector,
+        LandmarkSettings,
+        typical_height_m,
+    )
     from adverbnav.perception.postprocess import pool
     from adverbnav.sim.random_world import random_scenario
     from adverbnav.sim.render import Lighting, Renderer
@@ -301,6 +305,7 @@ def landmarks(
             ux, uy = math.cos(heading), math.sin(heading)
             px, py = mark.x - lateral * uy, mark.y + lateral * ux  # closest point of approach
             queries, index = _landmark_queries(mark.kind, query_set)
+            height = typical_height_m(mark.kind)
             detectors = [LandmarkDetector(s) for s in settings]
             light = Lighting.sample(rng, 1.0, 2.0, 0.0)
             event_distance: list[float | None] = [None] * len(gates)
@@ -315,7 +320,9 @@ def landmarks(
                 )
                 pooled = pool(scores)
                 for g, detector in enumerate(detectors):
-                    event = detector.update(pooled.class_map, index, camera, pooled.confidence)
+                    event = detector.update(
+                        pooled.class_map, index, camera, pooled.confidence, height
+                    )
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
                         estimates[g].append((event_distance[g], event.distance_m))
@@ -343,6 +350,7 @@ def landmarks(
         kind = str(rng.choice(LANDMARKS))
         detectors = [LandmarkDetector(s) for s in settings]
         queries, index = _landmark_queries(kind, query_set)
+        height = typical_height_m(kind)
         s = 0.0
         while s < road.length and frames_driven < steps_total:
             x, y, h = road.place(s, 0.0)
@@ -352,7 +360,8 @@ def landmarks(
             )
             pooled = pool(scores)
             for g, detector in enumerate(detectors):
-                if detector.update(pooled.class_map, index, camera, pooled.confidence) is not None:
+                event = detector.update(pooled.class_map, index, camera, pooled.confidence, height)
+                if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
                     false[g] += not near
                     truly = frame.labels == CLASS_IDS[kind]
@@ -422,8 +431,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--seed", type=int, default=1000, help="seed of the evaluation frames")
     parser.add_argument("--weights", type=Path, default=DEFAULT_WEIGHTS)
-    parser.add_argument("--passes", type=int, default=24, help="landmark drive-bys")
-    parser.add_argument("--drive-minutes", type=float, default=5.0, help="road driving")
+    parser.add_argument("--passes", type=int, default=48, help="landmark drive-bys")
+    parser.add_argument("--drive-minutes", type=float, default=10.0, help="road driving")
     parser.add_argument(
         "--parts", default="road,terrain,unseen,speed,landmarks", help="comma-separated parts"
     )

@@ -67,3 +67,11 @@ def test_plan_schema_is_json_schema():
     assert out.returncode == 0
     schema = json.loads(out.stdout)
     assert schema["title"] == "Plan" and "legs" in schema["properties"]
+
+
+def test_unknown_study_variant_exits_2_before_any_run(tmp_path):
+    out = run("study", "paper2", "--seeds", "1", "--variants", "full,fast", "--json",
+              str(tmp_path / "t.json"))  # fmt: skip
+    assert out.returncode == 2
+    assert "Unknown study variant 'fast'" in out.stderr and "Traceback" not in out.stderr
+    assert not (tmp_path / "t.json").exists()

@@ -3,9 +3,16 @@
 A landmark counts as seen in a frame when its query wins a connected blob of at least
 ``min_pixels`` pixels whose bottom edge (where the object stands on the ground) projects to
 within ``max_distance_m`` of the car and, when the scores are given, whose mean score of the
-query reaches ``min_score`` (a blob that wins only narrowly is a guess, not a sighting). It fires when it was seen in ``k`` of the last ``m``
-frames, once: it re-arms only after ``rearm_frames`` frames without a sighting (or on
-``reset()``), so one landmark gives one event.
+query reaches ``min_score`` (a blob that wins only narrowly is a guess, not a sighting). It
+fires when it was seen in ``k`` of the last ``m`` frames, once: it re-arms only after
+``rearm_frames`` frames without a sighting (or on ``reset()``), so one landmark gives one event.
+
+A blob whose bottom edge lies on or above the horizon shows no ground contact (a sign whose
+thin pole the segmenter misses, a tank on legs). Given the object's typical height
+(:func:`typical_height_m` knows common landmark words), its distance then comes from its top
+edge instead: the range at which the ray through the top reaches that height. The same
+happens when the blob is too short for the distance its bottom edge gives (a far object whose
+bottom cell spills below the horizon).
 """
 
 from __future__ import annotations
@@ -22,7 +29,37 @@ from adverbnav.errors import ConfigError
 if TYPE_CHECKING:
     from adverbnav.geometry.camera import Camera
 
-__all__ = ["LandmarkDetector", "LandmarkEvent", "LandmarkSettings", "Sighting", "find_blob"]
+__all__ = [
+    "LandmarkDetector",
+    "LandmarkEvent",
+    "LandmarkSettings",
+    "Sighting",
+    "find_blob",
+    "typical_height_m",
+]
+
+TYPICAL_HEIGHTS_M: dict[str, float] = {
+    "fallen tree": 0.6, "tree trunk": 0.6, "log": 0.6, "trunk": 0.6,
+    "car": 1.5, "vehicle": 1.5, "automobile": 1.5, "sedan": 1.5, "van": 2.0, "truck": 3.0,
+    "bus": 3.2, "tractor": 2.5, "sculpture": 2.0, "statue": 2.0, "figure": 2.0, "barn": 7.0,
+    "shed": 2.5, "hut": 2.5, "house": 7.0, "building": 8.0, "tower": 12.0, "sign": 2.2,
+    "board": 2.2, "cone": 0.7, "pylon": 0.7, "tree": 6.0, "tent": 1.5, "pole": 3.0,
+    "post": 1.2, "fence": 1.2, "gate": 1.5, "person": 1.7, "bench": 0.9, "mailbox": 1.2,
+    "hydrant": 0.8, "lamp": 4.0, "boulder": 1.0, "rock": 0.8, "bush": 1.2,
+}  # fmt: skip
+"""Typical real-world height (m) of common landmark words; the longest match in a phrase wins
+(``fallen tree`` before ``tree``), then its last known word (the head noun)."""
+
+
+def typical_height_m(phrase: str) -> float | None:
+    """Typical height (m) of the object a landmark phrase names, or None for unknown words."""
+    words = phrase.lower().replace("-", " ").split()
+    for n in range(len(words), 0, -1):
+        for start in range(len(words) - n, -1, -1):
+            key = " ".join(words[start : start + n])
+            if key in TYPICAL_HEIGHTS_M:
+                return TYPICAL_HEIGHTS_M[key]
+    return None
 
 
 @dataclass(frozen=True)
@@ -41,12 +78,19 @@ class LandmarkSettings:
     """Frames without a sighting after which the same landmark may fire again."""
     min_score: float = 0.65
     """Least mean score of the query over the blob (checked where ``update`` gets scores)."""
+    min_height_share: float = 0.5
+    """Share of the landmark's typical height its blob must reach at the distance of its bottom
+    edge for that distance to stand (else the top edge places it; see :func:`find_blob`)."""
 
     def __post_init__(self) -> None:
         if not 1 <= self.k <= self.m:
             raise ConfigError(f"Landmark k={self.k} must lie between 1 and m={self.m}.")
         if not 0.0 <= self.min_score <= 1.0:
             raise ConfigError(f"Landmark min_score={self.min_score} must lie in [0, 1].")
+        if not 0.0 <= self.min_height_share <= 1.0:
+            raise ConfigError(
+                f"Landmark min_height_share={self.min_height_share} must lie in [0, 1]."
+            )
         if self.min_pixels < 1 or self.max_distance_m <= 0 or self.rearm_frames < 1:
             raise ConfigError(
                 "Landmark min_pixels, max_distance_m and rearm_frames must be positive; got "
@@ -72,6 +116,9 @@ class Sighting:
     """Ground distance from the rear axle to ``ground`` (m); inf when it misses the ground."""
     score: float = math.nan
     """Mean score of the query over the blob; NaN when no scores were given."""
+    distance_from: str = "contact"
+    """``contact`` (the bottom edge meets the ground), ``top`` (the top edge and the object's
+    typical height, for a blob above the horizon) or ``none`` (no distance)."""
 
     def counts(self, settings: LandmarkSettings, map_size: int) -> bool:
         """Whether this blob is big and sure enough to be a sighting (distance aside)."""
@@ -100,13 +147,20 @@ def find_blob(
     query_index: int,
     camera: Camera | None = None,
     scores: np.ndarray | None = None,
+    height_m: float | None = None,
+    min_height_share: float = 0.5,
 ) -> Sighting:
     """The largest 8-connected blob of ``query_index`` and where its bottom meets the ground.
 
     ``camera`` is a :class:`adverbnav.geometry.camera.Camera`; pixel coordinates are scaled
     when the class map's size differs from the camera's. Without a camera the distance is inf.
     ``scores`` (the query's score per pixel, shaped like ``class_map``, e.g. the pooled
-    confidence) gives the blob's mean score.
+    confidence) gives the blob's mean score. ``height_m``, the object's typical height, gives
+    a distance from the blob's top edge when its bottom edge does not reach the ground, or
+    when at the distance of its bottom edge the blob would stand lower than
+    ``min_height_share`` of that height (the landmark's output cells are 4 px, and one cell
+    spilling below the horizon puts a landmark 25 m away at 8 m: the short blob betrays it).
+    A top edge on the first row (cut off by the frame) keeps the bottom edge's distance.
     """
     import cv2
 
@@ -131,15 +185,43 @@ def find_blob(
     v = float(bottom_row) + 0.5  # the lower edge of the bottom row (pixel centres are integers)
     ground = (math.nan, math.nan)
     distance = math.inf
+    source = "none"
     if camera is not None:
         h, w = mask.shape
         sx = camera.width / w
         sy = camera.height / h
         point = camera.pixel_to_ground((u + 0.5) * sx - 0.5, (v + 0.5) * sy - 0.5)[0]
+        top_row = int(rows.min())
+        u_top = float(cols[rows == top_row].mean())
+        # the ray through the upper edge of the top row, in camera pixels
+        top_ray = camera.rays((u_top + 0.5) * sx - 0.5, top_row * sy - 0.5)[0]
         if np.all(np.isfinite(point)):
             ground = (float(point[0]), float(point[1]))
             distance = float(math.hypot(*ground))
-    return Sighting(area, (u, v), ground, distance, score)
+            source = "contact"
+            if (
+                height_m is not None
+                and top_row > 0
+                and _height_at(camera, top_ray, ground) < min_height_share * height_m
+            ):
+                ground, distance, source = (math.nan, math.nan), math.inf, "none"
+        if source == "none" and height_m is not None:
+            rise = height_m - float(camera.position[2])
+            if top_ray[2] > 1e-9 and rise > 0.0:
+                t = rise / float(top_ray[2])
+                ground = (
+                    float(camera.position[0] + t * top_ray[0]),
+                    float(camera.position[1] + t * top_ray[1]),
+                )
+                distance = float(math.hypot(*ground))
+                source = "top"
+    return Sighting(area, (u, v), ground, distance, score, source)
+
+
+def _height_at(camera: Camera, ray: np.ndarray, ground: tuple[float, float]) -> float:
+    """Height (m) at which ``ray`` passes above the ground point ``ground``."""
+    reach = math.hypot(ground[0] - camera.position[0], ground[1] - camera.position[1])
+    return float(camera.position[2] + reach * ray[2] / max(math.hypot(ray[0], ray[1]), 1e-9))
 
 
 class LandmarkDetector:
@@ -167,11 +249,14 @@ class LandmarkDetector:
         query_index: int,
         camera: Camera | None = None,
         scores: np.ndarray | None = None,
+        height_m: float | None = None,
     ) -> LandmarkEvent | None:
         """Add one frame; the event when the landmark fires in it, else None.
 
         ``scores``: the query's score per pixel (e.g. ``pool(...).confidence``, which inside
         the query's blob is its pooled score); without it the ``min_score`` gate is off.
+        ``height_m``: the landmark's typical height (``typical_height_m(query)``), for blobs
+        above the horizon; without it such a blob has no distance and is not a sighting.
         """
         cfg = self.settings
         if self._query is not None and query_index != self._query:
@@ -183,7 +268,7 @@ class LandmarkDetector:
             raise ConfigError(
                 f"LandmarkDetector.update needs a 2-D class map, got shape {class_map.shape}."
             )
-        sighting = find_blob(class_map, query_index, camera, scores)
+        sighting = find_blob(class_map, query_index, camera, scores, height_m, cfg.min_height_share)
         self.last_sighting = sighting
         seen = sighting.counts(cfg, class_map.size) and (
             camera is None or sighting.distance_m <= cfg.max_distance_m

@@ -204,17 +204,19 @@ def test_demo_is_the_main_job_end_to_end(tmp_path):
     assert summary["success"] and summary["legs_completed"] == 3
 
 
-def _landmark_map(camera, distance_m, width_px=14, height_px=12, score=0.9):
-    """A pooled frame (road 0, parked car 1) with the car's blob standing ``distance_m`` ahead,
-    won with pooled score ``score``."""
+def _landmark_map(camera, distance_m, width_px=14, height_m=1.5, score=0.9):
+    """A pooled frame (road 0, parked car 1) with the car's blob, ``height_m`` tall, standing
+    ``distance_m`` ahead, won with pooled score ``score``."""
     from adverbnav.perception.postprocess import PooledResult
 
     class_map = np.zeros((camera.height, camera.width), dtype=np.int16)
     if distance_m is not None:
         u, v = camera.ground_to_pixel(np.array([[distance_m, 0.0]]))[0]
         bottom = int(round(v - 0.5))
+        top_point = camera.R_cv @ (np.array([distance_m, 0.0, height_m]) - camera.position)
+        top = max(0, int(round(camera.K[1] @ top_point / top_point[2] + 0.5)))
         left = int(round(u)) - width_px // 2
-        class_map[bottom - height_px + 1 : bottom + 1, left : left + width_px] = 1
+        class_map[top : bottom + 1, left : left + width_px] = 1
     confidence = np.where(class_map == 1, score, 0.95).astype(np.float32)
     shape = class_map.shape
     return PooledResult(class_map, confidence, np.zeros(shape, bool), np.full(shape, 8, np.int16))

@@ -7,7 +7,12 @@ import pytest
 
 from adverbnav.errors import ConfigError
 from adverbnav.geometry.camera import Camera
-from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings, find_blob
+from adverbnav.perception.landmarks import (
+    LandmarkDetector,
+    LandmarkSettings,
+    find_blob,
+    typical_height_m,
+)
 
 H, W = 240, 320
 
@@ -19,6 +24,70 @@ def _map_with_object(camera: Camera, distance_m: float, width_px: int = 12, heig
     left = int(round(u)) - width_px // 2
     class_map[bottom - height_px + 1 : bottom + 1, left : left + width_px] = 2
     return class_map
+
+
+def _pixel(camera: Camera, x: float, y: float, z: float) -> tuple[float, float]:
+    """Pixel (u, v) of a vehicle-frame point."""
+    cam = camera.R_cv @ (np.array([x, y, z]) - camera.position)
+    u, v, w = camera.K @ cam
+    return u / w, v / w
+
+
+def _floating_panel(camera: Camera, distance_m: float, top_m: float, bottom_m: float) -> np.ndarray:
+    """A class map with an upright panel (a sign without its pole) from ``bottom_m`` to
+    ``top_m`` above the ground at ``distance_m`` ahead: its bottom edge lies above the horizon."""
+    class_map = np.zeros((H, W), dtype=np.int16)
+    u, v_top = _pixel(camera, distance_m, 0.0, top_m)
+    _, v_bottom = _pixel(camera, distance_m, 0.0, bottom_m)
+    top = int(round(v_top + 0.5))  # the row whose upper edge is nearest the top
+    class_map[top : int(round(v_bottom - 0.5)) + 1, int(u) - 5 : int(u) + 5] = 2
+    return class_map
+
+
+def test_typical_heights_take_the_longest_known_phrase():
+    assert typical_height_m("the red stop sign") == 2.2
+    assert typical_height_m("Fallen tree") == 0.6
+    assert typical_height_m("tree") == 6.0
+    assert typical_height_m("glowing orb") is None
+
+
+def test_a_blob_above_the_horizon_is_placed_by_its_top_edge_and_typical_height():
+    camera = Camera()
+    for distance in (6.0, 12.0):
+        panel = _floating_panel(camera, distance, top_m=2.2, bottom_m=1.5)
+        blind = find_blob(panel, 2, camera)
+        assert blind.distance_m == float("inf") and blind.distance_from == "none"
+        sighting = find_blob(panel, 2, camera, height_m=2.2)
+        assert sighting.distance_from == "top"
+        assert sighting.distance_m == pytest.approx(distance, rel=0.1)
+        assert abs(sighting.ground[1]) < 0.3
+    near = _floating_panel(camera, 10.0, top_m=2.2, bottom_m=1.5)
+    detector = LandmarkDetector(LandmarkSettings(k=1, m=1, min_pixels=30, max_distance_m=15.0))
+    assert detector.update(near, 2, camera) is None
+    assert detector.update(near, 2, camera, height_m=2.2) is not None
+
+
+def _upright(camera: Camera, top_at_m: float, height_m: float, bottom_at_m: float) -> np.ndarray:
+    """A class map with a blob from the top of an object ``height_m`` tall at ``top_at_m``
+    down to the ground row of ``bottom_at_m`` (below the true contact when farther)."""
+    class_map = np.zeros((H, W), dtype=np.int16)
+    u, v_top = _pixel(camera, top_at_m, 0.0, height_m)
+    _, v_bottom = _pixel(camera, bottom_at_m, 0.0, 0.0)
+    class_map[int(round(v_top + 0.5)) : int(round(v_bottom - 0.5)) + 1, int(u) - 8 : int(u) + 8] = 2
+    return class_map
+
+
+def test_a_blob_too_short_for_its_contact_distance_is_placed_by_its_top_edge():
+    camera = Camera()
+    # a car 25 m away whose bottom spills below the horizon down to the ground row of 8.5 m
+    spilled = _upright(camera, top_at_m=25.0, height_m=1.5, bottom_at_m=8.5)
+    assert find_blob(spilled, 2, camera).distance_m == pytest.approx(8.5, rel=0.1)
+    placed = find_blob(spilled, 2, camera, height_m=1.5)
+    assert placed.distance_from == "top" and placed.distance_m == pytest.approx(25.0, rel=0.15)
+    # a car that does stand 8.5 m away keeps the distance of its bottom edge
+    near = _upright(camera, top_at_m=8.5, height_m=1.5, bottom_at_m=8.5)
+    kept = find_blob(near, 2, camera, height_m=1.5)
+    assert kept.distance_from == "contact" and kept.distance_m == pytest.approx(8.5, rel=0.1)
 
 
 def test_blob_bottom_edge_projects_to_the_true_ground_distance():
