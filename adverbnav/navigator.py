@@ -33,12 +33,7 @@ from adverbnav.control.mpc import Mpc, MpcSettings
 from adverbnav.control.vehicle import NU, Measurement, Vehicle
 from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.perception import postprocess
-from adverbnav.perception.landmarks import (
-    LandmarkDetector,
-    LandmarkSettings,
-    find_blob,
-    typical_height_m,
-)
+from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings, find_blob
 from adverbnav.perception.segmenter import Segmenter, TruthAware
 from adverbnav.plan import Leg, Plan
 
@@ -355,23 +350,28 @@ class Navigator:
     def _check_landmark(
         self, pooled: postprocess.PooledResult, queries: list[str], t: float, events: list[NavEvent]
     ) -> None:
-        """Sight the leg's landmark, then end the leg once the car has driven up to it."""
+        """Sight the leg's landmark, then end the leg once the car has driven up to it.
+
+        Sightings are placed by their bottom edge only; the navigator does not pass the
+        landmark's typical height (``landmarks.typical_height_m``). With it, a blob above the
+        horizon gets a distance, and in a study-2 run (seed 1010) such a blob taken for the
+        'animal sculpture' 75 m before it was placed 8 m ahead and kept being re-placed a few
+        metres ahead as the car drove on, so the leg never ended. The cost: a landmark whose base the segmenter
+        misses (a stop sign's pole) is never sighted by the navigator.
+        """
         leg = self.leg
         if not leg.until or self.status != "driving":
             return
         index = queries.index(leg.until)
-        height = typical_height_m(leg.until)
         if self._landmark_at is None:
-            seen = self._detector.update(
-                pooled.class_map, index, self.camera, pooled.confidence, height
-            )
+            seen = self._detector.update(pooled.class_map, index, self.camera, pooled.confidence)
             if seen is None:
                 return
             events.append(NavEvent(t, "landmark", leg.until, self.leg_index, seen.distance_m))
             self._landmark_at = self._odometer + self._ahead(seen.distance_m)
             self._sightings = []
         else:
-            self._track_landmark(pooled, index, height)
+            self._track_landmark(pooled, index)
         remaining = self._landmark_at - self._odometer
         if self.leg_index + 1 < len(self.plan.legs):
             if remaining > 0.0:
@@ -403,9 +403,7 @@ class Navigator:
             np.clip(distance_m - self._forward_offset(), 0.0, self.settings.landmark_ahead_max_m)
         )
 
-    def _track_landmark(
-        self, pooled: postprocess.PooledResult, index: int, height_m: float | None
-    ) -> None:
+    def _track_landmark(self, pooled: postprocess.PooledResult, index: int) -> None:
         """Refine where a sighted landmark stands from sightings near enough to trust.
 
         From a low camera the ground distance of a blob's bottom edge is coarse far away,
@@ -416,13 +414,7 @@ class Navigator:
         a stray one (gating these too left one study-2 run with the far estimate alone).
         """
         s = self.settings
-        sighting = find_blob(
-            pooled.class_map,
-            index,
-            self.camera,
-            height_m=height_m,
-            min_height_share=s.landmarks.min_height_share,
-        )
+        sighting = find_blob(pooled.class_map, index, self.camera)
         if (
             sighting.counts(s.landmarks, pooled.class_map.size)
             and sighting.distance_m <= s.landmark_trusted_m

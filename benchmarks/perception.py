@@ -259,9 +259,11 @@ def landmarks(
     frame (nothing of it in view). Apart from distance, a trigger is on a wrong object when
     less than half of its blob is truly that landmark (a blue tent taken for a parked car),
     whereas a real landmark farther than 25 m whose blob's bottom edge projects too near (a
-    pixel or two near the horizon is many metres) is false but not a wrong object. The same frames feed one detector per score gate in
-    :data:`MIN_SCORES`, so the gates are compared on identical drives; the headline figures
-    are the detector's default gate.
+    pixel or two near the horizon is many metres) is false but not a wrong object. The same
+    frames feed one detector per score gate in :data:`MIN_SCORES`, and one at the default gate
+    that is not told the landmark's typical height (so blobs are placed by their bottom edge
+    alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`); the variants
+    are compared on identical drives, and the headline figures are the detector's defaults.
 
     ``truth`` replaces the segmenter by the true labels, to check the detector and this
     benchmark apart from the model. ``query_set``: see :func:`_landmark_queries`.
@@ -280,7 +282,10 @@ def landmarks(
     from adverbnav.sim.world import World
 
     default = LandmarkSettings()
-    gates = sorted({*MIN_SCORES, default.min_score})
+    variants = [(g, True) for g in sorted({*MIN_SCORES, default.min_score})]
+    variants.append((default.min_score, False))
+    headline = variants.index((default.min_score, True))
+    gates = [g for g, _ in variants]
     settings = [replace(default, min_score=g) for g in gates]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
@@ -321,7 +326,11 @@ def landmarks(
                 pooled = pool(scores)
                 for g, detector in enumerate(detectors):
                     event = detector.update(
-                        pooled.class_map, index, camera, pooled.confidence, height
+                        pooled.class_map,
+                        index,
+                        camera,
+                        pooled.confidence,
+                        height if variants[g][1] else None,
                     )
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
@@ -334,7 +343,7 @@ def landmarks(
                 if distance is not None:
                     hits[g] += 1
                     fired_far[g] += distance > 15.0
-            per_kind[mark.kind][0] += event_distance[gates.index(default.min_score)] is not None
+            per_kind[mark.kind][0] += event_distance[headline] is not None
     # false triggers: drive along roads with a query for a landmark kind that is not near
     false = np.zeros(len(gates), int)
     phantom = np.zeros(len(gates), int)
@@ -360,7 +369,8 @@ def landmarks(
             )
             pooled = pool(scores)
             for g, detector in enumerate(detectors):
-                event = detector.update(pooled.class_map, index, camera, pooled.confidence, height)
+                tall = height if variants[g][1] else None
+                event = detector.update(pooled.class_map, index, camera, pooled.confidence, tall)
                 if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
                     false[g] += not near
@@ -371,11 +381,12 @@ def landmarks(
             frames_driven += 1
     minutes = frames_driven * dt / 60
     table = []
-    for g, gate in enumerate(gates):
+    for g, (gate, with_height) in enumerate(variants):
         pairs = estimates[g]
         table.append(
             {
                 "min_score": gate,
+                "typical_height": with_height,
                 "recall": float(hits[g] / max(tries, 1)),
                 "fired_beyond_15m": int(fired_far[g]),
                 "true_distance_at_event_median_m": (
@@ -397,7 +408,7 @@ def landmarks(
         "queries_example": _landmark_queries("parked car", query_set)[0],
         "passes": tries,
         "minutes_driven": minutes,
-        **table[gates.index(default.min_score)],
+        **table[headline],
         "per_kind": {k: {"hits": v[0], "passes": v[1]} for k, v in per_kind.items() if v[1]},
         "by_min_score": table,
     }
@@ -407,12 +418,13 @@ def landmarks(
         "(false = no such landmark within 25 m; phantom = none in the frame at all; "
         "wrong = the blob is mostly something else)"
     )
-    print(f"  {'min_score':>9s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
-          f"{'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
-    for row in table:
-        mark = "  <- default" if row["min_score"] == default.min_score else ""
+    print(f"  {'min_score':>9s} {'height':>6s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} "
+          f"{'/10 min':>8s} {'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
+    for g, row in enumerate(table):
+        mark = "  <- default" if g == headline else ""
         print(
-            f"  {row['min_score']:9.2f} {row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
+            f"  {row['min_score']:9.2f} {'yes' if row['typical_height'] else 'no':>6s} "
+            f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
             f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "
             f"{row['wrong_object_per_10_min']:8.2f}{mark}"
