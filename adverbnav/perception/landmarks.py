@@ -116,9 +116,10 @@ class Sighting:
     """Ground distance from the rear axle to ``ground`` (m); inf when it misses the ground."""
     score: float = math.nan
     """Mean score of the query over the blob; NaN when no scores were given."""
-    distance_from: str = "contact"
+    distance_from: str = "none"
     """``contact`` (the bottom edge meets the ground), ``top`` (the top edge and the object's
-    typical height, for a blob above the horizon) or ``none`` (no distance)."""
+    typical height, for a blob above the horizon or too short for its contact distance) or
+    ``none`` (no distance)."""
 
     def counts(self, settings: LandmarkSettings, map_size: int) -> bool:
         """Whether this blob is big and sure enough to be a sighting (distance aside)."""
