@@ -356,8 +356,8 @@ class Navigator:
         landmark's typical height (``landmarks.typical_height_m``). With it, a blob above the
         horizon gets a distance, and in a study-2 run (seed 1010) such a blob taken for the
         'animal sculpture' 75 m before it was placed 8 m ahead and kept being re-placed a few
-        metres ahead as the car drove on, so the leg never ended. The cost: a landmark whose base the segmenter
-        misses (a stop sign's pole) is never sighted by the navigator.
+        metres ahead as the car drove on, so the leg never ended. The cost: a landmark whose
+        base the segmenter misses (a stop sign's pole) is never sighted by the navigator.
         """
         leg = self.leg
         if not leg.until or self.status != "driving":

@@ -244,6 +244,14 @@ def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
     return [*queries, OTHER], queries.index(kind)
 
 
+def _heights(kind: str, variants: list[tuple[float, bool]]) -> list[float | None]:
+    """The typical height each detector variant is told for ``kind`` (None where it is not)."""
+    from adverbnav.perception.landmarks import typical_height_m
+
+    height = typical_height_m(kind)
+    return [height if with_height else None for _, with_height in variants]
+
+
 def landmarks(
     weights: Path,
     n_passes: int,
@@ -271,11 +279,7 @@ def landmarks(
     from dataclasses import replace
 
     from adverbnav.geometry.camera import Camera
-    from adverbnav.perception.landmarks import (
-        LandmarkDetector,
-        LandmarkSettings,
-        typical_height_m,
-    )
+    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
     from adverbnav.perception.postprocess import pool
     from adverbnav.sim.random_world import random_scenario
     from adverbnav.sim.render import Lighting, Renderer
@@ -285,15 +289,14 @@ def landmarks(
     variants = [(g, True) for g in sorted({*MIN_SCORES, default.min_score})]
     variants.append((default.min_score, False))
     headline = variants.index((default.min_score, True))
-    gates = [g for g, _ in variants]
-    settings = [replace(default, min_score=g) for g in gates]
+    settings = [replace(default, min_score=g) for g, _ in variants]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
     rng = np.random.default_rng(seed)
     dt, speed_mps = 0.1, 2.0
-    hits = np.zeros(len(gates), int)
-    fired_far = np.zeros(len(gates), int)
-    estimates: list[list[tuple[float, float]]] = [[] for _ in gates]
+    hits = np.zeros(len(variants), int)
+    fired_far = np.zeros(len(variants), int)
+    estimates: list[list[tuple[float, float]]] = [[] for _ in variants]
     per_kind: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
     tries = 0
     world_seed = seed
@@ -310,10 +313,10 @@ def landmarks(
             ux, uy = math.cos(heading), math.sin(heading)
             px, py = mark.x - lateral * uy, mark.y + lateral * ux  # closest point of approach
             queries, index = _landmark_queries(mark.kind, query_set)
-            height = typical_height_m(mark.kind)
+            heights = _heights(mark.kind, variants)
             detectors = [LandmarkDetector(s) for s in settings]
             light = Lighting.sample(rng, 1.0, 2.0, 0.0)
-            event_distance: list[float | None] = [None] * len(gates)
+            event_distance: list[float | None] = [None] * len(variants)
             for step in range(int(40.0 / speed_mps / dt)):
                 along = -30.0 + step * speed_mps * dt
                 x, y = px + along * ux, py + along * uy
@@ -326,11 +329,7 @@ def landmarks(
                 pooled = pool(scores)
                 for g, detector in enumerate(detectors):
                     event = detector.update(
-                        pooled.class_map,
-                        index,
-                        camera,
-                        pooled.confidence,
-                        height if variants[g][1] else None,
+                        pooled.class_map, index, camera, pooled.confidence, heights[g]
                     )
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
@@ -345,9 +344,9 @@ def landmarks(
                     fired_far[g] += distance > 15.0
             per_kind[mark.kind][0] += event_distance[headline] is not None
     # false triggers: drive along roads with a query for a landmark kind that is not near
-    false = np.zeros(len(gates), int)
-    phantom = np.zeros(len(gates), int)
-    wrong = np.zeros(len(gates), int)
+    false = np.zeros(len(variants), int)
+    phantom = np.zeros(len(variants), int)
+    wrong = np.zeros(len(variants), int)
     frames_driven = 0
     steps_total = int(drive_minutes * 60 / dt)
     while frames_driven < steps_total:
@@ -359,7 +358,7 @@ def landmarks(
         kind = str(rng.choice(LANDMARKS))
         detectors = [LandmarkDetector(s) for s in settings]
         queries, index = _landmark_queries(kind, query_set)
-        height = typical_height_m(kind)
+        heights = _heights(kind, variants)
         s = 0.0
         while s < road.length and frames_driven < steps_total:
             x, y, h = road.place(s, 0.0)
@@ -369,8 +368,9 @@ def landmarks(
             )
             pooled = pool(scores)
             for g, detector in enumerate(detectors):
-                tall = height if variants[g][1] else None
-                event = detector.update(pooled.class_map, index, camera, pooled.confidence, tall)
+                event = detector.update(
+                    pooled.class_map, index, camera, pooled.confidence, heights[g]
+                )
                 if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
                     false[g] += not near

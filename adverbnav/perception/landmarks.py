@@ -192,31 +192,39 @@ def find_blob(
         sx = camera.width / w
         sy = camera.height / h
         point = camera.pixel_to_ground((u + 0.5) * sx - 0.5, (v + 0.5) * sy - 0.5)[0]
-        top_row = int(rows.min())
-        u_top = float(cols[rows == top_row].mean())
-        # the ray through the upper edge of the top row, in camera pixels
-        top_ray = camera.rays((u_top + 0.5) * sx - 0.5, top_row * sy - 0.5)[0]
         if np.all(np.isfinite(point)):
             ground = (float(point[0]), float(point[1]))
             distance = float(math.hypot(*ground))
             source = "contact"
-            if (
-                height_m is not None
+        if height_m is not None:
+            top_row = int(rows.min())
+            u_top = float(cols[rows == top_row].mean())
+            # the ray through the upper edge of the top row, in camera pixels
+            top_ray = camera.rays((u_top + 0.5) * sx - 0.5, top_row * sy - 0.5)[0]
+            too_short = (
+                source == "contact"
                 and top_row > 0
                 and _height_at(camera, top_ray, ground) < min_height_share * height_m
-            ):
-                ground, distance, source = (math.nan, math.nan), math.inf, "none"
-        if source == "none" and height_m is not None:
-            rise = height_m - float(camera.position[2])
-            if top_ray[2] > 1e-9 and rise > 0.0:
-                t = rise / float(top_ray[2])
-                ground = (
-                    float(camera.position[0] + t * top_ray[0]),
-                    float(camera.position[1] + t * top_ray[1]),
-                )
-                distance = float(math.hypot(*ground))
-                source = "top"
+            )
+            if source == "none" or too_short:
+                ground, distance, source = _placed_by_top(camera, top_ray, height_m)
     return Sighting(area, (u, v), ground, distance, score, source)
+
+
+def _placed_by_top(
+    camera: Camera, top_ray: np.ndarray, height_m: float
+) -> tuple[tuple[float, float], float, str]:
+    """Ground point, distance and source of an object ``height_m`` tall whose top is on
+    ``top_ray``; no distance when the ray never climbs to that height."""
+    rise = height_m - float(camera.position[2])
+    if top_ray[2] <= 1e-9 or rise <= 0.0:
+        return (math.nan, math.nan), math.inf, "none"
+    t = rise / float(top_ray[2])
+    ground = (
+        float(camera.position[0] + t * top_ray[0]),
+        float(camera.position[1] + t * top_ray[1]),
+    )
+    return ground, float(math.hypot(*ground)), "top"
 
 
 def _height_at(camera: Camera, ray: np.ndarray, ground: tuple[float, float]) -> float:
@@ -257,7 +265,8 @@ class LandmarkDetector:
         ``scores``: the query's score per pixel (e.g. ``pool(...).confidence``, which inside
         the query's blob is its pooled score); without it the ``min_score`` gate is off.
         ``height_m``: the landmark's typical height (``typical_height_m(query)``), for blobs
-        above the horizon; without it such a blob has no distance and is not a sighting.
+        above the horizon or too short for their bottom edge's distance (see
+        :func:`find_blob`); without it a blob above the horizon has no distance.
         """
         cfg = self.settings
         if self._query is not None and query_index != self._query:
