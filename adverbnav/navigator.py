@@ -368,7 +368,7 @@ class Navigator:
             if seen is None:
                 return
             events.append(NavEvent(t, "landmark", leg.until, self.leg_index, seen.distance_m))
-            self._landmark_at = self._odometer + self._ahead(seen.distance_m)
+            self._landmark_at = self._odometer + self._ahead(seen.ground, seen.distance_m)
             self._sightings = []
         else:
             self._track_landmark(pooled, index)
@@ -397,10 +397,17 @@ class Navigator:
             self.status = "stopping"
             events.append(NavEvent(t, "stop", f"reached '{leg.until}'", self.leg_index))
 
-    def _ahead(self, distance_m: float) -> float:
-        """How far the car still has to drive to be level with a landmark seen this far."""
+    def _ahead(self, ground: tuple[float, float], distance_m: float) -> float:
+        """How far the car still has to drive to be level with a landmark whose bottom edge
+        meets the ground at ``ground`` (vehicle frame), ``distance_m`` away.
+
+        Level means the forward coordinate, not the range: a landmark 5 m ahead and 5 m to the
+        side is 7 m away but is passed after 5 m (taking the range made every leg that ends at
+        a roadside landmark switch 1-3 m late, at study 2's fork too late to see the sandy road).
+        """
+        forward = ground[0] if math.isfinite(ground[0]) else distance_m
         return float(
-            np.clip(distance_m - self._forward_offset(), 0.0, self.settings.landmark_ahead_max_m)
+            np.clip(forward - self._forward_offset(), 0.0, self.settings.landmark_ahead_max_m)
         )
 
     def _track_landmark(self, pooled: postprocess.PooledResult, index: int) -> None:
@@ -419,7 +426,9 @@ class Navigator:
             sighting.counts(s.landmarks, pooled.class_map.size)
             and sighting.distance_m <= s.landmark_trusted_m
         ):
-            self._sightings.append(self._odometer + self._ahead(sighting.distance_m))
+            self._sightings.append(
+                self._odometer + self._ahead(sighting.ground, sighting.distance_m)
+            )
             self._landmark_at = float(np.median(self._sightings[-s.landmark_sightings :]))
 
     def _forward_offset(self) -> float:

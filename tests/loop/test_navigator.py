@@ -204,16 +204,16 @@ def test_demo_is_the_main_job_end_to_end(tmp_path):
     assert summary["success"] and summary["legs_completed"] == 3
 
 
-def _landmark_map(camera, distance_m, width_px=14, height_m=1.5, score=0.9):
+def _landmark_map(camera, distance_m, width_px=14, height_m=1.5, score=0.9, left_m=0.0):
     """A pooled frame (road 0, parked car 1) with the car's blob, ``height_m`` tall, standing
-    ``distance_m`` ahead, won with pooled score ``score``."""
+    ``distance_m`` ahead and ``left_m`` to the left, won with pooled score ``score``."""
     from adverbnav.perception.postprocess import PooledResult
 
     class_map = np.zeros((camera.height, camera.width), dtype=np.int16)
     if distance_m is not None:
-        u, v = camera.ground_to_pixel(np.array([[distance_m, 0.0]]))[0]
+        u, v = camera.ground_to_pixel(np.array([[distance_m, left_m]]))[0]
         bottom = int(round(v - 0.5))
-        top_point = camera.R_cv @ (np.array([distance_m, 0.0, height_m]) - camera.position)
+        top_point = camera.R_cv @ (np.array([distance_m, left_m, height_m]) - camera.position)
         top = max(0, int(round(camera.K[1] @ top_point / top_point[2] + 0.5)))
         left = int(round(u)) - width_px // 2
         class_map[top : bottom + 1, left : left + width_px] = 1
@@ -248,3 +248,24 @@ def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
     nav._check_landmark(_landmark_map(camera, None), queries, 5.0, events)
     assert nav.leg_index == 1
     assert events[-1].kind == "leg_switch"
+
+
+def test_a_roadside_landmark_ends_the_leg_when_the_car_is_level_with_it():
+    """The leg ends after the forward distance to a landmark beside the road, not its range
+    (5 m ahead and 4 m to the right is 6.4 m away but is passed after 5 m)."""
+    from adverbnav.geometry.camera import Camera
+    from adverbnav.navigator import Navigator
+
+    camera = Camera()
+    plan = RulesParser().parse("Drive on the road until the parked car, then drive slowly.")
+    nav = Navigator(plan, camera, create("oracle"))
+    nav.reset(np.zeros(5))
+    queries = ["road", "parked car"]
+    events = []
+    beside = _landmark_map(camera, 5.0, left_m=-4.0)
+    for frame in range(3):
+        nav._check_landmark(beside, queries, 0.1 * frame, events)
+    assert [e.kind for e in events] == ["landmark"]
+    assert events[0].distance_m == pytest.approx(np.hypot(5.0, 4.0), abs=0.5)
+    ahead = nav._landmark_at - nav._odometer
+    assert ahead == pytest.approx(5.0 - nav._forward_offset(), abs=0.4)
