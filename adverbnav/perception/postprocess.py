@@ -93,6 +93,21 @@ def _aggregate(cells: np.ndarray, f: int) -> np.ndarray:
     return cells.reshape(*cells.shape[:-2], ny, f, nx, f).sum(axis=(-3, -1))
 
 
+def _cell_sums(scores: np.ndarray, k: int) -> np.ndarray:
+    """``_aggregate(scores, k)`` for [Q, H, W] float32 scores, with OpenCV's area resampling
+    where k divides the image (about ten times faster than numpy's strided sums)."""
+    import cv2
+
+    q, h, w = scores.shape
+    if k == 1 or h % k or w % k:
+        return _aggregate(scores, k)
+    size = (w // k, h // k)
+    area = np.float32(k * k)
+    return np.stack(
+        [cv2.resize(plane, size, interpolation=cv2.INTER_AREA) for plane in scores]
+    ) * area
+
+
 def _expand(cells: np.ndarray, f: int, shape: tuple[int, int]) -> np.ndarray:
     """Repeat each cell f x f times and crop to ``shape``."""
     return np.repeat(np.repeat(cells, f, axis=-2), f, axis=-1)[..., : shape[0], : shape[1]]
@@ -118,7 +133,7 @@ def pool(scores: np.ndarray, settings: PoolSettings | None = None) -> PooledResu
             np.full((h, w), settings.kernels[0], np.int16),
         )
     gh, gw = -(-h // kmin), -(-w // kmin)
-    sums = _aggregate(s, kmin)
+    sums = _cell_sums(np.ascontiguousarray(s), kmin)
     counts = _aggregate(np.ones((h, w), np.float32), kmin)
     rows = np.arange(h) // kmin
     cols = np.arange(w) // kmin
