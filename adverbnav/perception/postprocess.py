@@ -103,9 +103,9 @@ def _cell_sums(scores: np.ndarray, k: int) -> np.ndarray:
         return _aggregate(scores, k)
     size = (w // k, h // k)
     area = np.float32(k * k)
-    return np.stack(
-        [cv2.resize(plane, size, interpolation=cv2.INTER_AREA) for plane in scores]
-    ) * area
+    return (
+        np.stack([cv2.resize(plane, size, interpolation=cv2.INTER_AREA) for plane in scores]) * area
+    )
 
 
 def _expand(cells: np.ndarray, f: int, shape: tuple[int, int]) -> np.ndarray:
