@@ -416,7 +416,9 @@ class Navigator:
         From a low camera the ground distance of a blob's bottom edge is coarse far away,
         good nearby, and now and then off in either direction; once sightings come within
         ``landmark_trusted_m`` the landmark stands at the median of the positions the last
-        few of them imply. The score gate guards the first sighting only: near a landmark
+        few of them imply. A blob cut off by the side of the frame is not used: as the car
+        draws level with a roadside landmark its base leaves the view first, and the bottom of
+        what is left (in study 2, seed 1023, the sculpture's body) put it 4-5 m too far. The score gate guards the first sighting only: near a landmark
         already sighted, a blob of its query is far likelier to be it, and the median handles
         a stray one (gating these too left one study-2 run with the far estimate alone).
         """
@@ -425,6 +427,7 @@ class Navigator:
         if (
             sighting.counts(s.landmarks, pooled.class_map.size)
             and sighting.distance_m <= s.landmark_trusted_m
+            and not sighting.at_side
         ):
             self._sightings.append(
                 self._odometer + self._ahead(sighting.ground, sighting.distance_m)

@@ -120,6 +120,10 @@ class Sighting:
     """``contact`` (the bottom edge meets the ground), ``top`` (the top edge and the object's
     typical height, for a blob above the horizon or too short for its contact distance) or
     ``none`` (no distance)."""
+    at_side: bool = False
+    """The blob touches the left or right edge of the frame: the object runs out of view there,
+    so its lowest visible pixel need not be where it meets the ground (a landmark beside the
+    car, whose base has left the frame, looks as far as its upper body)."""
 
     def counts(self, settings: LandmarkSettings, map_size: int) -> bool:
         """Whether this blob is big and sure enough to be a sighting (distance aside)."""
@@ -208,7 +212,8 @@ def find_blob(
             )
             if source == "none" or too_short:
                 ground, distance, source = _placed_by_top(camera, top_ray, height_m)
-    return Sighting(area, (u, v), ground, distance, score, source)
+    at_side = bool(cols.min() == 0 or cols.max() == mask.shape[1] - 1)
+    return Sighting(area, (u, v), ground, distance, score, source, at_side)
 
 
 def _placed_by_top(

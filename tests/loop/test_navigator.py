@@ -269,3 +269,26 @@ def test_a_roadside_landmark_ends_the_leg_when_the_car_is_level_with_it():
     assert events[0].distance_m == pytest.approx(np.hypot(5.0, 4.0), abs=0.5)
     ahead = nav._landmark_at - nav._odometer
     assert ahead == pytest.approx(5.0 - nav._forward_offset(), abs=0.4)
+
+
+def test_a_landmark_cut_off_by_the_side_of_the_frame_does_not_move_its_position():
+    """Drawing level with a roadside landmark, its base leaves the frame first; the bottom of
+    what is left looks far away and must not push the landmark back."""
+    from adverbnav.geometry.camera import Camera
+    from adverbnav.navigator import Navigator
+
+    camera = Camera()
+    plan = RulesParser().parse("Drive on the road until the parked car, then drive slowly.")
+    nav = Navigator(plan, camera, create("oracle"))
+    nav.reset(np.zeros(5))
+    queries = ["road", "parked car"]
+    events = []
+    for frame in range(3):
+        nav._check_landmark(_landmark_map(camera, 6.0, left_m=-2.0), queries, 0.1 * frame, events)
+    placed = nav._landmark_at
+    cut = _landmark_map(camera, 8.5, left_m=-1.0)
+    rows, cols = np.nonzero(cut.class_map == 1)
+    cut.class_map[rows.min() : rows.max() + 1, cols.min() :] = 1  # it runs out of the frame
+    for frame in range(6):
+        nav._check_landmark(cut, queries, 1.0 + 0.1 * frame, events)
+    assert nav._landmark_at == pytest.approx(placed, abs=0.3)

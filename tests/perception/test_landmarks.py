@@ -99,6 +99,16 @@ def test_blob_bottom_edge_projects_to_the_true_ground_distance():
         assert abs(sighting.ground[1]) < 0.3
 
 
+def test_a_blob_running_out_of_the_side_of_the_frame_is_flagged():
+    camera = Camera()
+    inside = _map_with_object(camera, 8.0)
+    assert not find_blob(inside, 2, camera).at_side
+    for columns in (slice(0, 20), slice(W - 20, W)):
+        cut = np.zeros((H, W), dtype=np.int16)
+        cut[60:120, columns] = 2
+        assert find_blob(cut, 2, camera).at_side
+
+
 def test_fires_after_k_of_m_frames_and_only_once():
     camera = Camera()
     detector = LandmarkDetector(LandmarkSettings(k=3, m=5, rearm_frames=4))
