@@ -418,9 +418,10 @@ class Navigator:
         ``landmark_trusted_m`` the landmark stands at the median of the positions the last
         few of them imply. A blob cut off by the side of the frame is not used: as the car
         draws level with a roadside landmark its base leaves the view first, and the bottom of
-        what is left (in study 2, seed 1023, the sculpture's body) put it 4-5 m too far. The score gate guards the first sighting only: near a landmark
-        already sighted, a blob of its query is far likelier to be it, and the median handles
-        a stray one (gating these too left one study-2 run with the far estimate alone).
+        what is left (in study 2, seed 1023, the sculpture's body) put it 4-5 m too far. The
+        score gate guards the first sighting only: near a landmark already sighted, a blob of
+        its query is far likelier to be it, and the median handles a stray one (gating these
+        too left one study-2 run with the far estimate alone).
         """
         s = self.settings
         sighting = find_blob(pooled.class_map, index, self.camera)

@@ -95,7 +95,8 @@ def _aggregate(cells: np.ndarray, f: int) -> np.ndarray:
 
 def _cell_sums(scores: np.ndarray, k: int) -> np.ndarray:
     """``_aggregate(scores, k)`` for [Q, H, W] float32 scores, with OpenCV's area resampling
-    where k divides the image (about ten times faster than numpy's strided sums)."""
+    where k divides the image (several times faster than numpy's strided sums, and the same
+    numbers: a test compares them)."""
     import cv2
 
     q, h, w = scores.shape

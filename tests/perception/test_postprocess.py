@@ -88,3 +88,17 @@ def test_one_query_and_bad_input():
         PoolSettings(kernels=(4, 16))
     with pytest.raises(ConfigError):
         PoolSettings(margin=1.5)
+
+
+def test_fast_cell_sums_equal_the_plain_sums():
+    """OpenCV's area resampling gives the same cell sums as numpy's, so pooling does not change."""
+    from adverbnav.perception import postprocess
+
+    rng = np.random.default_rng(3)
+    scores = rng.random((6, 240, 320), dtype=np.float32)
+    scores /= scores.sum(axis=0, keepdims=True)
+    fast = postprocess._cell_sums(scores, 4)
+    assert fast.shape == (6, 60, 80)
+    np.testing.assert_allclose(fast, postprocess._aggregate(scores, 4), rtol=1e-6, atol=1e-7)
+    odd = scores[:, :237, :301]  # cells that stick out of the image take the plain path
+    np.testing.assert_array_equal(postprocess._cell_sums(odd, 4), postprocess._aggregate(odd, 4))
