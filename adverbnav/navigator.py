@@ -33,7 +33,13 @@ from adverbnav.control.mpc import Mpc, MpcSettings
 from adverbnav.control.vehicle import NU, Measurement, Vehicle
 from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.perception import postprocess
-from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings, find_blob
+from adverbnav.perception.landmarks import (
+    LandmarkDetector,
+    LandmarkEvent,
+    LandmarkSettings,
+    Sighting,
+    find_blob,
+)
 from adverbnav.perception.segmenter import Segmenter, TruthAware
 from adverbnav.plan import Leg, Plan
 
@@ -368,7 +374,7 @@ class Navigator:
             if seen is None:
                 return
             events.append(NavEvent(t, "landmark", leg.until, self.leg_index, seen.distance_m))
-            self._landmark_at = self._odometer + self._ahead(seen.ground, seen.distance_m)
+            self._landmark_at = self._odometer + self._ahead(seen)
             self._sightings = []
         else:
             self._track_landmark(pooled, index)
@@ -397,15 +403,15 @@ class Navigator:
             self.status = "stopping"
             events.append(NavEvent(t, "stop", f"reached '{leg.until}'", self.leg_index))
 
-    def _ahead(self, ground: tuple[float, float], distance_m: float) -> float:
-        """How far the car still has to drive to be level with a landmark whose bottom edge
-        meets the ground at ``ground`` (vehicle frame), ``distance_m`` away.
+    def _ahead(self, seen: Sighting | LandmarkEvent) -> float:
+        """How far the car still has to drive to be level with a landmark sighted at ``seen``
+        (its bottom edge's vehicle-frame ground point and distance).
 
         Level means the forward coordinate, not the range: a landmark 5 m ahead and 5 m to the
         side is 7 m away but is passed after 5 m (taking the range made every leg that ends at
         a roadside landmark switch 1-3 m late, at study 2's fork too late to see the sandy road).
         """
-        forward = ground[0] if math.isfinite(ground[0]) else distance_m
+        forward = seen.ground[0] if math.isfinite(seen.ground[0]) else seen.distance_m
         return float(
             np.clip(forward - self._forward_offset(), 0.0, self.settings.landmark_ahead_max_m)
         )
@@ -430,9 +436,7 @@ class Navigator:
             and sighting.distance_m <= s.landmark_trusted_m
             and not sighting.at_side
         ):
-            self._sightings.append(
-                self._odometer + self._ahead(sighting.ground, sighting.distance_m)
-            )
+            self._sightings.append(self._odometer + self._ahead(sighting))
             self._landmark_at = float(np.median(self._sightings[-s.landmark_sightings :]))
 
     def _forward_offset(self) -> float:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from adverbnav.errors import ConfigError
@@ -97,9 +98,7 @@ def _cell_sums(scores: np.ndarray, k: int) -> np.ndarray:
     """``_aggregate(scores, k)`` for [Q, H, W] float32 scores, with OpenCV's area resampling
     where k divides the image (several times faster than numpy's strided sums, and the same
     numbers: a test compares them)."""
-    import cv2
-
-    q, h, w = scores.shape
+    _, h, w = scores.shape
     if k == 1 or h % k or w % k:
         return _aggregate(scores, k)
     size = (w // k, h // k)

@@ -222,7 +222,8 @@ def _landmark_map(camera, distance_m, width_px=14, height_m=1.5, score=0.9, left
     return PooledResult(class_map, confidence, np.zeros(shape, bool), np.full(shape, 8, np.int16))
 
 
-def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
+def _parked_car_navigator():
+    """A camera and a navigator at rest on 'road until the parked car, then slowly'."""
     from adverbnav.geometry.camera import Camera
     from adverbnav.navigator import Navigator
 
@@ -230,6 +231,11 @@ def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
     plan = RulesParser().parse("Drive on the road until the parked car, then drive slowly.")
     nav = Navigator(plan, camera, create("oracle"))
     nav.reset(np.zeros(5))
+    return camera, nav
+
+
+def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
+    camera, nav = _parked_car_navigator()
     queries = ["road", "parked car"]
     events = []
     far = _landmark_map(camera, 30.0)
@@ -253,13 +259,7 @@ def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
 def test_a_roadside_landmark_ends_the_leg_when_the_car_is_level_with_it():
     """The leg ends after the forward distance to a landmark beside the road, not its range
     (5 m ahead and 4 m to the right is 6.4 m away but is passed after 5 m)."""
-    from adverbnav.geometry.camera import Camera
-    from adverbnav.navigator import Navigator
-
-    camera = Camera()
-    plan = RulesParser().parse("Drive on the road until the parked car, then drive slowly.")
-    nav = Navigator(plan, camera, create("oracle"))
-    nav.reset(np.zeros(5))
+    camera, nav = _parked_car_navigator()
     queries = ["road", "parked car"]
     events = []
     beside = _landmark_map(camera, 5.0, left_m=-4.0)
@@ -274,13 +274,7 @@ def test_a_roadside_landmark_ends_the_leg_when_the_car_is_level_with_it():
 def test_a_landmark_cut_off_by_the_side_of_the_frame_does_not_move_its_position():
     """Drawing level with a roadside landmark, its base leaves the frame first; the bottom of
     what is left looks far away and must not push the landmark back."""
-    from adverbnav.geometry.camera import Camera
-    from adverbnav.navigator import Navigator
-
-    camera = Camera()
-    plan = RulesParser().parse("Drive on the road until the parked car, then drive slowly.")
-    nav = Navigator(plan, camera, create("oracle"))
-    nav.reset(np.zeros(5))
+    camera, nav = _parked_car_navigator()
     queries = ["road", "parked car"]
     events = []
     for frame in range(3):
