@@ -37,6 +37,7 @@ from adverbnav.perception.landmarks import (
     LandmarkDetector,
     LandmarkEvent,
     LandmarkSettings,
+    LookalikeCheck,
     Sighting,
     find_blob,
 )
@@ -203,6 +204,7 @@ class Navigator:
         self._lost_since: float | None = None
         self._control_failures = 0
         self._detector = self._new_detector()
+        self._lookalikes: LookalikeCheck | None = None
         self._landmark_at: float | None = None
         self._sightings: list[float] = []
         self._odometer = 0.0
@@ -278,7 +280,13 @@ class Navigator:
         pooled = postprocess.pool(scores)
         timings["postprocess"] = _ms(clock)
 
-        self._check_landmark(pooled, queries, t, events)
+        clock = time.perf_counter()
+        try:
+            self._check_landmark(image, pooled, queries, t, events)
+        except Exception as error:  # the look-alike check asks the segmenter again
+            reason = f"perception failed: {error}"
+            return self._fail(reason, t, queries, pooled.class_map, events, timings)
+        timings["landmark"] = _ms(clock)
 
         clock = time.perf_counter()
         cells = self.grid.project(scores)
@@ -353,10 +361,27 @@ class Navigator:
     def _new_detector(self) -> LandmarkDetector:
         return LandmarkDetector(self.settings.landmarks)
 
+    def _lookalike_check(self, landmark: str) -> LookalikeCheck | None:
+        """The leg's look-alike check (built once per leg); none for a segmenter that is
+        handed the true labels, which cannot take one object for another."""
+        if isinstance(self.segmenter, TruthAware):
+            return None
+        if self._lookalikes is None or self._lookalikes.landmark != landmark:
+            self._lookalikes = LookalikeCheck(self.segmenter, landmark)
+        return self._lookalikes
+
     def _check_landmark(
-        self, pooled: postprocess.PooledResult, queries: list[str], t: float, events: list[NavEvent]
+        self,
+        image: np.ndarray,
+        pooled: postprocess.PooledResult,
+        queries: list[str],
+        t: float,
+        events: list[NavEvent],
     ) -> None:
         """Sight the leg's landmark, then end the leg once the car has driven up to it.
+
+        The first sighting must survive the look-alike check (``landmarks.LookalikeCheck``):
+        asked beside the other objects the segmenter knows, the landmark still wins its blob.
 
         Sightings are placed by their bottom edge only; the navigator does not pass the
         landmark's typical height (``landmarks.typical_height_m``). With it, a blob above the
@@ -370,7 +395,11 @@ class Navigator:
             return
         index = queries.index(leg.until)
         if self._landmark_at is None:
-            seen = self._detector.update(pooled.class_map, index, self.camera, pooled.confidence)
+            lookalikes = self._lookalike_check(leg.until)
+            check = None if lookalikes is None else (lambda blob: lookalikes(image, blob))
+            seen = self._detector.update(
+                pooled.class_map, index, self.camera, pooled.confidence, check=check
+            )
             if seen is None:
                 return
             events.append(NavEvent(t, "landmark", leg.until, self.leg_index, seen.distance_m))

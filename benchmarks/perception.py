@@ -244,12 +244,27 @@ def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
     return [*queries, OTHER], queries.index(kind)
 
 
-def _heights(kind: str, variants: list[tuple[float, bool]]) -> list[float | None]:
+def _heights(kind: str, variants: list[tuple[float, bool, bool]]) -> list[float | None]:
     """The typical height each detector variant is told for ``kind`` (None where it is not)."""
     from adverbnav.perception.landmarks import typical_height_m
 
     height = typical_height_m(kind)
-    return [height if with_height else None for _, with_height in variants]
+    return [height if with_height else None for _, with_height, _ in variants]
+
+
+def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple[float, bool, bool]]) -> list:
+    """Per detector variant, the look-alike check bound to this frame (None where it is off).
+
+    Every variant sees the same class map, so the check runs at most once per frame."""
+    leads: dict[bytes, float] = {}
+
+    def check(blob: np.ndarray) -> float:
+        key = np.packbits(blob).tobytes()
+        if key not in leads:
+            leads[key] = lookalikes(image, blob)
+        return leads[key]
+
+    return [check if with_check else None for _, _, with_check in variants]
 
 
 def landmarks(
@@ -268,28 +283,34 @@ def landmarks(
     less than half of its blob is truly that landmark (a blue tent taken for a parked car),
     whereas a real landmark farther than 25 m whose blob's bottom edge projects too near (a
     pixel or two near the horizon is many metres) is false but not a wrong object. The same
-    frames feed one detector per score gate in :data:`MIN_SCORES`, and one at the default gate
+    frames feed one detector per score gate in :data:`MIN_SCORES`, one at the default gate
     that is not told the landmark's typical height (so blobs are placed by their bottom edge
-    alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`); the variants
-    are compared on identical drives, and the headline figures are the detector's defaults.
+    alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
+    default gate without the look-alike check (:class:`~adverbnav.perception.landmarks.
+    LookalikeCheck`, the detector of the previous release); the variants are compared on
+    identical drives, and the headline figures are the detector's defaults.
 
-    ``truth`` replaces the segmenter by the true labels, to check the detector and this
-    benchmark apart from the model. ``query_set``: see :func:`_landmark_queries`.
+    ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
+    to check the detector and this benchmark apart from the model. ``query_set``: see
+    :func:`_landmark_queries`.
     """
     from dataclasses import replace
 
     from adverbnav.geometry.camera import Camera
-    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
+    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings, LookalikeCheck
     from adverbnav.perception.postprocess import pool
     from adverbnav.sim.random_world import random_scenario
     from adverbnav.sim.render import Lighting, Renderer
     from adverbnav.sim.world import World
 
     default = LandmarkSettings()
-    variants = [(g, True) for g in sorted({*MIN_SCORES, default.min_score})]
-    variants.append((default.min_score, False))
-    headline = variants.index((default.min_score, True))
-    settings = [replace(default, min_score=g) for g, _ in variants]
+    checked = not truth
+    variants = [(g, True, checked) for g in sorted({*MIN_SCORES, default.min_score})]
+    variants.append((default.min_score, False, checked))
+    if checked:
+        variants.append((default.min_score, True, False))
+    headline = variants.index((default.min_score, True, checked))
+    settings = [replace(default, min_score=g) for g, _, _ in variants]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
     rng = np.random.default_rng(seed)
@@ -314,6 +335,7 @@ def landmarks(
             px, py = mark.x - lateral * uy, mark.y + lateral * ux  # closest point of approach
             queries, index = _landmark_queries(mark.kind, query_set)
             heights = _heights(mark.kind, variants)
+            lookalikes = LookalikeCheck(seg, mark.kind)
             detectors = [LandmarkDetector(s) for s in settings]
             light = Lighting.sample(rng, 1.0, 2.0, 0.0)
             event_distance: list[float | None] = [None] * len(variants)
@@ -327,9 +349,10 @@ def landmarks(
                     else seg.segment(frame.image, queries)
                 )
                 pooled = pool(scores)
+                checks = _frame_checks(lookalikes, frame.image, variants)
                 for g, detector in enumerate(detectors):
                     event = detector.update(
-                        pooled.class_map, index, camera, pooled.confidence, heights[g]
+                        pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g]
                     )
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
@@ -359,6 +382,7 @@ def landmarks(
         detectors = [LandmarkDetector(s) for s in settings]
         queries, index = _landmark_queries(kind, query_set)
         heights = _heights(kind, variants)
+        lookalikes = LookalikeCheck(seg, kind)
         s = 0.0
         while s < road.length and frames_driven < steps_total:
             x, y, h = road.place(s, 0.0)
@@ -367,9 +391,10 @@ def landmarks(
                 _truth_scores(frame.labels, queries) if truth else seg.segment(frame.image, queries)
             )
             pooled = pool(scores)
+            checks = _frame_checks(lookalikes, frame.image, variants)
             for g, detector in enumerate(detectors):
                 event = detector.update(
-                    pooled.class_map, index, camera, pooled.confidence, heights[g]
+                    pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g]
                 )
                 if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
@@ -381,12 +406,13 @@ def landmarks(
             frames_driven += 1
     minutes = frames_driven * dt / 60
     table = []
-    for g, (gate, with_height) in enumerate(variants):
+    for g, (gate, with_height, with_check) in enumerate(variants):
         pairs = estimates[g]
         table.append(
             {
                 "min_score": gate,
                 "typical_height": with_height,
+                "lookalike_check": with_check,
                 "recall": float(hits[g] / max(tries, 1)),
                 "fired_beyond_15m": int(fired_far[g]),
                 "true_distance_at_event_median_m": (
@@ -418,12 +444,13 @@ def landmarks(
         "(false = no such landmark within 25 m; phantom = none in the frame at all; "
         "wrong = the blob is mostly something else)"
     )
-    print(f"  {'min_score':>9s} {'height':>6s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} "
-          f"{'/10 min':>8s} {'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
+    print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'recall':>7s} {'>15 m':>6s} "
+          f"{'false':>6s} {'/10 min':>8s} {'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
         print(
             f"  {row['min_score']:9.2f} {'yes' if row['typical_height'] else 'no':>6s} "
+            f"{'yes' if row['lookalike_check'] else 'no':>6s} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
             f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "

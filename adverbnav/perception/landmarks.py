@@ -7,6 +7,13 @@ query reaches ``min_score`` (a blob that wins only narrowly is a guess, not a si
 fires when it was seen in ``k`` of the last ``m`` frames, once: it re-arms only after
 ``rearm_frames`` frames without a sighting (or on ``reset()``), so one landmark gives one event.
 
+A blob can be another object the segmenter takes for the landmark (a blue tent for a parked
+car: asked only for ``parked car``, the tent's pixels have nothing better to go to). With a
+:class:`LookalikeCheck` the detector asks the segmenter once more, on the frames where a blob
+would count, with the landmark beside the other objects the segmenter knows
+(:data:`LOOKALIKES`); the blob counts only when the landmark out-scores all of them on at least
+``min_lead`` of its pixels.
+
 A blob whose bottom edge lies on or above the horizon shows no ground contact (a sign whose
 thin pole the segmenter misses, a tank on legs). Given the object's typical height
 (:func:`typical_height_m` knows common landmark words), its distance then comes from its top
@@ -19,24 +26,43 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
+import cv2
 import numpy as np
 
 from adverbnav.errors import ConfigError
 
 if TYPE_CHECKING:
     from adverbnav.geometry.camera import Camera
+    from adverbnav.perception.segmenter import Segmenter
+    from adverbnav.perception.text_encoder import TextEncoder
 
 __all__ = [
+    "LOOKALIKES",
     "LandmarkDetector",
     "LandmarkEvent",
     "LandmarkSettings",
+    "LookalikeCheck",
     "Sighting",
     "find_blob",
+    "largest_blob",
+    "named_object",
     "typical_height_m",
 ]
+
+LOOKALIKES: tuple[str, ...] = (
+    "parked car", "animal sculpture", "red barn", "water tower", "stop sign", "orange cone",
+    "fallen tree", "blue tent", "rock", "barrier", "tree", "bush",
+)  # fmt: skip
+"""The upright objects ``lseg-mini`` was trained to name (its training table's canonical
+names): the rivals a landmark's blob must beat to count (see :class:`LookalikeCheck`)."""
+
+NAMING_SIMILARITY = 0.4
+"""Least MiniLM cosine at which an unknown landmark phrase is taken to name its nearest
+known object ("sedan" -> parked car 0.49); below it the phrase names none of them."""
 
 TYPICAL_HEIGHTS_M: dict[str, float] = {
     "fallen tree": 0.6, "tree trunk": 0.6, "log": 0.6, "trunk": 0.6,
@@ -81,12 +107,19 @@ class LandmarkSettings:
     min_height_share: float = 0.5
     """Share of the landmark's typical height its blob must reach at the distance of its bottom
     edge for that distance to stand (else the top edge places it; see :func:`find_blob`)."""
+    min_lead: float = 0.3
+    """Least share of the blob's pixels on which the landmark must out-score every look-alike
+    object (checked where ``update`` gets a :class:`LookalikeCheck`). Not 0.5: ``lseg-mini``
+    gives a blue parked car's pixels to ``blue tent`` as often as not (study 2's car: 0.17-0.6
+    over its approach), so only a blob that is mostly another object is turned down."""
 
     def __post_init__(self) -> None:
         if not 1 <= self.k <= self.m:
             raise ConfigError(f"Landmark k={self.k} must lie between 1 and m={self.m}.")
         if not 0.0 <= self.min_score <= 1.0:
             raise ConfigError(f"Landmark min_score={self.min_score} must lie in [0, 1].")
+        if not 0.0 <= self.min_lead <= 1.0:
+            raise ConfigError(f"Landmark min_lead={self.min_lead} must lie in [0, 1].")
         if not 0.0 <= self.min_height_share <= 1.0:
             raise ConfigError(
                 f"Landmark min_height_share={self.min_height_share} must lie in [0, 1]."
@@ -124,11 +157,15 @@ class Sighting:
     """The blob touches the left or right edge of the frame: the object runs out of view there,
     so its lowest visible pixel need not be where it meets the ground (a landmark beside the
     car, whose base has left the frame, looks as far as its upper body)."""
+    lead: float = math.nan
+    """Share of the blob's pixels on which the landmark out-scores every look-alike object
+    (:class:`LookalikeCheck`); NaN when not checked."""
 
     def counts(self, settings: LandmarkSettings, map_size: int) -> bool:
         """Whether this blob is big and sure enough to be a sighting (distance aside)."""
         sure = math.isnan(self.score) or self.score >= settings.min_score
-        return sure and self.pixels >= settings.pixels_needed(map_size)
+        leads = math.isnan(self.lead) or self.lead >= settings.min_lead
+        return sure and leads and self.pixels >= settings.pixels_needed(map_size)
 
 
 @dataclass(frozen=True)
@@ -167,22 +204,18 @@ def find_blob(
     spilling below the horizon puts a landmark 25 m away at 8 m: the short blob betrays it).
     A top edge on the first row (cut off by the frame) keeps the bottom edge's distance.
     """
-    import cv2
-
-    mask = (np.asarray(class_map) == query_index).astype(np.uint8)
-    if not mask.any():
+    class_map = np.asarray(class_map)
+    blob = largest_blob(class_map, query_index)
+    if blob is None:
         return Sighting(0, (math.nan, math.nan), (math.nan, math.nan), math.inf)
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    area = int(stats[best, cv2.CC_STAT_AREA])
-    blob = labels == best
     rows, cols = np.nonzero(blob)
+    area = int(rows.size)
     score = math.nan
     if scores is not None:
         scores = np.asarray(scores)
-        if scores.shape != mask.shape:
+        if scores.shape != blob.shape:
             raise ConfigError(
-                f"Landmark scores of shape {scores.shape} do not match the class map's {mask.shape}."
+                f"Landmark scores of shape {scores.shape} do not match the class map's {blob.shape}."
             )
         score = float(scores[blob].mean())
     bottom_row = int(rows.max())
@@ -192,7 +225,7 @@ def find_blob(
     distance = math.inf
     source = "none"
     if camera is not None:
-        h, w = mask.shape
+        h, w = blob.shape
         sx = camera.width / w
         sy = camera.height / h
         point = camera.pixel_to_ground((u + 0.5) * sx - 0.5, (v + 0.5) * sy - 0.5)[0]
@@ -212,8 +245,84 @@ def find_blob(
             )
             if source == "none" or too_short:
                 ground, distance, source = _placed_by_top(camera, top_ray, height_m)
-    at_side = bool(cols.min() == 0 or cols.max() == mask.shape[1] - 1)
+    at_side = bool(cols.min() == 0 or cols.max() == blob.shape[1] - 1)
     return Sighting(area, (u, v), ground, distance, score, source, at_side)
+
+
+def largest_blob(class_map: np.ndarray, query_index: int) -> np.ndarray | None:
+    """Boolean mask of the largest 8-connected blob of ``query_index``; None when it is absent."""
+    mask = (np.asarray(class_map) == query_index).astype(np.uint8)
+    if not mask.any():
+        return None
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    return labels == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+
+
+def named_object(
+    phrase: str, objects: Sequence[str] = LOOKALIKES, encoder: TextEncoder | None = None
+) -> str | None:
+    """The known object a landmark phrase names, or None.
+
+    A phrase from the training table names its class ("tree trunk" -> fallen tree, where MiniLM
+    would say tree), also after the lexicon's rewrites ("motorcar" -> car -> parked car); any
+    other phrase names its nearest object by MiniLM cosine when that reaches
+    :data:`NAMING_SIMILARITY`. ``encoder`` (loaded when needed) embeds the phrases.
+    """
+    from adverbnav.perception.synonyms import expansions, training_names
+
+    text = " ".join(phrase.lower().split())
+    for candidate in (text, *expansions(text)):
+        for name in objects:
+            if candidate in training_names(name):
+                return name
+    if not objects:
+        return None
+    if encoder is None:
+        from adverbnav.perception.text_encoder import TextEncoder
+
+        encoder = TextEncoder()
+    vectors = encoder.encode([text, *objects])
+    similarity = vectors[1:] @ vectors[0]
+    best = int(np.argmax(similarity))
+    return objects[best] if similarity[best] >= NAMING_SIMILARITY else None
+
+
+class LookalikeCheck:
+    """Asks a segmenter whether a landmark's blob is the landmark or another known object.
+
+    ``check(image, blob) -> lead``: the share of the blob's pixels on which the landmark
+    scores above every rival, the known objects (:data:`LOOKALIKES`) other than the one the
+    phrase names (:func:`named_object`), segmented together at half the frame's size (the
+    landmark's own cells are coarser). A softmax segmenter compares two queries the same
+    whatever else is asked, so this equals asking everything at once, at the cost of one more
+    segmenter call on the frames where a blob would count. No rival leaves the lead at 1.
+    """
+
+    def __init__(
+        self,
+        segmenter: Segmenter,
+        landmark: str,
+        objects: Sequence[str] = LOOKALIKES,
+        encoder: TextEncoder | None = None,
+    ) -> None:
+        own = named_object(landmark, objects, encoder)
+        self.segmenter = segmenter
+        self.landmark = landmark
+        self.rivals = [o for o in objects if o != own and o != landmark]
+
+    def __call__(self, image: np.ndarray, blob: np.ndarray) -> float:
+        if not self.rivals:
+            return 1.0
+        image = np.asarray(image)
+        height, width = image.shape[:2]
+        size = (max(1, width // 2), max(1, height // 2))
+        small = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+        scores = self.segmenter.segment(small, [self.landmark, *self.rivals])
+        inside = cv2.resize(blob.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST) > 0
+        if not inside.any():
+            return 1.0
+        mine = scores[0][inside]
+        return float((mine > scores[1:, inside].max(axis=0)).mean())
 
 
 def _placed_by_top(
@@ -241,7 +350,7 @@ def _height_at(camera: Camera, ray: np.ndarray, ground: tuple[float, float]) -> 
 class LandmarkDetector:
     """Feeds on one post-processed class map per frame; returns an event when a landmark fires.
 
-    ``update(class_map, query_index, camera, scores) -> LandmarkEvent | None``.
+    ``update(class_map, query_index, camera, scores, height_m, check) -> LandmarkEvent | None``.
     """
 
     def __init__(self, settings: LandmarkSettings | None = None) -> None:
@@ -264,6 +373,7 @@ class LandmarkDetector:
         camera: Camera | None = None,
         scores: np.ndarray | None = None,
         height_m: float | None = None,
+        check: Callable[[np.ndarray], float] | None = None,
     ) -> LandmarkEvent | None:
         """Add one frame; the event when the landmark fires in it, else None.
 
@@ -272,6 +382,8 @@ class LandmarkDetector:
         ``height_m``: the landmark's typical height (``typical_height_m(query)``), for blobs
         above the horizon or too short for their bottom edge's distance (see
         :func:`find_blob`); without it a blob above the horizon has no distance.
+        ``check(blob mask) -> lead`` (a :class:`LookalikeCheck` bound to the frame) is asked
+        on the frames where the blob would otherwise count; without it there is no such gate.
         """
         cfg = self.settings
         if self._query is not None and query_index != self._query:
@@ -284,10 +396,13 @@ class LandmarkDetector:
                 f"LandmarkDetector.update needs a 2-D class map, got shape {class_map.shape}."
             )
         sighting = find_blob(class_map, query_index, camera, scores, height_m, cfg.min_height_share)
-        self.last_sighting = sighting
         seen = sighting.counts(cfg, class_map.size) and (
             camera is None or sighting.distance_m <= cfg.max_distance_m
         )
+        if seen and check is not None:
+            sighting = replace(sighting, lead=float(check(largest_blob(class_map, query_index))))
+            seen = sighting.counts(cfg, class_map.size)
+        self.last_sighting = sighting
         self._window.append(seen)
         self._unseen = 0 if seen else self._unseen + 1
         if not self._armed and self._unseen >= cfg.rearm_frames:

@@ -204,6 +204,10 @@ def test_demo_is_the_main_job_end_to_end(tmp_path):
     assert summary["success"] and summary["legs_completed"] == 3
 
 
+BLANK = np.zeros((240, 320, 3), np.uint8)
+"""The camera frame handed to ``_check_landmark`` where the test gives the pooled map itself."""
+
+
 def _landmark_map(camera, distance_m, width_px=14, height_m=1.5, score=0.9, left_m=0.0):
     """A pooled frame (road 0, parked car 1) with the car's blob, ``height_m`` tall, standing
     ``distance_m`` ahead and ``left_m`` to the left, won with pooled score ``score``."""
@@ -240,18 +244,18 @@ def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
     events = []
     far = _landmark_map(camera, 30.0)
     for frame in range(3):  # fires after 3 frames; its distance is capped at 15 m
-        nav._check_landmark(far, queries, 0.1 * frame, events)
+        nav._check_landmark(BLANK, far, queries, 0.1 * frame, events)
     assert [e.kind for e in events] == ["landmark"]
     ahead = nav._landmark_at - nav._odometer
     assert ahead == pytest.approx(nav.settings.landmark_ahead_max_m)
     nav._odometer = 8.0  # drove 8 m: the parked car now stands about 6 m ahead, and says so
     for _ in range(4):
-        nav._check_landmark(_landmark_map(camera, 6.0), queries, 2.0, events)
-    nav._check_landmark(_landmark_map(camera, 1.5), queries, 2.1, events)  # one stray blob
+        nav._check_landmark(BLANK, _landmark_map(camera, 6.0), queries, 2.0, events)
+    nav._check_landmark(BLANK, _landmark_map(camera, 1.5), queries, 2.1, events)  # one stray blob
     assert nav._landmark_at - nav._odometer == pytest.approx(6.0 - nav._forward_offset(), abs=0.6)
     assert nav.leg_index == 0
     nav._odometer += 6.0
-    nav._check_landmark(_landmark_map(camera, None), queries, 5.0, events)
+    nav._check_landmark(BLANK, _landmark_map(camera, None), queries, 5.0, events)
     assert nav.leg_index == 1
     assert events[-1].kind == "leg_switch"
 
@@ -264,7 +268,7 @@ def test_a_roadside_landmark_ends_the_leg_when_the_car_is_level_with_it():
     events = []
     beside = _landmark_map(camera, 5.0, left_m=-4.0)
     for frame in range(3):
-        nav._check_landmark(beside, queries, 0.1 * frame, events)
+        nav._check_landmark(BLANK, beside, queries, 0.1 * frame, events)
     assert [e.kind for e in events] == ["landmark"]
     assert events[0].distance_m == pytest.approx(np.hypot(5.0, 4.0), abs=0.5)
     ahead = nav._landmark_at - nav._odometer
@@ -278,11 +282,45 @@ def test_a_landmark_cut_off_by_the_side_of_the_frame_does_not_move_its_position(
     queries = ["road", "parked car"]
     events = []
     for frame in range(3):
-        nav._check_landmark(_landmark_map(camera, 6.0, left_m=-2.0), queries, 0.1 * frame, events)
+        nav._check_landmark(
+            BLANK, _landmark_map(camera, 6.0, left_m=-2.0), queries, 0.1 * frame, events
+        )
     placed = nav._landmark_at
     cut = _landmark_map(camera, 8.5, left_m=-1.0)
     rows, cols = np.nonzero(cut.class_map == 1)
     cut.class_map[rows.min() : rows.max() + 1, cols.min() :] = 1  # it runs out of the frame
     for frame in range(6):
-        nav._check_landmark(cut, queries, 1.0 + 0.1 * frame, events)
+        nav._check_landmark(BLANK, cut, queries, 1.0 + 0.1 * frame, events)
     assert nav._landmark_at == pytest.approx(placed, abs=0.3)
+
+
+def test_a_blue_tent_taken_for_the_parked_car_does_not_end_the_leg():
+    """The segmenter gave the tent's pixels to 'parked car' (no tent was asked); asked beside
+    the other objects it knows, lseg-mini says tent, so the navigator does not sight it."""
+    from adverbnav.geometry.camera import Camera
+    from adverbnav.navigator import Navigator
+    from adverbnav.perception.postprocess import PooledResult
+    from tests.perception.test_landmarks import _tent_frame
+
+    image, tent = _tent_frame()
+    plan = RulesParser().parse("Drive on the road until the parked car, then drive slowly.")
+    camera = Camera()
+    nav = Navigator(plan, camera, create("lseg-mini"))
+    nav.reset(np.zeros(5))
+    class_map = tent.astype(np.int16)
+    pooled = PooledResult(
+        class_map, np.full(tent.shape, 0.9, np.float32), np.zeros(tent.shape, bool),
+        np.full(tent.shape, 8, np.int16),
+    )  # fmt: skip
+    events = []
+    for frame in range(6):
+        nav._check_landmark(image, pooled, ["road", "parked car"], 0.1 * frame, events)
+    assert events == [] and nav._landmark_at is None
+    assert nav._detector.last_sighting.lead < nav.settings.landmarks.min_lead
+    # the same blob, with the landmark named as what it is, is sighted
+    plan = RulesParser().parse("Drive on the road until the blue tent, then drive slowly.")
+    nav = Navigator(plan, camera, create("lseg-mini"))
+    nav.reset(np.zeros(5))
+    for frame in range(3):
+        nav._check_landmark(image, pooled, ["road", "blue tent"], 0.1 * frame, events)
+    assert [e.kind for e in events] == ["landmark"]

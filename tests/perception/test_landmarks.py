@@ -8,9 +8,12 @@ import pytest
 from adverbnav.errors import ConfigError
 from adverbnav.geometry.camera import Camera
 from adverbnav.perception.landmarks import (
+    LOOKALIKES,
     LandmarkDetector,
     LandmarkSettings,
+    LookalikeCheck,
     find_blob,
+    named_object,
     typical_height_m,
 )
 
@@ -181,3 +184,122 @@ def test_settings_are_checked():
         LandmarkSettings(min_score=1.5)
     with pytest.raises(ConfigError):
         LandmarkDetector().update(np.zeros((2, 3, 4)), 1)
+
+
+def test_a_landmark_phrase_names_the_object_it_was_trained_as():
+    assert named_object("parked car") == "parked car"
+    assert named_object("Tree trunk") == "fallen tree"  # MiniLM alone would say "tree"
+    assert named_object("car") == "parked car"
+    assert named_object("motorcar") == "parked car"  # the lexicon's rewrite: car
+
+
+def test_an_unknown_phrase_names_its_nearest_object_only_when_near():
+    from adverbnav.perception.text_encoder import TextEncoder
+
+    encoder = TextEncoder()
+    assert named_object("sedan", encoder=encoder) == "parked car"
+    assert named_object("the statue of a horse", encoder=encoder) == "animal sculpture"
+    assert named_object("weather report", encoder=encoder) is None
+
+
+def test_the_lookalike_objects_are_the_simulator_objects_the_segmenter_was_trained_on():
+    from adverbnav.perception.synonyms import TRAIN_NAMES
+    from adverbnav.sim.classes import LANDMARKS, OBSTACLES
+
+    assert set(LOOKALIKES) == {*LANDMARKS, *OBSTACLES}
+    assert set(LOOKALIKES) <= set(TRAIN_NAMES)
+
+
+class _ScriptedSegmenter:
+    """Scores one query set by a fixed rule: ``blue tent`` wins the left ``tent_share`` of the
+    image's columns, the first query (the landmark) the rest; records what it was asked."""
+
+    name = "scripted"
+
+    def __init__(self, tent_share: float) -> None:
+        self.tent_share = tent_share
+        self.calls: list[tuple[tuple[int, ...], list[str]]] = []
+
+    def segment(self, image, queries):
+        self.calls.append((image.shape, list(queries)))
+        h, w = image.shape[:2]
+        scores = np.full((len(queries), h, w), 0.1 / max(len(queries) - 2, 1), np.float32)
+        tent = queries.index("blue tent")
+        split = int(round(self.tent_share * w))
+        scores[tent, :, :split], scores[0, :, :split] = 0.8, 0.1
+        scores[0, :, split:], scores[tent, :, split:] = 0.8, 0.1
+        return scores / scores.sum(axis=0, keepdims=True)
+
+    def close(self) -> None:
+        pass
+
+
+def test_the_lookalike_check_measures_where_the_landmark_beats_every_other_object():
+    segmenter = _ScriptedSegmenter(tent_share=0.75)
+    check = LookalikeCheck(segmenter, "car")
+    assert "parked car" not in check.rivals and "blue tent" in check.rivals
+    assert len(check.rivals) == len(LOOKALIKES) - 1
+    image = np.zeros((H, W, 3), np.uint8)
+    blob = np.zeros((H, W), bool)
+    blob[100:140, :] = True  # every column: the tent wins three quarters of it
+    assert check(image, blob) == pytest.approx(0.25, abs=0.01)
+    ((shape, queries),) = segmenter.calls
+    assert shape[:2] == (H // 2, W // 2) and queries == ["car", *check.rivals]
+    blob[:] = False
+    blob[100:140, W - 40 :] = True  # only the landmark's columns
+    assert check(image, blob) == 1.0
+
+
+def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
+    camera = Camera()
+    seen = _map_with_object(camera, 9.0)
+    asked: list[int] = []
+
+    def lookalike(lead):
+        def check(blob):
+            asked.append(int(blob.sum()))
+            return lead
+
+        return check
+
+    settings = LandmarkSettings(k=1, m=1, min_lead=0.3)
+    detector = LandmarkDetector(settings)
+    assert detector.update(seen, 2, camera, check=lookalike(0.1)) is None
+    assert detector.last_sighting.lead == pytest.approx(0.1)
+    assert asked == [int((seen == 2).sum())]  # asked about the blob itself
+    assert LandmarkDetector(settings).update(seen, 2, camera, check=lookalike(0.6)) is not None
+    tiny = _map_with_object(camera, 9.0, width_px=3, height_px=3)
+    assert LandmarkDetector(settings).update(tiny, 2, camera, check=lookalike(1.0)) is None
+    assert len(asked) == 2  # a blob too small to count is never checked
+    with pytest.raises(ConfigError, match="min_lead"):
+        LandmarkSettings(min_lead=1.5)
+
+
+def _tent_frame():
+    """A rendered frame of a blue tent beside a road, 12 m ahead, and the tent's true pixels."""
+    from adverbnav.sim.classes import CLASS_IDS
+    from adverbnav.sim.render import Renderer
+    from adverbnav.sim.world import World, parse_scenario
+
+    scenario = {
+        "name": "tent",
+        "bounds": [-10, -20, 60, 20],
+        "background": {"material": "grass"},
+        "roads": [{"id": "main", "material": "asphalt road", "width_m": 4.0,
+                   "points": [[-5, 0], [55, 0]]}],
+        "objects": [{"kind": "blue tent", "along": {"road": "main", "s_m": 30, "offset_m": 4.5}}],
+        "start": {"along": {"road": "main", "s_m": 5}},
+        "goal": {"along": {"road": "main", "s_m": 50}},
+    }  # fmt: skip
+    frame = Renderer(World(parse_scenario(scenario)), Camera()).render(18.0, 0.0, 0.0)
+    return frame.image, frame.labels == CLASS_IDS["blue tent"]
+
+
+def test_lseg_mini_does_not_take_a_blue_tent_for_a_parked_car_beside_the_other_objects():
+    from adverbnav.perception.lseg_mini import LSegMini
+
+    image, tent = _tent_frame()
+    assert tent.sum() > 500
+    segmenter = LSegMini()
+    assert LookalikeCheck(segmenter, "parked car")(image, tent) < LandmarkSettings().min_lead
+    assert LookalikeCheck(segmenter, "blue tent")(image, tent) > 0.9
