@@ -3,9 +3,10 @@
     python benchmarks/loop.py [--steps 300] [--segmenter lseg-mini] [--scenario paper_study2] [--json FILE]
 
 Drives the paper's instruction in the scenario and times each stage of every step: the
-simulator (render + plant), segmentation, post-processing, the bird's-eye grid, the MHE and the
-NMPC; ``step_median_ms`` is the whole step (simulator + navigator). Target: <= 25 ms on 2 cores,
-so a 10 Hz loop runs at least four times faster than real time.
+simulator (render + plant), segmentation, post-processing, the landmark (with its look-alike
+check), the bird's-eye grid, the MHE and the NMPC; ``step_median_ms`` is the whole step
+(simulator + navigator). Target: <= 25 ms on 2 cores, so a 10 Hz loop runs at least four
+times faster than real time.
 """
 
 from __future__ import annotations
@@ -57,7 +58,17 @@ def main(argv: list[str] | None = None) -> int:
         if sim.done or nav.finished:
             obs = sim.reset()
             nav.reset()
-    order = ["simulator", "segment", "postprocess", "grid", "mhe", "mpc", "navigator", "step"]
+    order = [
+        "simulator",
+        "segment",
+        "postprocess",
+        "landmark",
+        "grid",
+        "mhe",
+        "mpc",
+        "navigator",
+        "step",
+    ]
     print(f"\nclosed-loop step, {args.scenario}, segmenter {args.segmenter}, {args.steps} steps")
     print(f"{'stage':<14}{'median ms':>11}{'p95 ms':>9}")
     result = {}
