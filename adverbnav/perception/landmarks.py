@@ -296,6 +296,7 @@ class LookalikeCheck:
     landmark's own cells are coarser). A softmax segmenter compares two queries the same
     whatever else is asked, so this equals asking everything at once, at the cost of one more
     segmenter call on the frames where a blob would count. No rival leaves the lead at 1.
+    ``encoder`` defaults to the segmenter's ``text_encoder`` where it has one.
     """
 
     def __init__(
@@ -305,6 +306,7 @@ class LookalikeCheck:
         objects: Sequence[str] = LOOKALIKES,
         encoder: TextEncoder | None = None,
     ) -> None:
+        encoder = encoder or getattr(segmenter, "text_encoder", None)
         own = named_object(landmark, objects, encoder)
         self.segmenter = segmenter
         self.landmark = landmark

@@ -19,11 +19,15 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from adverbnav.errors import ConfigError, ModelError
 from adverbnav.perception.segmenter import register
+
+if TYPE_CHECKING:
+    from adverbnav.perception.text_encoder import TextEncoder
 
 __all__ = [
     "DEFAULT_WEIGHTS",
@@ -118,6 +122,12 @@ class LSegMini:
         cache = load_cache_file(cache_file) if cache_file.is_file() else {}
         self._encoder = TextEncoder(cache=cache)
         self._text: dict[tuple[str, ...], np.ndarray] = {}
+
+    @property
+    def text_encoder(self) -> TextEncoder:
+        """The MiniLM encoder (with the weights' phrase cache) the queries are embedded with;
+        others comparing phrases share it rather than load MiniLM again."""
+        return self._encoder
 
     def text_features(self, queries: list[str]) -> np.ndarray:
         """MiniLM embeddings [Q, 384] fed to the network for ``queries`` (cached per set)."""

@@ -303,3 +303,5 @@ def test_lseg_mini_does_not_take_a_blue_tent_for_a_parked_car_beside_the_other_o
     segmenter = LSegMini()
     assert LookalikeCheck(segmenter, "parked car")(image, tent) < LandmarkSettings().min_lead
     assert LookalikeCheck(segmenter, "blue tent")(image, tent) > 0.9
+    sedan = LookalikeCheck(segmenter, "sedan")  # named through the segmenter's own encoder
+    assert "parked car" not in sedan.rivals and "blue tent" in sedan.rivals
