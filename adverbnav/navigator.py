@@ -362,8 +362,8 @@ class Navigator:
         return LandmarkDetector(self.settings.landmarks)
 
     def _lookalike_check(self, landmark: str) -> LookalikeCheck | None:
-        """The leg's look-alike check (built once per leg); none for a segmenter that is
-        handed the true labels, which cannot take one object for another."""
+        """The look-alike check for ``landmark`` (built when the landmark changes); none for a
+        segmenter that is handed the true labels, which cannot take one object for another."""
         if isinstance(self.segmenter, TruthAware):
             return None
         if self._lookalikes is None or self._lookalikes.landmark != landmark:
@@ -380,8 +380,9 @@ class Navigator:
     ) -> None:
         """Sight the leg's landmark, then end the leg once the car has driven up to it.
 
-        The first sighting must survive the look-alike check (``landmarks.LookalikeCheck``):
-        asked beside the other objects the segmenter knows, the landmark still wins its blob.
+        The first sighting must pass the look-alike check (``landmarks.LookalikeCheck``):
+        asked beside the other objects the segmenter knows, the landmark must still out-score
+        all of them on ``landmarks.min_lead`` of its blob (a blue tent is not a parked car).
 
         Sightings are placed by their bottom edge only; the navigator does not pass the
         landmark's typical height (``landmarks.typical_height_m``). With it, a blob above the

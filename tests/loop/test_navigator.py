@@ -191,6 +191,32 @@ def test_short_scenario_succeeds_with_the_shipped_segmenter(tmp_path):
     assert summary["legs_completed"] == 2
 
 
+class _CheckFails:
+    """lseg-mini, except that asking it about look-alike objects raises (a backend that
+    breaks on the look-alike check's second call)."""
+
+    name = "check-fails"
+
+    def __init__(self) -> None:
+        self.inner = create("lseg-mini")
+
+    def segment(self, image, queries):
+        if "blue tent" in queries:
+            raise RuntimeError("the backend broke")
+        return self.inner.segment(image, queries)
+
+    def close(self):
+        self.inner.close()
+
+
+def test_a_failing_lookalike_check_ends_in_a_safe_stop():
+    plan = RulesParser().parse("Drive on the asphalt road until the parked car, then slow down.")
+    summary = run_closed_loop(plan, _config(), None, segmenter=_CheckFails()).summary
+    assert not summary["success"]
+    assert "perception failed: the backend broke" in summary["failure_cause"], summary
+    assert summary["legs_completed"] == 0
+
+
 @pytest.mark.slow
 def test_demo_is_the_main_job_end_to_end(tmp_path):
     out = subprocess.run(
