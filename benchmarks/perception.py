@@ -255,14 +255,14 @@ def _heights(kind: str, variants: list[tuple[float, bool, bool]]) -> list[float 
 def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple[float, bool, bool]]) -> list:
     """Per detector variant, the look-alike check bound to this frame (None where it is off).
 
-    Every variant sees the same class map, so the check runs at most once per frame."""
-    leads: dict[bytes, float] = {}
+    Every variant sees the same class map and so the same blob: the check runs at most once
+    per frame."""
+    leads: list[float] = []
 
     def check(blob: np.ndarray) -> float:
-        key = np.packbits(blob).tobytes()
-        if key not in leads:
-            leads[key] = lookalikes(image, blob)
-        return leads[key]
+        if not leads:
+            leads.append(lookalikes(image, blob))
+        return leads[0]
 
     return [check if with_check else None for _, _, with_check in variants]
 

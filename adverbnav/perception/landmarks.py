@@ -204,8 +204,18 @@ def find_blob(
     spilling below the horizon puts a landmark 25 m away at 8 m: the short blob betrays it).
     A top edge on the first row (cut off by the frame) keeps the bottom edge's distance.
     """
-    class_map = np.asarray(class_map)
     blob = largest_blob(class_map, query_index)
+    return _describe(blob, camera, scores, height_m, min_height_share)
+
+
+def _describe(
+    blob: np.ndarray | None,
+    camera: Camera | None,
+    scores: np.ndarray | None,
+    height_m: float | None,
+    min_height_share: float,
+) -> Sighting:
+    """The :class:`Sighting` of a blob's mask (None: no blob; see :func:`find_blob`)."""
     if blob is None:
         return Sighting(0, (math.nan, math.nan), (math.nan, math.nan), math.inf)
     rows, cols = np.nonzero(blob)
@@ -397,12 +407,13 @@ class LandmarkDetector:
             raise ConfigError(
                 f"LandmarkDetector.update needs a 2-D class map, got shape {class_map.shape}."
             )
-        sighting = find_blob(class_map, query_index, camera, scores, height_m, cfg.min_height_share)
+        blob = largest_blob(class_map, query_index)
+        sighting = _describe(blob, camera, scores, height_m, cfg.min_height_share)
         seen = sighting.counts(cfg, class_map.size) and (
             camera is None or sighting.distance_m <= cfg.max_distance_m
         )
         if seen and check is not None:
-            sighting = replace(sighting, lead=float(check(largest_blob(class_map, query_index))))
+            sighting = replace(sighting, lead=float(check(blob)))
             seen = sighting.counts(cfg, class_map.size)
         self.last_sighting = sighting
         self._window.append(seen)
