@@ -9,7 +9,7 @@ import numpy as np
 
 from adverbnav.plan import Plan
 
-__all__ = ["speed_plot", "top_view", "write_video"]
+__all__ = ["speed_plot", "top_view", "view_limits", "write_video"]
 
 
 def _pyplot():
@@ -32,14 +32,17 @@ def top_view(
     plt = _pyplot()
     image, extent = sim.world.top_view()
     data = np.array([r[:5] for r in rows], dtype=float) if rows else np.zeros((0, 5))
-    fig, ax = plt.subplots(figsize=(8, 8), dpi=110)
+    xlim, ylim = view_limits(extent, data[:, 1:3])
+    fig, ax = plt.subplots(figsize=_figure_size(xlim, ylim), dpi=110)
     ax.imshow(image, extent=extent, origin="upper")
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
     if len(data):
-        pad = 15.0
-        ax.set_xlim(max(extent[0], data[:, 1].min() - pad), min(extent[1], data[:, 1].max() + pad))
-        ax.set_ylim(max(extent[2], data[:, 2].min() - pad), min(extent[3], data[:, 2].max() + pad))
         points = ax.scatter(data[:, 1], data[:, 2], c=data[:, 4], s=4, cmap="viridis", vmin=0)
-        fig.colorbar(points, ax=ax, shrink=0.7, label="true speed (m/s)")
+        fig.colorbar(
+            points, ax=ax, orientation="horizontal", fraction=0.06, pad=0.18,
+            label="true speed (m/s)",
+        )  # fmt: skip
     for i, (x, y) in enumerate(leg_switches):
         ax.plot(x, y, marker="D", color="white", markeredgecolor="black", markersize=8)
         ax.annotate(
@@ -51,9 +54,29 @@ def top_view(
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title("Top view: trajectory coloured by speed")
-    fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight", pad_inches=0.1)
     plt.close(fig)
+
+
+def view_limits(
+    extent: tuple[float, float, float, float], path_xy: np.ndarray, pad: float = 15.0
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """x and y limits around the driven path (the whole world when nothing was driven)."""
+    if not len(path_xy):
+        return (extent[0], extent[1]), (extent[2], extent[3])
+    lo, hi = path_xy.min(axis=0) - pad, path_xy.max(axis=0) + pad
+    return (
+        (max(extent[0], lo[0]), min(extent[1], hi[0])),
+        (max(extent[2], lo[1]), min(extent[3], hi[1])),
+    )
+
+
+def _figure_size(xlim: tuple[float, float], ylim: tuple[float, float]) -> tuple[float, float]:
+    """Inches that follow the view's aspect ratio (8 in along the longer side), so the
+    figure is not mostly margin; room is kept for the axes, title and colour bar."""
+    width, height = xlim[1] - xlim[0], ylim[1] - ylim[0]
+    scale = 8.0 / max(width, height, 1e-6)
+    return max(width * scale, 3.0) + 1.0, max(height * scale, 2.0) + 2.0
 
 
 def speed_plot(path: Path, rows: list[list[Any]], plan: Plan) -> None:

@@ -1,0 +1,127 @@
+"""Every `adverbnav ...` command shown in README.md and docs/ parses with the CLI's own parser.
+
+So the documentation cannot name a command or an option the code does not have. Options in
+square brackets are optional parts of one command and are parsed with the rest.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from adverbnav.cli import build_parser
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+FENCE = re.compile(r"^```(\w*)\s*$")
+INLINE = re.compile(r"`(adverbnav [^`]+)`")
+COMMAND = re.compile(r"(?:^|[|;&(]\s*|\s)(?:\S*/)?(adverbnav\s.*)$")
+
+
+def _block_commands(text: str) -> list[str]:
+    """Commands in shell code blocks, continuation lines joined, comments dropped."""
+    found, in_shell, pending = [], False, ""
+    for line in text.splitlines():
+        fence = FENCE.match(line.strip())
+        if fence:
+            in_shell = not in_shell and fence.group(1) in ("", "bash", "sh", "shell", "console")
+            pending = ""
+            continue
+        if not in_shell:
+            continue
+        line = pending + line.strip()
+        if line.endswith("\\"):
+            pending = line[:-1] + " "
+            continue
+        pending = ""
+        match = COMMAND.search(line)
+        if match:
+            found.append(match.group(1))
+    return found
+
+
+def _argv(command: str) -> list[str] | None:
+    """The arguments after `adverbnav`, or None for a placeholder like `adverbnav ...`."""
+    words = shlex.split(command.replace("[", " ").replace("]", " "), comments=True)
+    for stop in ("&&", "||", "|", ";", ">", "2>"):
+        if stop in words:
+            words = words[: words.index(stop)]
+    args = words[1:]
+    if not args or args[0] in ("...", "COMMAND"):
+        return None
+    return args
+
+
+def _names_a_command(argv: list[str]) -> bool:
+    """True for a bare command name such as `adverbnav eval-seg` or `adverbnav sim view`."""
+    parser = build_parser()
+    for word in argv:
+        if word.startswith("-"):
+            return False
+        actions = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        if not actions or word not in actions[0].choices:
+            return False
+        parser = actions[0].choices[word]
+    return True
+
+
+def _shown_commands() -> list[tuple[str, str]]:
+    shown = []
+    for path in DOCS:
+        text = path.read_text(encoding="utf-8")
+        commands = _block_commands(text)
+        commands += [m.group(1) for m in INLINE.finditer(text)]
+        shown += [(path.relative_to(ROOT).as_posix(), c) for c in commands]
+    return shown
+
+
+SHOWN = _shown_commands()
+
+
+def test_the_docs_show_commands_at_all():
+    pages = {page for page, _ in SHOWN}
+    assert "README.md" in pages
+    assert len(pages) >= 5, pages
+
+
+@pytest.mark.parametrize(("page", "command"), SHOWN, ids=[f"{p}:{c[:60]}" for p, c in SHOWN])
+def test_a_command_in_the_docs_parses(page, command):
+    argv = _argv(command)
+    if argv is None:
+        pytest.skip("a placeholder, not a command")
+    if _names_a_command(argv):
+        return
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            build_parser().parse_args(argv)
+    except SystemExit as stop:
+        assert stop.code == 0, f"{page}: `{command}` does not parse: {err.getvalue().strip()}"
+
+
+def test_the_checker_rejects_a_wrong_command_name():
+    assert _names_a_command(["eval-seg"])
+    assert _names_a_command(["sim", "view"])
+    assert not _names_a_command(["no-such-command"])
+
+
+def test_the_checker_rejects_a_wrong_option():
+    err = io.StringIO()
+    with pytest.raises(SystemExit) as stop, contextlib.redirect_stderr(err):
+        build_parser().parse_args(_argv("adverbnav run --scenario x --no-such-option 3"))
+    assert stop.value.code == 2
+
+
+def test_the_readme_python_example_runs():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert blocks, "the README shows the public API in a python block"
+    for block in blocks:
+        with contextlib.redirect_stdout(io.StringIO()):
+            exec(compile(block, "README.md", "exec"), {})
