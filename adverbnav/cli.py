@@ -20,7 +20,7 @@ __all__ = ["main"]
 COMMAND_MODULES = (
     "adverbnav.language.commands",
     "adverbnav.eval.commands",
-    "adverbnav.perception.commands",
+    "adverbnav.training.commands",
     "adverbnav.sim.commands",
 )
 
@@ -30,17 +30,17 @@ DEMO_AUDIO = "demo_instruction.wav"
 def _instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
     """(what was said, Plan) from --instruction TEXT or --audio FILE."""
     from adverbnav.errors import InstructionError
-    from adverbnav.language.commands import _Parser, _transcriber
+    from adverbnav.language.commands import open_parser, open_transcriber
 
     if (args.instruction is None) == (args.audio is None):
         raise InstructionError("Give exactly one of --instruction TEXT or --audio FILE.")
     text = args.instruction
     if args.audio is not None:
-        text = _transcriber(args).transcribe(args.audio).text
+        text = open_transcriber(args).transcribe(args.audio).text
         print(f'heard: "{text}"', flush=True)
     if not text or not text.strip():
         raise InstructionError("The instruction is empty; say where and how to drive.")
-    parser = _Parser(args)
+    parser = open_parser(args)
     try:
         return text, parser.parse(text)
     finally:
@@ -50,7 +50,7 @@ def _instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
 def _drive(args: argparse.Namespace, text: str, plan) -> int:
     from pathlib import Path
 
-    from adverbnav.runner import SETTLE_S, RunConfig, run_closed_loop
+    from adverbnav.loop.runner import SETTLE_S, RunConfig, run_closed_loop
 
     print(f'Instruction: "{text}"')
     print(plan.readback(), flush=True)
@@ -101,11 +101,10 @@ def _demo(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from adverbnav import study
-    from adverbnav.language.adverbs import load_speed_config
-    from adverbnav.language.rules import RulesParser
+    from adverbnav.language.factory import ParserSettings, make_parser
+    from adverbnav.loop import study
 
-    parser = RulesParser(load_speed_config(args.config))
+    parser = make_parser(ParserSettings(speed_config=args.config))
     if args.which == "paper2":
         plan = parser.parse(args.instruction or study.PAPER2_INSTRUCTION)
         print(plan.readback(), flush=True)
@@ -157,20 +156,10 @@ def _drive_options(cmd: argparse.ArgumentParser, scenario: str | None) -> None:
     )
     cmd.add_argument("--no-video", action="store_true", help="skip the camera video")
     cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
-    cmd.add_argument(
-        "--parser", choices=("rules", "llm"), default="rules", help="instruction parser"
-    )
-    cmd.add_argument("--llm-url", help="OpenAI-compatible endpoint for --parser llm")
-    cmd.add_argument("--llm-model", help="model name at --llm-url, or a local FILE.gguf")
-    cmd.add_argument(
-        "--prompt", choices=("paper", "json"), default="paper", help="LLM prompt style"
-    )
-    cmd.add_argument(
-        "--llm-key-env", default="ADVERBNAV_LLM_API_KEY", help="variable holding the API key"
-    )
-    from adverbnav.language.commands import _add_asr_options
+    from adverbnav.language.commands import add_asr_options, add_llm_options
 
-    _add_asr_options(cmd)
+    add_llm_options(cmd)
+    add_asr_options(cmd)
     if scenario is not None:
         cmd.set_defaults(scenario=scenario)
 

@@ -32,8 +32,9 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbnav.control import Measurement, Mhe, Mpc, MpcSettings, StageData, Vehicle
+from adverbnav.control import Mhe, Mpc, MpcSettings, StageData, Vehicle
 from adverbnav.control.mpc import pseudo_huber
+from adverbnav.messages import Measurement
 
 DT = 0.1
 TRUE_TRACTION = 0.7

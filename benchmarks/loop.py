@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from adverbnav.language.rules import RulesParser
+from adverbnav.loop.study import PAPER2_INSTRUCTION
 from adverbnav.navigator import Navigator
 from adverbnav.perception.segmenter import TruthAware, create
-from adverbnav.study import PAPER2_INSTRUCTION
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -39,14 +39,16 @@ def main(argv: list[str] | None = None) -> int:
     plan = RulesParser().parse(PAPER2_INSTRUCTION)
     sim = Sim(args.scenario, seed=args.seed)
     segmenter = create(args.segmenter)
-    nav = Navigator(plan, sim.camera, segmenter)
+    oracle = isinstance(segmenter, TruthAware)
+    nav = Navigator(plan, sim.camera, segmenter, check_lookalikes=not oracle)
     obs = sim.reset()
     names = {int(k): v for k, v in CLASSES.items()}
     stages: dict[str, list[float]] = {"simulator": [], "navigator": [], "step": []}
     for _ in range(args.steps):
-        truth = (sim.truth.labels, names, GROUPS) if isinstance(segmenter, TruthAware) else None
+        if oracle:
+            segmenter.provide_truth(sim.truth.labels, names, GROUPS)
         start = time.perf_counter()
-        step = nav.step(obs.image, obs.measurements, obs.t, truth)
+        step = nav.step(obs.image, obs.measurements, obs.t)
         mid = time.perf_counter()
         obs, _ = sim.step(step.u, 0.1)
         end = time.perf_counter()

@@ -297,7 +297,8 @@ def landmarks(
     from dataclasses import replace
 
     from adverbnav.geometry.camera import Camera
-    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings, LookalikeCheck
+    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
+    from adverbnav.perception.lookalike import LookalikeCheck
     from adverbnav.perception.postprocess import pool
     from adverbnav.sim.random_world import random_scenario
     from adverbnav.sim.render import Lighting, Renderer

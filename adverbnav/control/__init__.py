@@ -9,11 +9,10 @@ One ``Vehicle`` (kinematic bicycle, RK4) is built once and given to both.
 
 from adverbnav.control.mhe import Estimate, Mhe, MheSettings
 from adverbnav.control.mpc import Mpc, MpcSettings, MpcSolution, MpcWeights, StageData
-from adverbnav.control.vehicle import Measurement, Vehicle, VehicleParams
+from adverbnav.control.vehicle import Vehicle, VehicleParams
 
 __all__ = [
     "Estimate",
-    "Measurement",
     "Mhe",
     "MheSettings",
     "Mpc",

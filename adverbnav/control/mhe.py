@@ -30,9 +30,10 @@ from typing import Any, Literal
 import casadi as ca
 import numpy as np
 
-from adverbnav.control.mpc import SolverSlot, nlpsol_factory, solver_status
-from adverbnav.control.vehicle import NU, NX, Measurement, Vehicle
+from adverbnav.control.solver import SolverSlot, nlpsol_factory, solver_status
+from adverbnav.control.vehicle import NU, NX, Vehicle
 from adverbnav.errors import ConfigError
+from adverbnav.messages import Measurement
 
 __all__ = ["Estimate", "Mhe", "MheSettings"]
 

@@ -19,30 +19,24 @@ reference, linear far from it), heading alignment on paths, speed toward the cap
 turning toward a direction far from the heading), acceleration, steering angle and steering
 rate. Warm start by shifting; a cold start rolls the model out under pure pursuit.
 
-With ``jit=True`` and a C compiler on the PATH the NLP functions are generated as C, compiled
-with ``-O2`` and cached under the user's cache folder keyed by a hash of the code, so building
-the same problem again loads the library instead of compiling.
+With ``jit=True`` the NLP functions run compiled (``control/solver.py``: code generation and
+the compile cache).
 """
 
 from __future__ import annotations
 
-import hashlib
 import math
-import os
-import shutil
-import subprocess
-import tempfile
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
+from adverbnav.control.mpc_settings import MpcSettings, MpcSolution, MpcWeights, StageData
+from adverbnav.control.references import NREF, stage_references
+from adverbnav.control.solver import SolverSlot, nlpsol_factory, silent_options, solver_status
 from adverbnav.control.vehicle import NU, NX, Vehicle
-from adverbnav.errors import ConfigError, SolverFailed
+from adverbnav.errors import SolverFailed
 
 __all__ = [
     "Mpc",
@@ -50,342 +44,13 @@ __all__ = [
     "MpcSolution",
     "MpcWeights",
     "StageData",
-    "SolverSlot",
-    "build_nlpsol",
-    "cache_dir",
-    "nlpsol_factory",
     "pseudo_huber",
-    "solver_status",
 ]
 
 GRAVITY = 9.81
 """Standard gravity (m/s^2)."""
 
 _NUS = NU + 1  # controls per stage: accel, steer_rate, lateral slack
-_NREF = 7  # per-stage reference: x, y, tangent, speed, along-track weight, heading weight
-
-
-@dataclass(frozen=True)
-class MpcWeights:
-    """Cost weights (dimensionless multipliers of squared SI errors)."""
-
-    cross_track: float = 10.0
-    """Squared cross-track (and, toward a goal point, radial) position error (1/m^2)."""
-    along_track: float = 0.5
-    """Squared along-track error to the moving reference point on a path (1/m^2)."""
-    heading: float = 2.0
-    """Heading misalignment with the path tangent, |(cos yaw, sin yaw) - t|^2."""
-    speed: float = 4.0
-    """Squared error to the reference speed, which rises toward the cap (s^2/m^2)."""
-    accel: float = 0.1
-    """Squared commanded acceleration (s^4/m^2)."""
-    steer: float = 0.1
-    """Squared steering angle (1/rad^2)."""
-    steer_rate: float = 0.5
-    """Squared steering rate (s^2/rad^2)."""
-    huber: float = 1.0
-    """Position errors larger than this grow the cost linearly, not quadratically, which keeps
-    far goals from swamping every other term (m)."""
-    terminal: float = 5.0
-    """Multiplier of the position and heading terms at the last stage."""
-    slack_l1: float = 200.0
-    """Linear penalty on lateral-acceleration excess (s^2/m)."""
-    slack_l2: float = 10.0
-    """Quadratic penalty on lateral-acceleration excess (s^4/m^2)."""
-
-    def __post_init__(self) -> None:
-        for name, value in self.__dict__.items():
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-                raise ConfigError(f"MpcWeights.{name} must be a number >= 0, got {value!r}.")
-        if self.huber <= 0:
-            raise ConfigError(f"MpcWeights.huber must be > 0 m, got {self.huber!r}.")
-
-
-@dataclass(frozen=True)
-class MpcSettings:
-    """What the NMPC solves and how; validated once when the controller is built."""
-
-    horizon: int = 25
-    """Number of shooting stages N."""
-    dt: float = 0.1
-    """Stage length and control period (s)."""
-    weights: MpcWeights = field(default_factory=MpcWeights)
-    """Cost weights."""
-    solver: Literal["fatrop", "ipopt"] = "fatrop"
-    """First solver; with "fatrop", ipopt is the automatic fallback."""
-    fallback: bool = True
-    """Try ipopt when fatrop fails (only meaningful with solver="fatrop")."""
-    jit: bool = True
-    """Compile the first solver's NLP functions to C (-O2, cached) when a C compiler is
-    present; the fallback, rarely needed, runs uncompiled (halves the first build)."""
-    lateral_margin: float = 0.8
-    """Share of the friction limit mu*traction*g the lateral acceleration may use (-)."""
-    nominal_mu: float = 0.9
-    """Tyre-ground friction coefficient on nominal ground (traction 1.0) (-)."""
-    cap_margin: float = 0.05
-    """Speed kept below the cap to absorb state-estimate error; the reference and the bounds
-    use cap - margin (m/s)."""
-    turn_speed: float = 0.5
-    """Lowest reference speed while turning toward a direction far from the heading; the
-    reference speed scales with (1 + cos(heading error)) / 2 above it (m/s)."""
-    brake_share: float = 0.8
-    """Share of the traction-scaled braking the per-stage speed bounds assume (-)."""
-    accel_share: float = 0.5
-    """Share of the traction-scaled acceleration the reference-speed ramp assumes (-)."""
-    stop_decel_share: float = 0.4
-    """Share of the traction-scaled braking used to slow down toward the end of a path (-)."""
-    max_iter: int = 50
-    """Iteration limit of the first solver."""
-    fallback_max_iter: int = 200
-    """Iteration limit of the fallback solver (ipopt)."""
-    tolerance: float = 1e-3
-    """Convergence tolerance of both solvers; in the benchmark 1e-3 left the inputs within
-    about 0.01 m/s^2 of the peer's and needed 4.6 instead of 5.8 iterations a step (-)."""
-    mu_init: float = 1e-3
-    """Initial barrier parameter of fatrop when warm-started from the shifted solution (-)."""
-    cold_mu_init: float = 0.1
-    """Initial barrier parameter of fatrop for a cold start (first step, after a reset) (-)."""
-    cache: str | None = None
-    """Folder for compiled solvers; None uses $ADVERBNAV_CACHE or the user's cache folder."""
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.horizon, int) or self.horizon < 2:
-            raise ConfigError(f"MpcSettings.horizon must be an integer >= 2, got {self.horizon!r}.")
-        checks = {
-            "dt": self.dt,
-            "lateral_margin": self.lateral_margin,
-            "nominal_mu": self.nominal_mu,
-            "brake_share": self.brake_share,
-            "accel_share": self.accel_share,
-            "stop_decel_share": self.stop_decel_share,
-            "tolerance": self.tolerance,
-            "turn_speed": self.turn_speed,
-            "mu_init": self.mu_init,
-            "cold_mu_init": self.cold_mu_init,
-        }
-        for name, value in checks.items():
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                raise ConfigError(f"MpcSettings.{name} must be a positive number, got {value!r}.")
-        for name in ("brake_share", "accel_share", "stop_decel_share"):
-            if getattr(self, name) > 1.0:
-                raise ConfigError(
-                    f"MpcSettings.{name} must lie in (0, 1], got {getattr(self, name)}."
-                )
-        if not (math.isfinite(self.cap_margin) and self.cap_margin >= 0):
-            raise ConfigError(f"MpcSettings.cap_margin must be >= 0 m/s, got {self.cap_margin!r}.")
-        if self.solver not in ("fatrop", "ipopt"):
-            raise ConfigError(
-                f"MpcSettings.solver must be 'fatrop' or 'ipopt', got {self.solver!r}."
-            )
-        if self.max_iter < 1 or self.fallback_max_iter < 1:
-            raise ConfigError("MpcSettings.max_iter and fallback_max_iter must be at least 1.")
-
-
-@dataclass(frozen=True)
-class MpcSolution:
-    """One MPC step: the input to apply now and what the controller expects to happen."""
-
-    u: np.ndarray
-    """Input to apply now: (accel m/s^2, steer_rate rad/s)."""
-    predicted: np.ndarray
-    """Predicted states, shape (N+1, 5), starting at the given state."""
-    status: str
-    """Solver return status, or the reason for a safe stop."""
-    solver: str
-    """Which solver produced ``u``: "fatrop", "ipopt" or "safe_stop"."""
-    solve_ms: float
-    """Wall time of the whole step (ms)."""
-    ok: bool
-    """False when ``u`` is the safe stop."""
-
-
-@dataclass(frozen=True)
-class StageData:
-    """References and bounds of one MPC problem, stage by stage (k = 0..N)."""
-
-    state: np.ndarray
-    """Initial state after clipping the steering angle into its limits."""
-    traction: float
-    """Traction used in the prediction (clipped to [0.1, 1.5])."""
-    points: np.ndarray
-    """Reference positions (N+1, 2) (m)."""
-    tangents: np.ndarray
-    """Unit path tangents at the reference positions (N+1, 2)."""
-    speeds: np.ndarray
-    """Reference speeds (N+1,) (m/s)."""
-    along_weight: float
-    """Weight of the along-track error (the cross-track weight toward a goal point)."""
-    heading_weight: float
-    """Weight of heading misalignment (0 toward a goal point)."""
-    speed_bounds: np.ndarray
-    """Upper speed bounds of stages 1..N (N,) (m/s)."""
-    lateral_limit: float
-    """Soft lateral-acceleration limit (m/s^2)."""
-
-
-def cache_dir(override: str | None = None) -> Path:
-    """Folder that holds compiled solver libraries (created on demand)."""
-    if override:
-        return Path(override)
-    env = os.environ.get("ADVERBNAV_CACHE")
-    if env:
-        return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "adverbnav" / "casadi"
-
-
-def _compiler() -> str | None:
-    return shutil.which("gcc") or shutil.which("cc")
-
-
-def _compile_library(solver: ca.Function, name: str, folder: Path) -> Path | None:
-    """The solver's NLP functions as a shared library, compiled once per hash of their C code.
-
-    A library already in ``folder`` is reused even when no compiler is present; None means
-    no library could be had (no compiler, or compilation failed)."""
-    folder.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=folder) as tmp:
-        generator = ca.CodeGenerator(f"{name}.c", {"with_header": False})
-        generator.add(solver.oracle())
-        for function in solver.get_function():
-            generator.add(solver.get_function(function))
-        generator.generate(tmp + os.sep)
-        source = Path(tmp) / f"{name}.c"
-        flags = ["-O2", "-fPIC", "-shared"]
-        key = hashlib.sha256(
-            source.read_bytes() + " ".join(flags).encode() + ca.__version__.encode()
-        ).hexdigest()
-        library = folder / f"{name}_{key[:20]}.so"
-        if library.exists():
-            return library
-        compiler = _compiler()
-        if compiler is None:
-            return None
-        partial = Path(tmp) / f"{name}.so"
-        result = subprocess.run(
-            [compiler, *flags, str(source), "-o", str(partial), "-lm"],
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        if result.returncode != 0:
-            return None
-        os.replace(partial, library)  # atomic: a concurrent build never sees half a library
-        return library
-
-
-def build_nlpsol(
-    name: str,
-    plugin: str,
-    nlp: dict[str, ca.SX],
-    options: dict[str, Any],
-    jit: bool,
-    cache: str | None = None,
-) -> tuple[ca.Function, bool]:
-    """An ``nlpsol`` for ``nlp``; compiled (and cached) when ``jit`` and a compiler allow.
-
-    Returns the solver and whether it runs compiled code.
-    """
-    make, compiled = nlpsol_factory(name, plugin, nlp, options, jit, cache)
-    return make(), compiled
-
-
-def nlpsol_factory(
-    name: str,
-    plugin: str,
-    nlp: dict[str, ca.SX],
-    options: dict[str, Any],
-    jit: bool,
-    cache: str | None = None,
-) -> tuple[Callable[[], ca.Function], bool]:
-    """Like ``build_nlpsol``, but returns a function that builds a fresh solver each call
-    (cheap from a compiled library), and whether the solvers run compiled code."""
-    plain = ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
-    if jit:
-        try:
-            library = _compile_library(plain, name, cache_dir(cache))
-            loaded = None if library is None else ca.nlpsol(name, plugin, str(library), options)
-        except (OSError, RuntimeError):  # unwritable cache, unloadable library: run plain
-            loaded = None
-        if loaded is not None:
-            compiled = [loaded]
-
-            def make_compiled() -> ca.Function:
-                if compiled:
-                    return compiled.pop()
-                return ca.nlpsol(name, plugin, str(library), options)
-
-            return make_compiled, True
-    first = [plain]
-
-    def make() -> ca.Function:
-        return first.pop() if first else ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
-
-    return make, False
-
-
-class SolverSlot:
-    """A solver that can be replaced by a fresh instance.
-
-    fatrop keeps internal state from one solve to the next (it shapes the iterations of the
-    next solve), which is a warm start for consecutive MPC problems but makes an unrelated
-    problem after ``reset`` depend on history; ``refresh`` rebuilds the solver so that the
-    same inputs after a reset give the same outputs."""
-
-    def __init__(self, plugin: str, make: Callable[[], ca.Function], stateful: bool) -> None:
-        self.plugin = plugin
-        self._make = make
-        self._stateful = stateful
-        self.function = make()
-        self._used = False
-
-    def __call__(self, packed: np.ndarray) -> ca.DM:
-        self._used = True
-        return self.function(packed)
-
-    def stats(self) -> dict[str, Any]:
-        return self.function.stats()
-
-    def refresh(self) -> None:
-        """Replace a used, stateful solver by a fresh one (keeps the old one if that fails)."""
-        if self._stateful and self._used:
-            try:
-                self.function = self._make()
-            except RuntimeError:
-                return
-            self._used = False
-
-
-def solver_status(stats: dict[str, Any]) -> str:
-    """A readable one-line status from an nlpsol's ``stats()``."""
-    done = "converged" if stats.get("success", False) else "did not converge"
-    return f"{done} in {stats.get('iter_count', '?')} iterations ({stats.get('return_status')})"
-
-
-def _silent_options(
-    plugin: str, max_iter: int, tolerance: float, mu_init: float = 0.1
-) -> dict[str, Any]:
-    if plugin == "fatrop":
-        return {
-            "print_time": False,
-            "fatrop": {
-                "print_level": 0,
-                "max_iter": max_iter,
-                "tolerance": tolerance,
-                "mu_init": mu_init,
-            },
-        }
-    return {
-        "print_time": False,
-        "ipopt": {
-            "print_level": 0,
-            "sb": "yes",
-            "max_iter": max_iter,
-            "tol": tolerance,
-            "warm_start_init_point": "yes",
-            "mu_init": 1e-3,
-        },
-    }
 
 
 class Mpc:
@@ -415,7 +80,7 @@ class Mpc:
             )
             built = []
             for mu in mus:
-                options = _silent_options(plugin, max_iter, self.settings.tolerance, mu)
+                options = silent_options(plugin, max_iter, self.settings.tolerance, mu)
                 if plugin == "fatrop":
                     options["structure_detection"] = "auto"
                     options["equality"] = self._equality
@@ -476,7 +141,7 @@ class Mpc:
         xs = [ca.SX.sym(f"x{k}", NX) for k in range(n + 1)]
         us = [ca.SX.sym(f"u{k}", _NUS) for k in range(n)]
         slack_n = ca.SX.sym("s_n")
-        par = ca.SX.sym("p", NX + 1 + _NREF * (n + 1))
+        par = ca.SX.sym("p", NX + 1 + NREF * (n + 1))
         x_init = par[:NX]
         traction = par[NX]
         variables: list[ca.SX] = []
@@ -484,7 +149,7 @@ class Mpc:
         equality: list[bool] = []
         cost = ca.SX(0)
         for k in range(n + 1):
-            ref = par[NX + 1 + _NREF * k : NX + 1 + _NREF * (k + 1)]
+            ref = par[NX + 1 + NREF * k : NX + 1 + NREF * (k + 1)]
             xk = xs[k]
             slack = us[k][NU] if k < n else slack_n
             variables += [xk, us[k] if k < n else slack_n]
@@ -703,7 +368,7 @@ class Mpc:
         p = self.vehicle.params
         n = s.horizon
         cap = max(cap - s.cap_margin, 0.0)
-        refs = _stage_references(
+        refs = stage_references(
             x0,
             path,
             cap,
@@ -731,7 +396,7 @@ class Mpc:
         self, x0: np.ndarray, path: np.ndarray, goal: bool, cap: float, trac: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         data = self._stage_data(x0, path, goal, cap, trac)
-        refs = np.empty((self.settings.horizon + 1, _NREF))
+        refs = np.empty((self.settings.horizon + 1, NREF))
         refs[:, 0:2] = data.points
         refs[:, 2:4] = data.tangents
         refs[:, 4] = data.speeds
@@ -763,7 +428,7 @@ class Mpc:
         dt = self.settings.dt
         p = self.vehicle.params
         guess = np.zeros(self._nw)
-        refs = None if par is None else par[NX + 1 :].reshape(n + 1, _NREF)
+        refs = None if par is None else par[NX + 1 :].reshape(n + 1, NREF)
         x = x0.copy()
         for k in range(n + 1):
             guess[self._x_index[k]] = x
@@ -827,56 +492,3 @@ def _as_float(value: Any) -> float:
         return float(value)
     except (TypeError, ValueError):
         return float("nan")
-
-
-def _stage_references(
-    x0: np.ndarray,
-    path: np.ndarray,
-    cap: float,
-    n: int,
-    dt: float,
-    accel: float,
-    decel: float,
-    turn_speed: float,
-) -> np.ndarray:
-    """Per-stage reference (x, y, tx, ty, v, -, -): points along the path spaced by a speed
-    profile that ramps from the current speed toward the cap and stops at the path's end."""
-    seg = np.diff(path, axis=0)
-    length = np.hypot(seg[:, 0], seg[:, 1])
-    keep = length > 1e-9
-    refs = np.zeros((n + 1, _NREF))
-    if not np.any(keep):
-        refs[:, 0:2] = path[-1]
-        refs[:, 2] = math.cos(x0[2])
-        refs[:, 3] = math.sin(x0[2])
-        return refs
-    starts = path[:-1][keep]
-    seg = seg[keep]
-    length = length[keep]
-    cum = np.concatenate([[0.0], np.cumsum(length)])
-    rel = x0[:2] - starts
-    t = np.clip((rel * seg).sum(axis=1) / length**2, 0.0, 1.0)
-    dist = np.hypot(*(rel - t[:, None] * seg).T)
-    i = int(np.argmin(dist))
-    s_now = cum[i] + t[i] * length[i]
-    total = cum[-1]
-    # turning toward a direction far from the heading is done slowly: the reference speed
-    # scales with (1 + cos(heading error)) / 2, never below turn_speed
-    align = (math.cos(x0[2]) * seg[i, 0] + math.sin(x0[2]) * seg[i, 1]) / length[i]
-    cap = max(min(cap, turn_speed), cap * 0.5 * (1.0 + align))
-    # speed profile: ramp from the current speed toward the cap, then brake to stop at the end
-    # of the path; two fixed-point passes couple the stop limit to the arc lengths it implies
-    ramp = np.minimum(cap, max(float(x0[3]), 0.0) + accel * dt * np.arange(n + 1))
-    ramp[0] = min(cap, max(float(x0[3]), 0.0))
-    speeds = ramp
-    for _ in range(2):
-        arcs = s_now + dt * np.concatenate([[0.0], np.cumsum(speeds[:-1])])
-        speeds = np.minimum(ramp, np.sqrt(2.0 * decel * np.maximum(total - arcs, 0.0)))
-    arcs = np.minimum(s_now + dt * np.concatenate([[0.0], np.cumsum(speeds[:-1])]), total)
-    idx = np.clip(np.searchsorted(cum, arcs, side="right") - 1, 0, len(length) - 1)
-    frac = (arcs - cum[idx]) / length[idx]
-    refs[:, 0:2] = starts[idx] + frac[:, None] * seg[idx]
-    refs[:, 2] = seg[idx, 0] / length[idx]
-    refs[:, 3] = seg[idx, 1] / length[idx]
-    refs[:, 4] = speeds
-    return refs

@@ -22,7 +22,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-__all__ = ["INPUT_NAMES", "NU", "NX", "STATE_NAMES", "Measurement", "Vehicle", "VehicleParams"]
+__all__ = ["INPUT_NAMES", "NU", "NX", "STATE_NAMES", "Vehicle", "VehicleParams"]
 
 NX = 5
 NU = 2
@@ -101,20 +101,3 @@ class Vehicle:
     def step(self, x: np.ndarray, u: np.ndarray, theta: float, dt: float) -> np.ndarray:
         """Numeric RK4 step, for the plant and for tests."""
         return np.asarray(self.step_function(x, u, theta, dt), dtype=float).reshape(NX)
-
-
-@dataclass(frozen=True)
-class Measurement:
-    """One sample of what the robot senses (GNSS/odometry-like); a field is None when that
-    sensor gave nothing at this time (sensors run at different rates)."""
-
-    t: float
-    """Time of the sample (s)."""
-    x: float | None = None
-    """Measured position east (m)."""
-    y: float | None = None
-    """Measured position north (m)."""
-    yaw: float | None = None
-    """Measured heading (rad, counter-clockwise from +x)."""
-    speed: float | None = None
-    """Measured forward speed (m/s)."""

@@ -7,7 +7,7 @@ elsewhere (pixel value = query index, 0 = the first query). The truth is the ima
 ids mapped to query indices (``classmap``); the metrics count the target.
 
 Images are evaluated in chunks by worker processes (spawn-safe; in this process for one
-worker) or by Ray actors (``executor="ray"``). Each finished image's counts are appended to a
+worker) or by Ray workers (``executor="ray"``), through ``adverbnav.parallel``. Each finished image's counts are appended to a
 CSV, so an interrupted run picks up where it stopped: a rerun with the same data set, queries
 and class mapping skips every (segmenter, image) already there.
 """
@@ -19,7 +19,6 @@ import hashlib
 import io
 import json
 import os
-import sys
 import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
@@ -27,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbnav import errors
+from adverbnav import errors, parallel
 from adverbnav.errors import AdverbnavError, ConfigError, DatasetError, ModelError
 from adverbnav.eval.classmap import (
     ClassMap,
@@ -39,6 +38,8 @@ from adverbnav.eval.classmap import (
 )
 from adverbnav.eval.datasets import Sample, open_dataset, read_label_png
 from adverbnav.eval.metrics import Summary, TargetCounts, summarise, target_counts
+from adverbnav.parallel import EXECUTORS
+from adverbnav.progress import progress_bar
 
 __all__ = [
     "EXECUTORS",
@@ -52,7 +53,6 @@ __all__ = [
     "run_evaluation",
 ]
 
-EXECUTORS = ("local", "ray")
 """Where images are evaluated: local worker processes, or a Ray cluster."""
 
 FILE_PREFIX = "file:"
@@ -281,19 +281,21 @@ def _raise_remote(name: str, message: str) -> None:
 _WORKER: _Evaluator | None = None
 
 
-def _init_worker(mapping: LabelMapping, specs: tuple[str, ...], threads: int) -> None:
+def _init_worker(mapping: LabelMapping, specs: tuple[str, ...]) -> None:
     global _WORKER
-    os.environ.setdefault("OMP_NUM_THREADS", str(threads))
     _WORKER = _Evaluator(mapping, specs)
+
+
+def _close_worker() -> None:
+    global _WORKER
+    if _WORKER is not None:
+        _WORKER.close()
+        _WORKER = None
 
 
 def _run_chunk(chunk: list[tuple[Sample, tuple[str, ...]]]) -> tuple:
     if _WORKER is None:
         raise RuntimeError("worker used before its initializer ran")
-    if "torch" in sys.modules:
-        import torch
-
-        torch.set_num_threads(int(os.environ.get("OMP_NUM_THREADS", "1")))
     return _WORKER.evaluate_safely(chunk)
 
 
@@ -456,114 +458,6 @@ def _chunks(
         yield chunk
 
 
-def _run_inline(
-    mapping: LabelMapping, specs: tuple[str, ...], chunks: Iterator, sink: Callable
-) -> None:
-    evaluator = _Evaluator(mapping, specs)
-    try:
-        for chunk in chunks:
-            sink(len(chunk), evaluator.evaluate(chunk))
-    finally:
-        evaluator.close()
-
-
-def _run_processes(
-    mapping: LabelMapping, specs: tuple[str, ...], chunks: Iterator, sink: Callable, workers: int
-) -> None:
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-
-    threads = max(1, (os.cpu_count() or 1) // workers)
-    pool = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=_init_worker,
-        initargs=(mapping, specs, threads),
-    )
-    try:
-        in_flight: dict = {}
-        exhausted = False
-        while True:
-            while not exhausted and len(in_flight) < 2 * workers:
-                chunk = next(chunks, None)
-                if chunk is None:
-                    exhausted = True
-                    break
-                in_flight[pool.submit(_run_chunk, chunk)] = len(chunk)
-            if not in_flight:
-                break
-            finished, _ = wait(in_flight, return_when=FIRST_COMPLETED)
-            for future in finished:
-                outcome = future.result()
-                n = in_flight.pop(future)
-                if outcome[0] == "error":
-                    _raise_remote(outcome[1], outcome[2])
-                sink(n, outcome[1])
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _run_ray(
-    mapping: LabelMapping, specs: tuple[str, ...], chunks: Iterator, sink: Callable, workers: int
-) -> None:
-    try:
-        import ray
-    except ModuleNotFoundError as exc:
-        raise errors.DependencyNotInstalled("ray", "ray") from exc
-
-    started = not ray.is_initialized()
-    if started:
-        ray.init(logging_level="WARNING", log_to_driver=False)
-    actors: list = []
-    try:
-        if workers <= 0:
-            workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
-        actor_class = ray.remote(num_cpus=1)(_Evaluator)
-        actors = [actor_class.remote(mapping, specs) for _ in range(workers)]
-        idle = list(actors)
-        in_flight: dict = {}
-        exhausted = False
-        while True:
-            while not exhausted and idle:
-                chunk = next(chunks, None)
-                if chunk is None:
-                    exhausted = True
-                    break
-                actor = idle.pop()
-                in_flight[actor.evaluate_safely.remote(chunk)] = (actor, len(chunk))
-            if not in_flight:
-                break
-            ready, _ = ray.wait(list(in_flight), num_returns=1)
-            for ref in ready:
-                actor, n = in_flight.pop(ref)
-                idle.append(actor)
-                outcome = ray.get(ref)
-                if outcome[0] == "error":
-                    _raise_remote(outcome[1], outcome[2])
-                sink(n, outcome[1])
-    finally:
-        for actor in actors:
-            ray.kill(actor)
-        if started:
-            ray.shutdown()
-
-
-def _progress(enabled: bool):
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
-
-    console = Console(stderr=True)
-    return Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        console=console,
-        transient=True,
-        disable=not (enabled and console.is_terminal),
-    )
-
-
 def resolve_class_map(path: str | None, kind: str) -> ClassMap:
     """The class map from ``path``, or the reader's shipped default."""
     return load_class_map(path) if path else default_class_map(kind)
@@ -597,23 +491,24 @@ def run_evaluation(settings: EvalSettings) -> EvalResult:
             yield sample
 
     chunks = _chunks(samples(), specs, set(done), _CHUNK)
-    with _progress(settings.progress) as bar:
+    with progress_bar(settings.progress) as bar:
         task = bar.add_task("eval-seg", total=len(dataset))
         bar.update(task, completed=min(len(dataset), resumed // len(specs)))
 
-        def sink(n: int, results: list[ImageResult]) -> None:
-            for result in results:
+        def sink(chunk: list, outcome: tuple) -> None:
+            if outcome[0] == "error":
+                _raise_remote(outcome[1], outcome[2])
+            for result in outcome[1]:
                 done[(result.segmenter, result.key)] = result
             if store is not None:
-                store.append(results)
-            bar.advance(task, n)
+                store.append(outcome[1])
+            bar.advance(task, len(chunk))
 
-        if settings.executor == "ray":
-            _run_ray(mapping, specs, chunks, sink, settings.workers)
-        elif settings.workers == 1:
-            _run_inline(mapping, specs, chunks, sink)
-        else:
-            _run_processes(mapping, specs, chunks, sink, settings.workers)
+        parallel.run(
+            _run_chunk, chunks, workers=settings.workers, executor=settings.executor,
+            setup=_init_worker, setup_args=(mapping, specs), teardown=_close_worker,
+            on_result=sink,
+        )  # fmt: skip
 
     images = tuple(done[(spec, key)] for spec in specs for key in keys)
     if store is not None:

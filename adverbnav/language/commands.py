@@ -5,11 +5,29 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from adverbnav.errors import AdverbnavError, ConfigError, InstructionError
+from adverbnav.language.factory import (
+    PARSERS,
+    InstructionParser,
+    ParserSettings,
+    make_parser,
+    make_transcriber,
+)
 
-__all__ = ["register"]
+if TYPE_CHECKING:
+    from adverbnav.language.speech import AsrSettings, WhisperTranscriber
+
+__all__ = [
+    "add_asr_options",
+    "add_llm_options",
+    "asr_settings",
+    "open_parser",
+    "open_transcriber",
+    "parser_settings",
+    "register",
+]
 
 
 def _add_parser_options(cmd: argparse.ArgumentParser) -> None:
@@ -20,9 +38,14 @@ def _add_parser_options(cmd: argparse.ArgumentParser) -> None:
         help="one line of JSON (default) or a readback",
     )
     cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
+    add_llm_options(cmd)
+
+
+def add_llm_options(cmd: argparse.ArgumentParser) -> None:
+    """The parser choice and the LLM's options (read by :func:`parser_settings`)."""
     cmd.add_argument(
         "--parser",
-        choices=("rules", "llm"),
+        choices=PARSERS,
         default="rules",
         help="embedded rules (default) or an LLM",
     )
@@ -41,7 +64,8 @@ def _add_parser_options(cmd: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_asr_options(cmd: argparse.ArgumentParser) -> None:
+def add_asr_options(cmd: argparse.ArgumentParser) -> None:
+    """Whisper's options (read by :func:`asr_settings`)."""
     cmd.add_argument(
         "--asr-model", help="CTranslate2 Whisper model folder or name (default: bundled tiny.en)"
     )
@@ -53,6 +77,37 @@ def _add_asr_options(cmd: argparse.ArgumentParser) -> None:
     cmd.add_argument("--beam-size", type=int, default=5, help="Whisper beam width (default 5)")
 
 
+def parser_settings(args: argparse.Namespace) -> ParserSettings:
+    """The parser settings the options of :func:`add_llm_options` and ``--config`` name."""
+    from adverbnav.language.llm import LLMSettings
+
+    llm = None
+    if args.parser == "llm":
+        llm = LLMSettings(
+            url=args.llm_url, model=args.llm_model, prompt=args.prompt, api_key_env=args.llm_key_env
+        )
+    return ParserSettings(kind=args.parser, speed_config=args.config, llm=llm)
+
+
+def asr_settings(args: argparse.Namespace) -> AsrSettings:
+    """The Whisper settings the options of :func:`add_asr_options` name."""
+    from adverbnav.language.speech import AsrSettings
+
+    return AsrSettings(
+        model=args.asr_model, vocabulary_bias=not args.no_bias, beam_size=args.beam_size
+    )
+
+
+def open_parser(args: argparse.Namespace) -> InstructionParser:
+    """The parser the options name; an LLM falls back to the rules with a warning."""
+    return make_parser(parser_settings(args), on_fallback=_warn)
+
+
+def open_transcriber(args: argparse.Namespace) -> WhisperTranscriber:
+    """The transcriber the options name, primed with ``--config``'s extra adverbs."""
+    return make_transcriber(asr_settings(args), getattr(args, "config", None))
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     parse = sub.add_parser("parse", help="turn an instruction (text or audio) into a Plan (JSON)")
     parse.add_argument(
@@ -62,19 +117,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--audio", metavar="FILE", help="transcribe this audio file and parse what was said"
     )
     _add_parser_options(parse)
-    _add_asr_options(parse)
+    add_asr_options(parse)
     parse.set_defaults(func=_parse)
 
     transcribe = sub.add_parser("transcribe", help="print the text spoken in an audio file")
     transcribe.add_argument("file", help="WAV, FLAC, MP3 or OGG file")
-    _add_asr_options(transcribe)
+    add_asr_options(transcribe)
     transcribe.set_defaults(func=_transcribe)
 
     listen = sub.add_parser(
         "listen", help="record an instruction from the microphone and print its Plan"
     )
     _add_parser_options(listen)
-    _add_asr_options(listen)
+    add_asr_options(listen)
     listen.add_argument("--max-seconds", type=float, default=30.0, help="longest recording (s)")
     listen.add_argument(
         "--silence-seconds",
@@ -95,59 +150,6 @@ def _warn(message: str) -> None:
     print(f"adverbnav: warning: {message}", file=sys.stderr, flush=True)
 
 
-class _Parser:
-    """The text parser a command asked for; the LLM is loaded once for all instructions."""
-
-    def __init__(self, args: argparse.Namespace) -> None:
-        from adverbnav.language.adverbs import load_speed_config
-
-        config = load_speed_config(args.config)
-        self._llm = None
-        if args.parser == "llm":
-            from adverbnav.language.llm import LLMSettings, make_llm_parser
-
-            settings = LLMSettings(
-                url=args.llm_url,
-                model=args.llm_model,
-                prompt=args.prompt,
-                api_key_env=args.llm_key_env,
-            )
-            self._llm = make_llm_parser(settings, config, on_fallback=_warn)
-        else:
-            from adverbnav.language.rules import RulesParser
-
-            self._rules = RulesParser(config)
-
-    def parse(self, text: str) -> Any:
-        if self._llm is None:
-            return self._rules.parse(text)
-        return self._llm.parse(text)
-
-    def close(self) -> None:
-        if self._llm is not None:
-            self._llm.close()
-
-
-def _transcriber(args: argparse.Namespace) -> Any:
-    """The process-wide Whisper model, primed with the config's extra adverbs if any."""
-    from adverbnav.language.speech import AsrSettings, shared_transcriber
-
-    words: tuple[str, ...] = ()
-    if getattr(args, "config", None):
-        from adverbnav.language.adverbs import load_speed_config
-
-        words = tuple(load_speed_config(args.config).words)
-    if args.beam_size < 1:
-        raise ConfigError(f"--beam-size must be 1 or more, not {args.beam_size}.")
-    settings = AsrSettings(
-        model=args.asr_model,
-        vocabulary_bias=not args.no_bias,
-        bias_words=words,
-        beam_size=args.beam_size,
-    )
-    return shared_transcriber(settings)
-
-
 def _empty() -> InstructionError:
     return InstructionError(
         "The instruction is empty; say where and how to drive, e.g. 'go slowly on the dirt road'."
@@ -164,10 +166,10 @@ def _parse(args: argparse.Namespace) -> int:
         from adverbnav.language.speech import load_audio
 
         samples = load_audio(args.audio)  # bad audio is reported before the model loads
-        transcript = _transcriber(args).transcribe(samples, name=f"'{args.audio}'")
+        transcript = open_transcriber(args).transcribe(samples, name=f"'{args.audio}'")
         print(f"heard: {transcript.text}", file=sys.stderr, flush=True)
         text = transcript.text
-    parser = _Parser(args)
+    parser = open_parser(args)
     try:
         if text is None and args.text == "-":
             for line in sys.stdin:
@@ -188,7 +190,7 @@ def _transcribe(args: argparse.Namespace) -> int:
     from adverbnav.language.speech import load_audio
 
     samples = load_audio(args.file)  # bad audio is reported before the model loads
-    print(_transcriber(args).transcribe(samples, name=f"'{args.file}'").text)
+    print(open_transcriber(args).transcribe(samples, name=f"'{args.file}'").text)
     return 0
 
 
@@ -205,9 +207,9 @@ def _listen(args: argparse.Namespace) -> int:
         )
     settings = RecordSettings(max_s=args.max_seconds, silence_s=args.silence_seconds, device=device)
     samples = record(settings, wait_for_enter=not args.no_enter)
-    transcript = _transcriber(args).transcribe(samples, name="from the microphone")
+    transcript = open_transcriber(args).transcribe(samples, name="from the microphone")
     print(f"heard: {transcript.text}", file=sys.stderr, flush=True)
-    parser = _Parser(args)
+    parser = open_parser(args)
     try:
         print(_render(parser.parse(transcript.text), args.format))
     finally:

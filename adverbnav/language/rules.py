@@ -296,10 +296,6 @@ def _normalize(text: str) -> str:
     return re.sub(r"[ \t\r\f\v]+", " ", text).strip()
 
 
-def _words(text: str) -> list[str]:
-    return re.findall(r"[\w']+|/", text)
-
-
 def _noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
     """The noun phrase at the start of ``text`` and the number of characters it used."""
     phrase: list[str] = []

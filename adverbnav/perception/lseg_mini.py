@@ -8,7 +8,7 @@ giving 64-d unit pixel embeddings at 1/2 of a 160x120 internal input, and a lear
 Linear(384->64) maps text into that space; logits = learned scale x cosine.
 
 The trained network (image encoder, text projection and scale; built and trained in
-:mod:`adverbnav.perception.train`) is one ONNX file: inputs ``image`` (uint8 [1, 120, 160, 3]
+:mod:`adverbnav.training`) is one ONNX file: inputs ``image`` (uint8 [1, 120, 160, 3]
 RGB) and ``text`` (float32 [Q, 384] MiniLM embeddings), output ``probs`` (float32
 [1, Q, 60, 80], softmax over Q). Probabilities are upsampled bilinearly to the frame size
 (a convex combination, so they still sum to 1 over the queries).

@@ -6,7 +6,8 @@
                                        |
                          Sim.step -> Observation (image, measurements) + events
 
-The navigator never imports this package; it sees only what ``Observation`` holds.
+The navigator never imports this package; it sees only what
+``adverbnav.messages.Observation`` holds.
 """
 
 import importlib
@@ -16,7 +17,6 @@ _EXPORTS = {
     "CLASSES": "adverbnav.sim.classes",
     "GROUPS": "adverbnav.sim.classes",
     "Event": "adverbnav.sim.env",
-    "Observation": "adverbnav.sim.env",
     "Sim": "adverbnav.sim.env",
     "SimConfig": "adverbnav.sim.env",
     "Truth": "adverbnav.sim.env",
@@ -40,7 +40,6 @@ __all__ = [
     "CLASSES",
     "GROUPS",
     "Event",
-    "Observation",
     "Scenario",
     "Sim",
     "SimConfig",

@@ -51,14 +51,15 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbnav.control.vehicle import NX, Measurement, Vehicle, VehicleParams
+from adverbnav.control.vehicle import NX, Vehicle, VehicleParams
 from adverbnav.geometry.camera import Camera, CameraConfig
+from adverbnav.messages import Measurement, Observation
 from adverbnav.sim.classes import Material
 from adverbnav.sim.plant import Plant, PlantConfig
 from adverbnav.sim.render import Lighting, RenderConfig, Renderer
 from adverbnav.sim.world import Scenario, World, WorldObject, load_scenario
 
-__all__ = ["Event", "Observation", "Sim", "SimConfig", "Truth"]
+__all__ = ["Event", "Sim", "SimConfig", "Truth"]
 
 TERMINAL = ("collision", "off_traversable", "skid_off", "stuck", "timeout", "goal")
 
@@ -109,18 +110,6 @@ class Event:
     @property
     def terminal(self) -> bool:
         return self.kind in TERMINAL
-
-
-@dataclass
-class Observation:
-    """What the robot senses."""
-
-    image: np.ndarray | None
-    """Camera frame, RGB uint8 (H, W, 3); None when rendering is off."""
-    measurements: list[Measurement]
-    """Sensor samples since the last step, oldest first."""
-    t: float
-    """Simulated time (s)."""
 
 
 @dataclass

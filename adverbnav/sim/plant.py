@@ -22,8 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adverbnav.control.vehicle import NX, Measurement, Vehicle
-from adverbnav.sim.classes import MATERIALS, Material
+from adverbnav.control.vehicle import NX, Vehicle
+from adverbnav.messages import Measurement
+from adverbnav.sim.classes import Material
 
 __all__ = ["G", "Plant", "PlantConfig", "PlantStep"]
 
@@ -176,8 +177,3 @@ class Plant:
         if spd:
             ms = float(max(0.0, x[3] + r.normal(0.0, cfg.speed_std)))
         return Measurement(t=round(self.t, 9), x=mx, y=my, yaw=myaw, speed=ms)
-
-
-def nominal_ground() -> Material:
-    """Asphalt, for tests of the plant alone."""
-    return MATERIALS["asphalt road"]

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from adverbnav.control import Measurement, Mhe, MheSettings, Vehicle
+from adverbnav.control import Mhe, MheSettings, Vehicle
 from adverbnav.errors import ConfigError
+from adverbnav.messages import Measurement
 
 TRUE_THETA = 0.7
 DT = 0.1

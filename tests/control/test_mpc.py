@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from adverbnav.control import Mpc, MpcSettings, MpcWeights, Vehicle
-from adverbnav.control.mpc import cache_dir
+from adverbnav.control.solver import cache_dir
 from adverbnav.errors import ConfigError
 
 TRACTION = 0.7

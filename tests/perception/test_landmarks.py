@@ -8,14 +8,12 @@ import pytest
 from adverbnav.errors import ConfigError
 from adverbnav.geometry.camera import Camera
 from adverbnav.perception.landmarks import (
-    LOOKALIKES,
     LandmarkDetector,
     LandmarkSettings,
-    LookalikeCheck,
     find_blob,
-    named_object,
     typical_height_m,
 )
+from adverbnav.perception.lookalike import LOOKALIKES, LookalikeCheck, named_object
 
 H, W = 240, 320
 
@@ -275,7 +273,7 @@ def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
         LandmarkSettings(min_lead=1.5)
 
 
-def _tent_frame():
+def tent_frame():
     """A rendered frame of a blue tent beside a road, 12 m ahead, and the tent's true pixels."""
     from adverbnav.sim.classes import CLASS_IDS
     from adverbnav.sim.render import Renderer
@@ -298,7 +296,7 @@ def _tent_frame():
 def test_lseg_mini_does_not_take_a_blue_tent_for_a_parked_car_beside_the_other_objects():
     from adverbnav.perception.lseg_mini import LSegMini
 
-    image, tent = _tent_frame()
+    image, tent = tent_frame()
     assert tent.sum() > 500
     segmenter = LSegMini()
     assert LookalikeCheck(segmenter, "parked car")(image, tent) < LandmarkSettings().min_lead

@@ -16,7 +16,7 @@ from adverbnav.perception.lseg_mini import (
     LSegMiniSettings,
 )
 from adverbnav.perception.segmenter import Segmenter, create
-from adverbnav.perception.train import LSegNet, export_onnx
+from adverbnav.training.network import LSegNet, export_onnx
 
 
 @pytest.fixture(scope="module")
@@ -96,8 +96,8 @@ def test_bad_inputs_give_clear_errors(random_net, tmp_path):
         LSegMini(LSegMiniSettings(weights=junk))
 
 
-@pytest.mark.skipif(not DEFAULT_WEIGHTS.is_file(), reason="no shipped weights yet")
 def test_shipped_weights_segment_a_simulated_road_scene():
+    assert DEFAULT_WEIGHTS.is_file()  # they ship in the package
     from adverbnav.sim.classes import GROUPS, class_id
     from adverbnav.sim.dataset import generate_frames
 
@@ -113,7 +113,6 @@ def test_shipped_weights_segment_a_simulated_road_scene():
     assert dice and np.mean(dice) > 0.85
 
 
-@pytest.mark.skipif(not DEFAULT_WEIGHTS.is_file(), reason="no shipped weights yet")
 def test_shipped_weights_are_small_and_know_every_listed_phrase_without_minilm():
     from adverbnav.perception import synonyms
     from adverbnav.perception.lseg_mini import text_cache_path

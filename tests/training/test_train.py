@@ -8,13 +8,16 @@ import numpy as np
 import pytest
 
 from adverbnav.errors import ConfigError
-from adverbnav.perception import commands, synonyms
+from adverbnav.perception import synonyms
 from adverbnav.perception.lseg_mini import LSegMini, LSegMiniSettings, text_cache_path
-from adverbnav.perception.train import LabelSetSampler, TrainSettings, render_frames, train
+from adverbnav.training import commands
+from adverbnav.training.labels import LabelSetSampler
+from adverbnav.training.sources import SimFrames, open_source
+from adverbnav.training.train import TrainSettings, label_set_loss, train
 
 
 def _run(argv: list[str]) -> int:
-    """Run a perception subcommand the way adverbnav's CLI does."""
+    """Run a training subcommand the way adverbnav's CLI does."""
     parser = argparse.ArgumentParser(prog="adverbnav")
     commands.register(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
@@ -23,7 +26,7 @@ def _run(argv: list[str]) -> int:
 
 @pytest.fixture(scope="module")
 def frames():
-    return render_frames(12, seed=4242, frames_per_world=12)
+    return SimFrames(frames_per_world=12).frames(12, seed=4242)
 
 
 def test_rendered_frames_have_the_network_input_size(frames):
@@ -85,7 +88,7 @@ def test_a_few_training_steps_reduce_nothing_to_nan_and_are_reproducible(frames,
     seg = LSegMini(LSegMiniSettings(weights=first.weights))
     scores = seg.segment(frames.images[0], ["sandy road", "other"])
     assert scores.shape == (2, 120, 160)
-    assert "adverbnav.perception" not in seg.metadata.get("command", "")
+    assert "adverbnav.training" not in seg.metadata.get("command", "")
 
 
 def test_train_seg_command_writes_weights_and_text_cache(tmp_path, capsys):
@@ -134,17 +137,52 @@ def test_balanced_loss_weighs_a_small_class_up_and_off_is_plain_cross_entropy():
     import torch
     from torch.nn import functional as F
 
-    from adverbnav.perception.train import _loss
-
     target = torch.zeros(1, 10, 10, dtype=torch.long)
     target[0, :2, :2] = 1  # a 4-pixel landmark among 96 road pixels
     target[0, 9, 9] = -100  # not scored
     logits = torch.zeros(1, 2, 10, 10)
     logits[0, 0] = 3.0  # confident road everywhere: right on the road, wrong on the landmark
-    plain = _loss(logits, target, TrainSettings())
+    plain = label_set_loss(logits, target, TrainSettings())
     assert plain == pytest.approx(float(F.cross_entropy(logits, target, ignore_index=-100)))
-    balanced = _loss(logits, target, TrainSettings(balance=0.5))
+    balanced = label_set_loss(logits, target, TrainSettings(balance=0.5))
     assert balanced > 1.5 * plain  # the missed landmark now weighs as much as it should
     # the unscored pixel never counts, whatever its logits
     logits[0, :, 9, 9] = torch.tensor([-50.0, 50.0])
-    assert _loss(logits, target, TrainSettings(balance=0.5)) == pytest.approx(float(balanced))
+    assert label_set_loss(logits, target, TrainSettings(balance=0.5)) == pytest.approx(
+        float(balanced)
+    )
+
+
+def test_sharded_rendering_does_not_depend_on_the_worker_count():
+    two = SimFrames(frames_per_world=2, workers=2).frames(44, seed=3)
+    three = SimFrames(frames_per_world=2, workers=3).frames(44, seed=3)
+    assert two.images.shape == (44, 120, 160, 3)
+    assert np.array_equal(two.images, three.images) and np.array_equal(two.labels, three.labels)
+    assert two.negatives["terrain"] and two.negatives["landmark"]
+
+
+def test_a_folder_data_set_gives_the_frames_it_holds(tmp_path):
+    from adverbnav.sim.dataset import export_dataset
+
+    folder = export_dataset(tmp_path / "data", 5, seed=11)
+    sim = SimFrames(frames_per_world=48).frames(5, seed=11)
+    read = open_source(f"folder:{folder}").frames(5, seed=0)
+    assert read.images.shape == sim.images.shape and read.class_names == sim.class_names
+    # a seeded order of the same frames: every frame read is one the simulator rendered
+    for image, labels in zip(read.images, read.labels, strict=True):
+        match = [i for i in range(5) if np.array_equal(labels, sim.labels[i])]
+        assert match and np.abs(image.astype(int) - sim.images[match[0]]).max() <= 1
+    settings = TrainSettings(
+        n_images=4, epochs=1, batch_size=2, max_steps=1, data=f"folder:{folder}"
+    )
+    result = train(tmp_path / "f.onnx", settings, log=lambda message: None)
+    assert result.steps == 1 and np.isfinite(result.final_loss)
+
+
+def test_an_unknown_frame_source_is_one_sentence(tmp_path):
+    from adverbnav.errors import DatasetError
+
+    with pytest.raises(DatasetError, match="sim:N"):
+        open_source("sim:40")
+    with pytest.raises(DatasetError):
+        open_source(f"folder:{tmp_path / 'missing'}")

@@ -7,7 +7,8 @@
   stays on the asphalt road that is blocked further on.
 - ``paper1``: the long loop for H simulated hours, counting failures, distance and laps.
 
-Runs go to local worker processes (``--workers``) or to a Ray cluster (``--executor ray``).
+Runs go to local worker processes (``--workers``) or to a Ray cluster (``--executor ray``)
+through ``adverbnav.parallel``.
 """
 
 from __future__ import annotations
@@ -16,12 +17,11 @@ import json
 import os
 from collections import Counter
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
-from adverbnav.errors import ConfigError, DependencyNotInstalled
+from adverbnav import parallel
+from adverbnav.errors import ConfigError
 from adverbnav.plan import Leg, Plan
 
 __all__ = ["PAPER1_INSTRUCTION", "PAPER2_INSTRUCTION", "VARIANTS", "ablate", "paper1", "paper2"]
@@ -54,7 +54,7 @@ def ablate(plan: Plan, variant: str, cruise: float = 3.0) -> Plan:
 def _run_one(job: dict[str, Any]) -> dict[str, Any]:
     """One seeded run in a worker; returns its summary (no folder, plots or video)."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    from adverbnav.runner import RunConfig, run_closed_loop
+    from adverbnav.loop.runner import RunConfig, run_closed_loop
 
     plan = Plan.from_dict(job["plan"])
     config = RunConfig(
@@ -64,49 +64,6 @@ def _run_one(job: dict[str, Any]) -> dict[str, Any]:
     summary = run_closed_loop(plan, config).summary
     summary["variant"] = job.get("variant")
     return summary
-
-
-def _map(
-    jobs: list[dict[str, Any]], workers: int, executor: str, on_done: Callable[[dict], None]
-) -> list[dict]:
-    if executor == "ray":
-        try:
-            import ray
-        except ImportError:
-            raise DependencyNotInstalled("ray", "ray") from None
-        started = not ray.is_initialized()
-        if started:
-            ray.init(
-                address=os.environ.get("RAY_ADDRESS"), include_dashboard=False, log_to_driver=False
-            )
-        try:
-            remote = ray.remote(_run_one)
-            pending = [remote.remote(job) for job in jobs]
-            results = []
-            while pending:
-                done, pending = ray.wait(pending, num_returns=1)
-                result = ray.get(done[0])
-                on_done(result)
-                results.append(result)
-            return results
-        finally:
-            if started:
-                ray.shutdown()
-    if executor != "local":
-        raise ConfigError(f"Unknown executor '{executor}'; use 'local' or 'ray'.")
-    if workers <= 1:
-        results = []
-        for job in jobs:
-            result = _run_one(job)
-            on_done(result)
-            results.append(result)
-        return results
-    results = []
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        for result in pool.map(_run_one, jobs):
-            on_done(result)
-            results.append(result)
-    return results
 
 
 def paper2(
@@ -128,7 +85,10 @@ def paper2(
          "scenario": scenario, "segmenter": segmenter}
         for v in variants for k in range(seeds)
     ]  # fmt: skip
-    results = _map(jobs, workers, executor, on_done)
+    results = parallel.run(
+        _run_one, jobs, workers=workers, executor=executor,
+        on_result=lambda _, summary: on_done(summary),
+    )  # fmt: skip
     table: dict[str, Any] = {}
     for variant in variants:
         runs = [r for r in results if r["variant"] == variant]
@@ -152,7 +112,7 @@ def paper1(
     on_done: Callable[[dict], None] = lambda _: None,
 ) -> dict[str, Any]:
     """Drive the long loop for ``hours`` of simulated time; one run, restarted after a failure."""
-    from adverbnav.runner import RunConfig, run_closed_loop
+    from adverbnav.loop.runner import RunConfig, run_closed_loop
 
     if hours <= 0:
         raise ConfigError(f"--hours must be positive, not {hours}.")

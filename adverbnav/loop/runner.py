@@ -2,7 +2,8 @@
 
 The runner is the only place where the navigator and the simulator meet: it hands the
 navigator the camera frame and the measurements a robot would get, applies the command to the
-simulated car, and records both the true and the estimated state. The run folder holds
+simulated car, and records both the true and the estimated state. A segmenter that is handed
+the true labels (the oracle) gets them here, before each step, never through the navigator. The run folder holds
 ``plan.json``, ``trajectory.csv``, ``events.json``, ``summary.json``, ``topview.png``,
 ``speed.png`` and a short camera + segmentation video. It is written under a ``.partial`` name
 and renamed when complete, also after a failure or Ctrl-C.
@@ -22,9 +23,11 @@ from typing import Any
 
 import numpy as np
 
-from adverbnav.navigator import Navigator, NavigatorSettings, NavStep
+from adverbnav.messages import NavStep, Status
+from adverbnav.navigator import Navigator, NavigatorSettings
 from adverbnav.perception.segmenter import Segmenter, TruthAware, create
 from adverbnav.plan import Plan
+from adverbnav.progress import progress_bar
 
 __all__ = ["RunConfig", "RunResult", "run_closed_loop"]
 
@@ -86,7 +89,8 @@ def run_closed_loop(
     sim = Sim(config.scenario, seed=config.seed)
     seg = segmenter or create(config.segmenter)
     names = {int(k): v for k, v in CLASSES.items()}
-    nav = Navigator(plan, sim.camera, seg, config.navigator)
+    oracle = isinstance(seg, TruthAware)
+    nav = Navigator(plan, sim.camera, seg, config.navigator, check_lookalikes=not oracle)
     recorder = _Recorder(config)
     interrupted = False
     stop_reason = None
@@ -94,16 +98,19 @@ def run_closed_loop(
     nav.reset()
     limit = config.max_time_s or sim.scenario.time_limit_s or 3600.0
     steps = int(math.ceil(limit / config.dt))
-    progress = _Progress(config.progress, steps, config.scenario)
+    bar = progress_bar(config.progress)
+    task = bar.add_task(Path(config.scenario).stem, total=steps)
+    bar.start()
     try:
         for _ in range(steps):
-            truth = (sim.truth.labels, names, GROUPS) if isinstance(seg, TruthAware) else None
+            if oracle:
+                seg.provide_truth(sim.truth.labels, names, GROUPS)
             started = time.perf_counter()
-            step = nav.step(obs.image, obs.measurements, obs.t, truth)
+            step = nav.step(obs.image, obs.measurements, obs.t)
             nav_ms = (time.perf_counter() - started) * 1e3
-            obs, sim_events = sim.step(step.u, config.dt)
+            obs, sim_events = sim.step(step.command.array(), config.dt)
             recorder.record(obs, sim, step, sim_events, nav_ms, plan.legs[step.leg].speed)
-            progress.advance()
+            bar.advance(task)
             if sim.done or nav.finished:
                 break
         else:
@@ -111,7 +118,7 @@ def run_closed_loop(
     except KeyboardInterrupt:
         interrupted = True
     finally:
-        progress.close()
+        bar.stop()
         if segmenter is None:
             seg.close()
     summary = recorder.summary(plan, sim, nav, interrupted, stop_reason)
@@ -157,7 +164,7 @@ class _Recorder:
         est = step.state
         self.rows.append([
             round(float(obs.t), 4), *np.round(truth[:5], 5), *np.round(est[:5], 5),
-            round(step.theta, 4), round(float(step.u[0]), 4), round(float(step.u[1]), 4),
+            round(step.theta, 4), round(step.command.accel, 4), round(step.command.steer_rate, 4),
             step.leg, round(step.speed_cap, 4), leg_speed, getattr(sim.truth, "material", ""),
         ])  # fmt: skip
         for name, value in step.timings_ms.items():
@@ -197,12 +204,12 @@ class _Recorder:
         reached_goal = any(
             e["source"] == "simulator" and e.get("kind") == "goal" for e in self.events
         )
-        nav_failed = nav.status.startswith("failed")
-        stopped_at_landmark = nav.status == "stopped" and plan.legs[-1].until is not None
+        nav_failed = nav.status is Status.FAILED
+        stopped_at_landmark = nav.status is Status.STOPPED and plan.legs[-1].until is not None
         if sim_failures:
             cause = str(sim_failures[0].get("kind"))
         elif nav_failed:
-            cause = nav.status.removeprefix("failed: ")
+            cause = nav.failure
         elif interrupted:
             cause = "interrupted"
         elif not (reached_goal or stopped_at_landmark):
@@ -232,7 +239,7 @@ class _Recorder:
             "failure_detail": (
                 sim_failures[0].get("cause")
                 if sim_failures
-                else (nav.status if nav_failed else None)
+                else (f"failed: {nav.failure}" if nav_failed else None)
             ),
             "time_s": float(rows[-1, 0]) if len(rows) else 0.0,
             "distance_m": distance,
@@ -267,16 +274,16 @@ class _Recorder:
             json.dumps(summary, indent=2, default=_jsonable) + "\n"
         )
         if self.config.plots:
-            from adverbnav import runplots
+            from adverbnav.loop import plots
 
-            runplots.top_view(
+            plots.top_view(
                 partial / "topview.png", sim, self.rows, self.leg_switch_points, self.failure_points
             )
-            runplots.speed_plot(partial / "speed.png", self.rows, plan)
+            plots.speed_plot(partial / "speed.png", self.rows, plan)
         if self.config.video and self.frames:
-            from adverbnav import runplots
+            from adverbnav.loop import plots
 
-            runplots.write_video(
+            plots.write_video(
                 partial / "video.mp4",
                 self.frames,
                 fps=max(1, int(round(1 / (self.config.dt * self.config.video_every)))),
@@ -347,30 +354,3 @@ def _overlay(image: np.ndarray, step: NavStep) -> np.ndarray:
             colours[class_map == index] = colour
     blended = (0.5 * image + 0.5 * colours).astype(np.uint8)
     return np.concatenate([image, blended], axis=1)
-
-
-class _Progress:
-    """A rich progress bar, or nothing when switched off."""
-
-    def __init__(self, enabled: bool, total: int, label: str) -> None:
-        self._bar = None
-        if enabled:
-            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
-            self._bar = Progress(
-                TextColumn("[bold]{task.description}"),
-                BarColumn(),
-                TextColumn("{task.completed}/{task.total} steps"),
-                TimeElapsedColumn(),
-                transient=True,
-            )
-            self._bar.start()
-            self._task = self._bar.add_task(Path(label).stem, total=total)
-
-    def advance(self) -> None:
-        if self._bar is not None:
-            self._bar.advance(self._task)
-
-    def close(self) -> None:
-        if self._bar is not None:
-            self._bar.stop()

@@ -1,10 +1,11 @@
-"""Subcommands of perception: ``train-seg`` (train and export ``lseg-mini``)."""
+"""Subcommands of training: ``train-seg`` (train and export ``lseg-mini``)."""
 
 from __future__ import annotations
 
 import argparse
 
 from adverbnav.errors import ConfigError
+from adverbnav.parallel import EXECUTORS
 
 __all__ = ["register"]
 
@@ -37,14 +38,22 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--terrain-negatives", str(args.terrain_negatives)]
     if args.landmark_negatives:
         line += ["--landmark-negatives", str(args.landmark_negatives)]
+    if args.data != "sim":
+        line += ["--data", args.data]
+    if args.workers != 1:
+        line += ["--workers", str(args.workers)]
+    if args.executor != "local":
+        line += ["--executor", args.executor]
     return line
 
 
 def _train_seg(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from adverbnav.perception.train import TrainSettings, train
+    from adverbnav.training.train import TrainSettings, train
 
+    if args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {args.workers}.")
     if args.max_steps is not None and args.max_steps < 1:
         raise ConfigError(f"--max-steps must be at least 1, got {args.max_steps}.")
     if not 0.0 <= args.balance <= 2.0:
@@ -67,6 +76,9 @@ def _train_seg(args: argparse.Namespace) -> int:
         balance=args.balance,
         terrain_negatives=args.terrain_negatives,
         landmark_negatives=args.landmark_negatives,
+        data=args.data,
+        render_workers=args.workers,
+        executor=args.executor,
     )
     result = train(Path(args.out), settings, command=_command_line(args))
     print(
@@ -80,10 +92,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add ``train-seg`` to the CLI."""
     cmd = sub.add_parser(
         "train-seg",
-        help="train the lseg-mini segmenter on simulator frames and export it to ONNX",
+        help="train the lseg-mini segmenter (on simulator frames by default) and export it to ONNX",
     )
+    cmd.add_argument(
+        "--data",
+        default="sim",
+        help="frames: sim (default), folder:DIR, rugd:DIR, rellis:DIR or goose:DIR",
+    )
+    cmd.add_argument(
+        "--workers", type=int, default=1, help="processes rendering simulator frames (default 1)"
+    )
+    cmd.add_argument("--executor", choices=EXECUTORS, default="local", help="local or ray")
     cmd.add_argument("--out", required=True, help="the .onnx file to write")
-    cmd.add_argument("--n-images", type=int, default=8000, help="frames to render (default 8000)")
+    cmd.add_argument("--n-images", type=int, default=8000, help="frames to train on (default 8000)")
     cmd.add_argument("--epochs", type=int, default=2, help="passes over the frames (default 2)")
     cmd.add_argument("--seed", type=int, default=0, help="seed of worlds, labels and weights")
     cmd.add_argument("--batch-size", type=int, default=16, help="images per step (default 16)")
@@ -97,16 +118,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=0.0,
         help="class balance: pixel weight = (query's share of the image) ** -B (default 0: off)",
     )
-    cmd.add_argument(
-        "--terrain-negatives",
-        type=float,
-        default=0.0,
-        help="share of label sets that also name every terrain material not in view (default 0)",
-    )
-    cmd.add_argument(
-        "--landmark-negatives",
-        type=float,
-        default=0.0,
-        help="share of label sets that also name every landmark not in view (default 0)",
-    )
+    for kind, what in (("terrain", "terrain material"), ("landmark", "landmark")):
+        cmd.add_argument(
+            f"--{kind}-negatives",
+            type=float,
+            default=0.0,
+            help=f"share of label sets that also name every {what} not in view (default 0)",
+        )
     cmd.set_defaults(func=_train_seg)

@@ -1,0 +1,183 @@
+"""The solver plumbing the MPC and the MHE share: code generation, the compile cache, nlpsol.
+
+With ``jit`` and a C compiler on the PATH, an NLP's functions are generated as C, compiled with
+``-O2`` and cached under the user's cache folder (``ADVERBNAV_CACHE``, else
+``$XDG_CACHE_HOME/adverbnav/casadi``) keyed by a hash of the code, the flags and the casadi
+version, so building the same problem again loads the library instead of compiling. A
+library is written under a temporary name and renamed, so a concurrent build never loads half
+of one. Without a compiler (or when compiling fails) the solver runs uncompiled.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+__all__ = [
+    "SolverSlot",
+    "cache_dir",
+    "compile_library",
+    "compiler_path",
+    "nlpsol_factory",
+    "silent_options",
+    "solver_status",
+]
+
+
+def cache_dir(override: str | None = None) -> Path:
+    """Folder that holds compiled solver libraries (created on demand)."""
+    if override:
+        return Path(override)
+    env = os.environ.get("ADVERBNAV_CACHE")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "adverbnav" / "casadi"
+
+
+def compiler_path() -> str | None:
+    return shutil.which("gcc") or shutil.which("cc")
+
+
+def compile_library(solver: ca.Function, name: str, folder: Path) -> Path | None:
+    """The solver's NLP functions as a shared library, compiled once per hash of their C code.
+
+    A library already in ``folder`` is reused even when no compiler is present; None means
+    no library could be had (no compiler, or compilation failed)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=folder) as tmp:
+        generator = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+        generator.add(solver.oracle())
+        for function in solver.get_function():
+            generator.add(solver.get_function(function))
+        generator.generate(tmp + os.sep)
+        source = Path(tmp) / f"{name}.c"
+        flags = ["-O2", "-fPIC", "-shared"]
+        key = hashlib.sha256(
+            source.read_bytes() + " ".join(flags).encode() + ca.__version__.encode()
+        ).hexdigest()
+        library = folder / f"{name}_{key[:20]}.so"
+        if library.exists():
+            return library
+        compiler = compiler_path()
+        if compiler is None:
+            return None
+        partial = Path(tmp) / f"{name}.so"
+        result = subprocess.run(
+            [compiler, *flags, str(source), "-o", str(partial), "-lm"],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        if result.returncode != 0:
+            return None
+        os.replace(partial, library)  # atomic: a concurrent build never sees half a library
+        return library
+
+
+def nlpsol_factory(
+    name: str,
+    plugin: str,
+    nlp: dict[str, ca.SX],
+    options: dict[str, Any],
+    jit: bool,
+    cache: str | None = None,
+) -> tuple[Callable[[], ca.Function], bool]:
+    """A function that builds a fresh ``nlpsol`` for ``nlp`` each call, and whether those
+    solvers run compiled code: compiled (and cached, see :func:`compile_library`) when
+    ``jit`` and a compiler allow, else plain. The first call returns the solver built here."""
+    plain = ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
+    if jit:
+        try:
+            library = compile_library(plain, name, cache_dir(cache))
+            loaded = None if library is None else ca.nlpsol(name, plugin, str(library), options)
+        except (OSError, RuntimeError):  # unwritable cache, unloadable library: run plain
+            loaded = None
+        if loaded is not None:
+            compiled = [loaded]
+
+            def make_compiled() -> ca.Function:
+                if compiled:
+                    return compiled.pop()
+                return ca.nlpsol(name, plugin, str(library), options)
+
+            return make_compiled, True
+    first = [plain]
+
+    def make() -> ca.Function:
+        return first.pop() if first else ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
+
+    return make, False
+
+
+class SolverSlot:
+    """A solver that can be replaced by a fresh instance.
+
+    fatrop keeps internal state from one solve to the next (it shapes the iterations of the
+    next solve), which is a warm start for consecutive MPC problems but makes an unrelated
+    problem after ``reset`` depend on history; ``refresh`` rebuilds the solver so that the
+    same inputs after a reset give the same outputs."""
+
+    def __init__(self, plugin: str, make: Callable[[], ca.Function], stateful: bool) -> None:
+        self.plugin = plugin
+        self._make = make
+        self._stateful = stateful
+        self.function = make()
+        self._used = False
+
+    def __call__(self, packed: np.ndarray) -> ca.DM:
+        self._used = True
+        return self.function(packed)
+
+    def stats(self) -> dict[str, Any]:
+        return self.function.stats()
+
+    def refresh(self) -> None:
+        """Replace a used, stateful solver by a fresh one (keeps the old one if that fails)."""
+        if self._stateful and self._used:
+            try:
+                self.function = self._make()
+            except RuntimeError:
+                return
+            self._used = False
+
+
+def solver_status(stats: dict[str, Any]) -> str:
+    """A readable one-line status from an nlpsol's ``stats()``."""
+    done = "converged" if stats.get("success", False) else "did not converge"
+    return f"{done} in {stats.get('iter_count', '?')} iterations ({stats.get('return_status')})"
+
+
+def silent_options(
+    plugin: str, max_iter: int, tolerance: float, mu_init: float = 0.1
+) -> dict[str, Any]:
+    if plugin == "fatrop":
+        return {
+            "print_time": False,
+            "fatrop": {
+                "print_level": 0,
+                "max_iter": max_iter,
+                "tolerance": tolerance,
+                "mu_init": mu_init,
+            },
+        }
+    return {
+        "print_time": False,
+        "ipopt": {
+            "print_level": 0,
+            "sb": "yes",
+            "max_iter": max_iter,
+            "tol": tolerance,
+            "warm_start_init_point": "yes",
+            "mu_init": 1e-3,
+        },
+    }

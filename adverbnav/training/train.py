@@ -1,0 +1,291 @@
+"""Training ``lseg-mini`` (``training/network.py``) and exporting it to ONNX.
+
+Data: a frame source (``training/sources.py``; by default random simulator worlds). Each
+image gets its own label set (``training/labels.py``), every class named by a random
+training synonym. Loss: per-pixel cross-entropy over the image's own label set (optionally
+class-balanced). Seeded: the same seed, data size and thread count give the same weights.
+"""
+
+from __future__ import annotations
+
+import math
+import shlex
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch.nn import functional as F
+
+from adverbnav.errors import ConfigError
+from adverbnav.perception import synonyms
+from adverbnav.perception.lseg_mini import INPUT_HEIGHT, INPUT_WIDTH, text_cache_path
+from adverbnav.perception.text_encoder import TextEncoder, save_cache_file
+from adverbnav.training.labels import LabelSetSampler
+from adverbnav.training.network import LSegNet, export_onnx
+from adverbnav.training.sources import FrameSet, open_source
+
+__all__ = ["TrainResult", "TrainSettings", "label_set_loss", "train", "write_text_cache"]
+
+
+@dataclass(frozen=True)
+class TrainSettings:
+    """Settings of one ``adverbnav train-seg`` run."""
+
+    n_images: int = 8000
+    """Frames taken from the source for training (each is seen once per epoch)."""
+    epochs: int = 2
+    """Passes over the rendered frames."""
+    seed: int = 0
+    """Seed of the worlds, the label sets, the initial weights and the batch order."""
+    batch_size: int = 16
+    """Images per optimisation step."""
+    lr: float = 2e-3
+    """Peak AdamW learning rate (cosine decay after a linear warm-up)."""
+    weight_decay: float = 1e-4
+    """AdamW weight decay."""
+    warmup_steps: int = 100
+    """Steps of linear learning-rate warm-up."""
+    threads: int = 2
+    """CPU threads torch uses (results are reproducible for a fixed value)."""
+    render_size: tuple[int, int] = (320, 240)
+    """Width, height in pixels of the rendered frames (resized to 160x120 for the network)."""
+    frames_per_world: int = 48
+    """Frames taken in one random world (building a world costs more than a frame)."""
+    embed_dim: int = 64
+    """Width of the joint pixel/text embedding."""
+    bf16: bool = True
+    """Train under bfloat16 autocast (much faster on CPUs with AMX / AVX512-BF16)."""
+    max_steps: int | None = None
+    """Stop after this many steps (for quick checks); None = all epochs."""
+    balance: float = 0.0
+    """Pixel weights (share of the image's scored pixels its query covers) ** -balance, so a
+    small landmark or a strip of water is not drowned by the road and the sky; 0 = plain
+    per-pixel cross-entropy."""
+    max_weight: float = 10.0
+    """Largest pixel weight relative to the batch mean (with ``balance`` > 0)."""
+    terrain_negatives: float = 0.0
+    """Share of images whose label set also names every terrain material they do not show,
+    as the navigator's and the benchmark's many-terrain queries do; without them mud rarely
+    meets the query ``dirt road`` unless both are in view, and the two stay confused."""
+    landmark_negatives: float = 0.0
+    """Share of images whose label set also names every landmark they do not show, so a blue
+    tent learns to be ``other`` when only ``parked car`` is asked for."""
+    data: str = "sim"
+    """Frame source (``training.sources.open_source``): ``sim`` or a labelled data set."""
+    render_workers: int = 1
+    """Workers rendering simulator frames (1: one seeded stream; see ``SimFrames``)."""
+    executor: str = "local"
+    """Where those workers run: ``local`` processes or ``ray``."""
+
+
+@dataclass(frozen=True)
+class TrainResult:
+    """What a training run produced."""
+
+    weights: Path
+    """The ONNX file written."""
+    steps: int
+    """Optimisation steps taken."""
+    seconds: float
+    """Wall-clock seconds of the whole run (rendering + training + export)."""
+    final_loss: float
+    """Mean loss over the last 100 steps."""
+    parameters: int
+    """Trainable parameters of the network."""
+    losses: list[float] = field(default_factory=list)
+    """Loss of every step."""
+
+
+def _negative_sets(
+    frames: FrameSet, settings: TrainSettings
+) -> list[tuple[tuple[str, ...], float]]:
+    sets = [
+        (frames.negatives.get("terrain", ()), settings.terrain_negatives),
+        (frames.negatives.get("landmark", ()), settings.landmark_negatives),
+    ]
+    return [(names, share) for names, share in sets if share > 0.0 and names]
+
+
+def _cosine_lr(step: int, total: int, settings: TrainSettings) -> float:
+    if step < settings.warmup_steps:
+        return settings.lr * (step + 1) / settings.warmup_steps
+    progress = (step - settings.warmup_steps) / max(1, total - settings.warmup_steps)
+    return settings.lr * (0.02 + 0.98 * 0.5 * (1.0 + math.cos(math.pi * min(1.0, progress))))
+
+
+def train(
+    out: Path,
+    settings: TrainSettings | None = None,
+    frames: FrameSet | None = None,
+    log: Callable[[str], None] | None = None,
+    command: Sequence[str] | None = None,
+) -> TrainResult:
+    """Train ``lseg-mini`` and write its ONNX file (and text cache) to ``out``."""
+    settings = settings or TrainSettings()
+    if settings.n_images < 1 or settings.epochs < 1 or settings.batch_size < 1:
+        raise ConfigError(
+            "--n-images, --epochs and --batch-size must be at least 1; "
+            f"got {settings.n_images}, {settings.epochs}, {settings.batch_size}."
+        )
+    out = Path(out)
+    if out.suffix != ".onnx":
+        raise ConfigError(f"The output '{out}' must end in .onnx; name it e.g. lseg_mini.onnx.")
+    log = log or (lambda message: print(message, file=sys.stderr, flush=True))
+    start = time.perf_counter()
+    torch.set_num_threads(settings.threads)
+    torch.manual_seed(settings.seed)
+    if frames is None:
+        log(f"reading {settings.n_images} frames from '{settings.data}' (seed {settings.seed}) ...")
+        source = open_source(
+            settings.data, settings.render_size, settings.frames_per_world,
+            settings.render_workers, settings.executor,
+        )  # fmt: skip
+        frames = source.frames(settings.n_images, settings.seed)
+        log(f"read in {time.perf_counter() - start:.0f} s")
+    n = len(frames.images)
+    sampler = LabelSetSampler(
+        frames.class_names,
+        frames.groups,
+        settings.seed + 1,
+        negatives=_negative_sets(frames, settings),
+    )
+    vocabulary = sampler.names
+    encoder = TextEncoder()
+    text_table = torch.from_numpy(encoder.encode(vocabulary).copy())
+    index_of = {name: i for i, name in enumerate(vocabulary)}
+
+    net = LSegNet(settings.embed_dim)
+    net = net.to(memory_format=torch.channels_last)
+    parameters = sum(p.numel() for p in net.parameters() if p.requires_grad)
+    decay = [p for p in net.parameters() if p.ndim > 1]
+    no_decay = [p for p in net.parameters() if p.ndim <= 1]
+    optimiser = torch.optim.AdamW(
+        [
+            {"params": decay, "weight_decay": settings.weight_decay},
+            {"params": no_decay, "weight_decay": 0.0},
+        ],
+        lr=settings.lr,
+    )
+    steps_per_epoch = max(1, n // settings.batch_size)
+    total = steps_per_epoch * settings.epochs
+    if settings.max_steps is not None:
+        total = min(total, settings.max_steps)
+    order_rng = np.random.default_rng(settings.seed + 2)
+    images_t = torch.from_numpy(frames.images)
+    losses: list[float] = []
+    step = 0
+    net.train()
+    last_log = time.perf_counter()
+    for _epoch in range(settings.epochs):
+        order = order_rng.permutation(n)
+        for b in range(steps_per_epoch):
+            if step >= total:
+                break
+            idx = order[b * settings.batch_size : (b + 1) * settings.batch_size]
+            flips = order_rng.random(len(idx)) < 0.5
+            batch_names: list[list[str]] = []
+            targets = []
+            for j, i in enumerate(idx):
+                labels = frames.labels[i][:, ::-1] if flips[j] else frames.labels[i]
+                names, target = sampler.sample(labels)
+                batch_names.append(names)
+                targets.append(target)
+            used = sorted({index_of[name] for names in batch_names for name in names})
+            column = {v: c for c, v in enumerate(used)}
+            mask = torch.full((len(idx), len(used)), float("-inf"))
+            target_t = torch.empty(len(idx), INPUT_HEIGHT, INPUT_WIDTH, dtype=torch.long)
+            for j, (names, target) in enumerate(zip(batch_names, targets, strict=True)):
+                cols = np.array([column[index_of[name]] for name in names])
+                mask[j, cols] = 0.0
+                mapped = np.where(target >= 0, cols[np.maximum(target, 0)], -100)
+                target_t[j] = torch.from_numpy(mapped)
+            image = images_t[idx].permute(0, 3, 1, 2).float()
+            if flips.any():
+                image[torch.from_numpy(flips)] = image[torch.from_numpy(flips)].flip(-1)
+            image = _photometric(image, order_rng).contiguous(memory_format=torch.channels_last)
+            for group in optimiser.param_groups:
+                group["lr"] = _cosine_lr(step, total, settings)
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=settings.bf16):
+                logits = net(image, text_table[used])
+            logits = logits.float() + mask[:, :, None, None]
+            logits = F.interpolate(
+                logits.nan_to_num(neginf=-1e4),
+                size=(INPUT_HEIGHT // 2, INPUT_WIDTH // 2),
+                mode="bilinear",
+                align_corners=False,
+            )
+            loss = label_set_loss(logits, target_t[:, ::2, ::2], settings)
+            optimiser.zero_grad(set_to_none=True)
+            loss.backward()
+            optimiser.step()
+            losses.append(float(loss.detach()))
+            step += 1
+            if time.perf_counter() - last_log > 30 or step == total:
+                last_log = time.perf_counter()
+                recent = np.mean(losses[-100:])
+                log(f"step {step}/{total} loss {recent:.3f} ({time.perf_counter() - start:.0f} s)")
+    net.eval()
+    seconds = time.perf_counter() - start
+    metadata = {
+        "command": shlex.join(command) if command else "",
+        "settings": repr(asdict(settings)),
+        "classes": ",".join(frames.class_names[i] for i in sorted(frames.class_names)),
+        "parameters": str(parameters),
+        "steps": str(step),
+        "train_seconds": f"{seconds:.0f}",
+    }
+    export_onnx(net, out, metadata)
+    write_text_cache(out, encoder, vocabulary)
+    seconds = time.perf_counter() - start
+    final = float(np.mean(losses[-100:])) if losses else float("nan")
+    log(f"wrote {out} after {step} steps in {seconds:.0f} s (loss {final:.3f})")
+    return TrainResult(out, step, seconds, final, parameters, losses)
+
+
+def label_set_loss(
+    logits: torch.Tensor, target: torch.Tensor, settings: TrainSettings
+) -> torch.Tensor:
+    """Per-pixel cross-entropy over each image's label set, optionally class-balanced."""
+    if settings.balance <= 0.0:
+        return F.cross_entropy(logits, target, ignore_index=-100)
+    per_pixel = F.cross_entropy(logits, target, ignore_index=-100, reduction="none")
+    scored = target >= 0
+    b, q = logits.shape[:2]
+    index = torch.where(scored, target, q) + (q + 1) * torch.arange(b)[:, None, None]
+    counts = torch.bincount(index.ravel(), minlength=b * (q + 1)).view(b, q + 1).float()
+    share = counts / counts[:, :q].sum(dim=1, keepdim=True).clamp(min=1.0)
+    weight = share.clamp(min=1e-6).pow(-settings.balance).view(-1)[index] * scored
+    weight = weight / weight[scored].mean().clamp(min=1e-12)
+    weight = weight.clamp(max=settings.max_weight)
+    return (per_pixel * weight).sum() / weight.sum().clamp(min=1e-12)
+
+
+def write_text_cache(weights: Path, encoder: TextEncoder, vocabulary: Sequence[str]) -> Path:
+    """Write the MiniLM embeddings of every phrase the tables list (and their lexicon
+    rewrites) beside ``weights``, so known phrases never need MiniLM at run time."""
+    phrases = set(vocabulary) | set(synonyms.OTHER_NAMES)
+    for table in (synonyms.TRAIN_NAMES, synonyms.HELD_OUT_NAMES):
+        for concept, names in table.items():
+            phrases.update(names)
+            phrases.add(concept)
+    phrases |= set(synonyms.LEXICON)
+    phrases |= {rewrite for p in list(phrases) for rewrite in synonyms.expansions(p)}
+    encoder.encode(sorted(phrases))
+    path = text_cache_path(weights)
+    save_cache_file(path, encoder.phrase_cache())
+    return path
+
+
+def _photometric(image: torch.Tensor, rng: np.random.Generator) -> torch.Tensor:
+    """Random brightness, contrast and per-channel gain (the camera's exposure and white balance)."""
+    b = image.shape[0]
+    gain = torch.from_numpy(rng.uniform(0.75, 1.25, (b, 1, 1, 1)).astype(np.float32))
+    tint = torch.from_numpy(rng.uniform(0.92, 1.08, (b, 3, 1, 1)).astype(np.float32))
+    contrast = torch.from_numpy(rng.uniform(0.8, 1.2, (b, 1, 1, 1)).astype(np.float32))
+    mean = image.mean(dim=(1, 2, 3), keepdim=True)
+    out = ((image - mean) * contrast + mean) * gain * tint
+    return out.clamp(0.0, 255.0)
