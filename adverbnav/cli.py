@@ -26,6 +26,23 @@ COMMAND_MODULES = (
 
 DEMO_AUDIO = "demo_instruction.wav"
 
+EXAMPLES = {
+    "": "adverbnav demo",
+    "demo": "adverbnav demo --seed 3 --out runs",
+    "run": 'adverbnav run --scenario paper_study2 --instruction "Go slowly on the asphalt road"',
+    "study": "adverbnav study paper2 --seeds 4 --workers 2 --json paper2.json",
+    "plan-schema": "adverbnav plan-schema > plan.schema.json",
+    "parse": 'adverbnav parse --format text "Drive fast on the gravel road until the red barn"',
+    "transcribe": "adverbnav transcribe recording.wav",
+    "listen": "adverbnav listen --max-seconds 10",
+    "eval-seg": "adverbnav eval-seg --dataset sim:100 --segmenters lseg-mini,oracle:all-but=sky",
+    "train-seg": "adverbnav train-seg --out my.onnx --n-images 2000 --epochs 1",
+    "sim": "adverbnav sim view paper_study2 --out view",
+    "sim view": "adverbnav sim view random --seed 7 --pose 20,0,30 --out view",
+    "sim dataset": "adverbnav sim dataset --n 200 --seed 1 --out data/sim200",
+}
+"""One example per command, shown at the end of its ``--help`` (a test parses each)."""
+
 
 def _instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
     """(what was said, Plan) from --instruction TEXT or --audio FILE."""
@@ -209,7 +226,32 @@ def build_parser() -> argparse.ArgumentParser:
 
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(sub)
+    _add_examples(parser)
     return parser
+
+
+def command_parsers(
+    parser: argparse.ArgumentParser, path: str = ""
+) -> list[tuple[str, argparse.ArgumentParser]]:
+    """Every (command path, parser) under ``parser``, itself first ("" for the top level)."""
+    found = [(path, parser)]
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            helps = {choice.dest: choice.help for choice in action._choices_actions}
+            for name, child in action.choices.items():
+                if child.description is None:
+                    child.description = helps.get(name)
+                found += command_parsers(child, f"{path} {name}".strip())
+    return found
+
+
+def _add_examples(parser: argparse.ArgumentParser) -> None:
+    """Each command's help ends with its example; a command without one is a bug (tested)."""
+    for path, command in command_parsers(parser):
+        example = EXAMPLES.get(path)
+        if example is not None:
+            command.epilog = f"example:\n  {example}"
+            command.formatter_class = argparse.RawDescriptionHelpFormatter
 
 
 def main(argv: Sequence[str] | None = None) -> int:

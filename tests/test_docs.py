@@ -125,3 +125,16 @@ def test_the_readme_python_example_runs():
     for block in blocks:
         with contextlib.redirect_stdout(io.StringIO()):
             exec(compile(block, "README.md", "exec"), {})
+
+
+def test_every_command_says_what_it_does_and_shows_an_example():
+    from adverbnav.cli import EXAMPLES, command_parsers
+
+    for path, command in command_parsers(build_parser()):
+        assert command.description, f"`adverbnav {path}` has no one-line description"
+        assert len(command.description.strip().splitlines()[0]) <= 100, path
+        assert path in EXAMPLES, f"`adverbnav {path}` shows no example in its --help"
+        assert EXAMPLES[path] in command.format_help()
+        argv = _argv(EXAMPLES[path])
+        with contextlib.redirect_stderr(io.StringIO()):
+            build_parser().parse_args(argv)  # a wrong example exits 2 here
