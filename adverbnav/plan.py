@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
@@ -53,6 +53,9 @@ class Leg(BaseModel):
     )
     until: str | None = Field(
         default=None, description="Landmark whose sighting ends the leg; null for none."
+    )
+    turn: Literal["left", "right"] | None = Field(
+        default=None, description="Branch to take at the leg's next fork; null: keep heading."
     )
 
     @field_validator("terrain", "avoid", mode="before")
@@ -97,6 +100,8 @@ class Leg(BaseModel):
             text += f" ({self.adverb})"
         if self.avoid:
             text += ", avoiding " + " and ".join(self.avoid)
+        if self.turn:
+            text += f", keeping {self.turn} at the next fork"
         if self.until:
             text += f" until you see '{self.until}'"
         return text
@@ -108,6 +113,9 @@ class Plan(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     legs: list[Leg] = Field(min_length=1, description="Legs in driving order.")
+    warnings: list[str] = Field(
+        default_factory=list, description="What the parser assumed or ignored, one sentence each."
+    )
 
     @classmethod
     def from_dict(cls, data: Any) -> Plan:
@@ -140,6 +148,7 @@ class Plan(BaseModel):
         lines = [leg.readback(i + 1) for i, leg in enumerate(self.legs)]
         last = self.legs[-1]
         lines.append(f"Then stop at '{last.until}'." if last.until else "Then keep going.")
+        lines.extend(f"Note: {warning}" for warning in self.warnings)
         return "\n".join(lines)
 
     @staticmethod

@@ -28,6 +28,7 @@ def test_parse_prints_one_line_of_json():
         "speed": 1.5,
         "adverb": "slowly",
         "until": "red barn",
+        "turn": None,
     }
 
 

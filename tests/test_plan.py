@@ -30,8 +30,23 @@ EXAMPLE = {
 
 def test_design_example_round_trips_through_json():
     plan = Plan.from_dict(EXAMPLE)
-    assert json.loads(plan.to_json()) == EXAMPLE
+    written = json.loads(plan.to_json())
+    assert written == {
+        "legs": [{**leg, "turn": None} for leg in EXAMPLE["legs"]],
+        "warnings": [],
+    }
     assert Plan.from_json(plan.to_json()) == plan
+
+
+def test_turn_and_warnings_are_part_of_the_contract():
+    plan = Plan.from_dict(
+        {"legs": [{"speed": 2.0, "until": "red barn", "turn": "left"}], "warnings": ["w"]}
+    )
+    assert plan.legs[0].turn == "left"
+    assert "keeping left at the next fork" in plan.readback()
+    assert "Note: w" in plan.readback()
+    with pytest.raises(PlanError, match="turn"):
+        Plan.from_dict({"legs": [{"speed": 2.0, "turn": "up"}]})
 
 
 def test_phrases_are_lower_cased_without_articles():
@@ -73,4 +88,5 @@ def test_readback_reads_like_the_issue():
 def test_schema_describes_the_contract():
     schema = Plan.json_schema()
     leg = schema["$defs"]["Leg"]["properties"]
-    assert set(leg) == {"terrain", "avoid", "speed", "adverb", "until"}
+    assert set(leg) == {"terrain", "avoid", "speed", "adverb", "until", "turn"}
+    assert "warnings" in schema["properties"]

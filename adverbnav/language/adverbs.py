@@ -26,7 +26,9 @@ from typing import Any
 from adverbnav.errors import ConfigError
 
 __all__ = [
+    "DEFAULT_MAX_SPEED",
     "TIER_ORDER",
+    "UNIT_FACTORS",
     "SpeedConfig",
     "SpeedLexicon",
     "SpeedMention",
@@ -36,6 +38,7 @@ __all__ = [
 
 TIER_ORDER = ("very_slow", "slow", "moderate", "fast", "very_fast")
 _DEFAULT_TIERS = {"very_slow": 0.75, "slow": 1.5, "moderate": 2.0, "fast": 3.0, "very_fast": 4.0}
+DEFAULT_MAX_SPEED = 4.0
 
 
 @dataclass(frozen=True)
@@ -48,6 +51,8 @@ class SpeedConfig:
     """Tier name -> speed (m/s), for the names in TIER_ORDER."""
     words: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     """Extra adverb phrases -> tier name, added to the built-in lexicon."""
+    max_speed: float = DEFAULT_MAX_SPEED
+    """The robot's top speed (m/s): a said speed above it is an error, not a plan."""
 
     def tier(self, name: str) -> float:
         return float(self.tiers[name])
@@ -88,10 +93,11 @@ def load_speed_config(path: str | Path | None = None) -> SpeedConfig:
     if not isinstance(data, dict):
         raise ConfigError(f"The config file '{source}' must hold a table of settings.")
     data = data.get("speed", data)
-    unknown = set(data) - {"cruise", "tiers", "words"}
+    unknown = set(data) - {"cruise", "tiers", "words", "max_speed"}
     if unknown:
         raise ConfigError(
-            f"Unknown key '{sorted(unknown)[0]}' in {source}; the speed settings are cruise, tiers and words."
+            f"Unknown key '{sorted(unknown)[0]}' in {source}; the speed settings are cruise, "
+            "tiers, words and max_speed."
         )
     tiers = dict(_DEFAULT_TIERS)
     for key, value in (data.get("tiers") or {}).items():
@@ -109,7 +115,18 @@ def load_speed_config(path: str | Path | None = None) -> SpeedConfig:
             raise ConfigError(f"Word '{phrase}' in {source} maps to unknown tier '{tier}'.")
         words[" ".join(str(phrase).lower().split())] = tier
     cruise = _check_speed(data.get("cruise", 3.0), "cruise", str(source))
-    return SpeedConfig(cruise=cruise, tiers=MappingProxyType(tiers), words=MappingProxyType(words))
+    top = max(DEFAULT_MAX_SPEED, *tiers.values(), cruise)
+    max_speed = _check_speed(data.get("max_speed", top), "max_speed", str(source))
+    if max(*tiers.values(), cruise) > max_speed:
+        raise ConfigError(
+            f"The tiers and cruise in {source} must not exceed max_speed ({max_speed:g} m/s)."
+        )
+    return SpeedConfig(
+        cruise=cruise,
+        tiers=MappingProxyType(tiers),
+        words=MappingProxyType(words),
+        max_speed=max_speed,
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -234,6 +251,8 @@ _add(
     "hurry along",
     "dash",
 )
+_add("moderate", "trot", "trotting", "at a trot", "jog", "jogging", "at a jog")
+_add("fast", "run", "running", "gallop", "galloping", "sprint", "at a run")
 _add(
     "very_fast",
     "as fast as possible",
@@ -458,6 +477,19 @@ _UNITS = {
 }
 
 
+UNIT_FACTORS = MappingProxyType(_UNITS)
+"""Unit phrase -> factor to m/s."""
+
+_NEGATION = r"(?:don't|do\s+not|dont|never|no\s+need\s+to|there's\s+no\s+need\s+to|you\s+don't\s+need\s+to|no\s+reason\s+to)"
+_NEGATED_VERB = r"(?:\s+(?:go|drive|move|be|ride|travel|roll|get|do|run|head|take\s+it))?"
+_NO_RUSH = (
+    r"(?:no\s+(?:rush|hurry|need\s+(?:to|for)\s+(?:rush|hurry|speed))|there's\s+no\s+(?:rush|hurry)|"
+    r"(?:don't|do\s+not|dont|never)\s+(?:rush|hurry|speed)|in\s+no\s+hurry)"
+)
+_HALF = r"(?:at\s+)?(?:half|half\s+the)\s+(?:speed|pace|throttle)"
+_DOUBLE = r"(?:twice\s+as\s+(?:fast|quick|quickly)|(?:at\s+)?double\s+(?:the\s+)?(?:speed|pace))"
+
+
 def parse_number(text: str) -> float | None:
     """'2.5' -> 2.5, 'two point five' -> 2.5, 'one and a half' -> 1.5, 'half a' -> 0.5."""
     text = text.strip().replace(",", ".")
@@ -542,8 +574,17 @@ class SpeedLexicon:
         units = _alternation(list(_UNITS))
         b = r"(?<![\w'])"
         e = r"(?![\w'])"
+        fast_words = [p for p, t in self._adverbs.items() if t in ("fast", "very_fast")]
+        fast = _alternation(fast_words + list(_SPEED_UP))
         patterns = [
             ("number", rf"{b}(?P<num>{_NUMBER_TOKEN}?)\s*(?P<unit>{units}){e}"),
+            (
+                "negated",
+                rf"{b}{_NEGATION}{_NEGATED_VERB}\s+(?P<too>too\s+|so\s+|very\s+)?(?:{fast}){e}",
+            ),
+            ("no_rush", rf"{b}{_NO_RUSH}{e}"),
+            ("half", rf"{b}{_HALF}{e}"),
+            ("double", rf"{b}{_DOUBLE}{e}"),
             (
                 "slow_down",
                 rf"{b}(?P<rel>{_alternation(_SLOW_DOWN)})(?:\s+(?:(?P<strong>{strong})|(?P<weak>{weak})))?{e}",
@@ -635,6 +676,16 @@ class SpeedLexicon:
                 len(match.group(f"{kind}_num")) - len(match.group(f"{kind}_num").lstrip())
             )
             return SpeedMention(speed=round(speed, 3), adverb=None, start=start, end=end)
+        if kind in ("negated", "no_rush"):
+            tier = "moderate" if "too" in groups else "slow"
+            return SpeedMention(speed=self._speed(tier), adverb=words, start=start, end=end)
+        if kind == "half":
+            return SpeedMention(
+                speed=round(self._now(current) / 2, 3), adverb=words, start=start, end=end
+            )
+        if kind == "double":
+            speed = min(self._now(current) * 2, self.config.max_speed)
+            return SpeedMention(speed=round(speed, 3), adverb=words, start=start, end=end)
         if kind in ("slow_down", "weak_slow_down"):
             if "strong" in groups:
                 speed = self._speed("very_slow")

@@ -167,6 +167,7 @@ def answer_schema() -> dict[str, Any]:
     loses the leg's terrain; requiring each field makes it write them all.
     """
     schema = copy.deepcopy(Plan.json_schema())
+    schema.get("properties", {}).pop("warnings", None)  # the parser's notes, not the model's
     for definition in schema.get("$defs", {}).values():
         if definition.get("type") == "object":
             definition["required"] = list(definition.get("properties", {}))

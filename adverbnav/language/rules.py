@@ -28,6 +28,8 @@ from pydantic import ValidationError
 
 from adverbnav.errors import InstructionError
 from adverbnav.language.adverbs import SpeedConfig, SpeedLexicon
+from adverbnav.language.reading import read
+from adverbnav.language.safety import check_plan, check_speeds_said
 from adverbnav.plan import MAX_SPEED_MPS, Leg, Plan, normalize_phrase
 
 __all__ = ["MAX_INSTRUCTION_CHARS", "RulesParser"]
@@ -110,7 +112,7 @@ _NOT_LANDMARK_HEADS = _word_set(
     """
     while bit moment second seconds minute minutes time times end start beginning least most
     first last once all speed pace rate velocity same point meters metres meter metre feet
-    yards miles kilometers kilometres m km way left right
+    yards miles kilometers kilometres m km way left right half quarter passing nearby there
     """
 )
 _PLACE_HEADS = _word_set(
@@ -162,6 +164,36 @@ _TRIGGERS = [
     ("until", re.compile(rf"\b(?:up\s+)?(?:until|till|til|'til)\s+(?:{_UNTIL_VERBS})?")),
     (
         "until",
+        re.compile(
+            r"\b(?:look|looking|watch|keep\s+an\s+eye|keep\s+your\s+eyes\s+peeled)\s+(?:out\s+)?for\s+"
+        ),
+    ),
+    (
+        "until",
+        re.compile(
+            r"\b(?:you|we)\s+(?:will|should|shall|are\s+going\s+to|can|may|might)\s+"
+            r"(?:see|reach|come\s+to|find|get\s+to|pass|spot|arrive\s+at|come\s+across)\s+"
+        ),
+    ),
+    (
+        "via",
+        re.compile(
+            r"\b(?:pass(?:es|ed|ing)?\s+by|passing|pass|go(?:ing)?\s+by|driv(?:e|ing)\s+by|"
+            r"walk(?:ing)?\s+by)\s+"
+        ),
+    ),
+    (
+        "past",
+        re.compile(
+            r"\b(?:go|drive|keep\s+going|keep\s+driving|continue|head|walk|move|roll|carry\s+on|"
+            r"ride|travel)\s+(?:straight\s+|on\s+)?past\s+"
+        ),
+    ),
+    ("to", re.compile(r"\b(?:enter|entering)\s+")),
+    ("to", re.compile(r"\btowards?\s+")),
+    ("to", re.compile(r"^\s*(?:and\s+)?(?:straight\s+)?(?:on\s+)?(?:to|towards?)\s+")),
+    (
+        "until",
         re.compile(r"\b(?:as\s+far\s+as|all\s+the\s+way\s+(?:to|up\s+to)|up\s+to)\s+(?:the\s+)?"),
     ),
     (
@@ -179,11 +211,18 @@ _TRIGGERS = [
         ),
     ),
     ("when", re.compile(r"\b(?:once|when)\s+(?=(?:the|a|an)\s)")),
-    ("at", re.compile(r"\b(?:right\s+|just\s+)?at\s+")),
+    (
+        "at",
+        re.compile(
+            r"\b(?:(?<!keep\s)(?<!bear\s)(?<!turn\s)(?<!veer\s)(?<!stay\s)(?<!go\s)(?<!head\s)"
+            r"(?<!a\s)(?<!the\s)right\s+|just\s+)?at\s+"
+        ),
+    ),
     (
         "to",
         re.compile(
             r"\b(?:go|drive|head|continue|proceed|travel|ride|move|make\s+your\s+way|get|roll|cruise|"
+            r"walk|trot|jog|run|"
             r"keep\s+going|keep\s+driving|carry\s+on|navigate|return|come|go\s+on|go\s+all\s+the\s+way)"
             r"\s+(?:\w+\s+){0,2}?(?:to|towards?|up\s+to)\s+"
         ),
@@ -242,6 +281,15 @@ _PARTICIPLE = re.compile(
     r"\s*(?:while\s+|and\s+)?(?:staying|keeping|sticking|remaining|avoiding|using|following|"
     r"driving|going|moving|travelling|traveling)\b"
 )
+_TURN = re.compile(
+    r"\b(?:(?:take|make|hang|do|bang|pull)\s+(?:a|the)\s+(?P<a>left|right)"
+    r"(?:\s+turn)?(?!\s+(?:road|path|track|trail|branch|lane|way|fork|hand))\b|"
+    r"(?:turn|keep|bear|veer|stay|go|head|swing|fork|branch|steer)\s+(?P<b>left|right)"
+    r"(?!\s+(?:road|path|track|trail|branch|lane|way))\b)"
+)
+_TURN_ADJECTIVE = re.compile(
+    r"\b(?:the\s+)?(?P<c>left|right)(?:\s+hand)?(?=\s+(?:road|path|track|trail|branch|fork|lane|way)\b)"
+)
 _SPLIT_SENTENCES = re.compile(r"(?<!\d)[.!?;:]+(?!\d)|[.!?;:]+(?=\s|$)|\n+")
 _SPLIT_CLAUSES = re.compile(
     r"\s*,\s*(?:and\s+then|and|then|but|so)?\s*|\s+(?:and\s+then|then|but\s+then|but|"
@@ -259,11 +307,17 @@ class _Draft:
     speed: float | None = None
     adverb: str | None = None
     until: str | None = None
+    turn: str | None = None
     content: bool = False
 
     def has_content(self) -> bool:
         return bool(
-            self.content or self.terrain or self.avoid or self.speed is not None or self.until
+            self.content
+            or self.terrain
+            or self.avoid
+            or self.speed is not None
+            or self.until
+            or self.turn
         )
 
 
@@ -276,9 +330,10 @@ class _Items:
     speeds: list[tuple[float, str | None]] = field(default_factory=list)
     continues: bool = False
     stop: bool = False
+    turn: str | None = None
 
     def actionable(self) -> bool:
-        return bool(self.terrain or self.avoid or self.speeds or self.continues)
+        return bool(self.terrain or self.avoid or self.speeds or self.continues or self.turn)
 
 
 def _normalize(text: str) -> str:
@@ -367,16 +422,41 @@ class RulesParser:
                 f"The instruction is {len(text)} characters long; give at most "
                 f"{MAX_INSTRUCTION_CHARS} characters (a few sentences)."
             )
-        norm = _normalize(text)
-        if not norm or not re.search(r"\w", norm):
+        if not re.search(r"\w", _normalize(text)):
             raise InstructionError(
                 "The instruction is empty; say where and how to drive, e.g. 'go slowly on the dirt road'."
             )
+        check_speeds_said(text, self.config)
+        reading = read(text, self._is_known, self._speed_span)
+        norm = _normalize(reading.text)
         drafts = [_Draft()]
+        self._last_kind: str | None = None
         for sentence in _SPLIT_SENTENCES.split(norm):
             for clause in self._clauses(sentence):
                 self._read_clause(clause, drafts)
-        return self._finish(drafts, text)
+        plan = self._finish(drafts, text)
+        avoided = {a for d in drafts for a in d.avoid}
+        notes = [*reading.notes, *self._terrain_notes(plan)]
+        return check_plan(
+            plan, text, self.config, avoided=avoided, notes=notes, lexicon=self.lexicon
+        )
+
+    def _is_known(self, word: str) -> bool:
+        """A word of the instruction vocabulary (so not the robot's name)."""
+        return word in _TERRAIN_HEADS or word in _NP_STOP or self.lexicon.find(word) is not None
+
+    def _speed_span(self, text: str) -> tuple[int, int] | None:
+        mention = self.lexicon.find(text)
+        return None if mention is None else (mention.start, mention.end)
+
+    def _terrain_notes(self, plan: Plan) -> list[str]:
+        """A warning for each preferred terrain whose head is no known surface word."""
+        notes = []
+        for leg in plan.legs:
+            for phrase in leg.terrain:
+                if phrase.split()[-1] not in _TERRAIN_HEADS:
+                    notes.append(f"took '{phrase}' as a terrain")
+        return list(dict.fromkeys(notes))
 
     # ---------------------------------------------------------------------------------------
     def _clauses(self, sentence: str) -> list[str]:
@@ -400,6 +480,9 @@ class RulesParser:
 
     def _read_clause(self, clause: str, drafts: list[_Draft]) -> None:
         """Apply one clause to the drafts, splitting legs at its landmark trigger."""
+        self._clause_landmark = self._find_trigger(clause) is not None
+        if self._last_kind in ("via", "past") and self._landmark_list(clause, drafts):
+            return
         if _PARTICIPLE.match(clause) and self._last_target is not None:
             # "..., staying on the gravel road": a modifier of the clause before
             self._apply(drafts[self._last_target], self._items_at(drafts, clause))
@@ -411,6 +494,16 @@ class RulesParser:
                 self._last_target = len(drafts) - 1
                 return
             kind, start, landmark, end = trigger
+            self._last_kind = kind
+            if kind in ("via", "past"):
+                more, used = self._more_landmarks(clause[end:])
+                end += used
+                for extra in [landmark, *more][:-1]:
+                    self._close(drafts, extra)
+                landmark = [landmark, *more][-1]
+                if more:
+                    self._last_target = len(drafts) - 1
+                kind = "until"
             before, after = clause[:start], clause[end:]
             before_items = self._items_at(drafts, before)
             if kind in ("until", "stop", "goal"):
@@ -439,6 +532,36 @@ class RulesParser:
             clause = after
             if not clause.strip():
                 return
+
+    def _more_landmarks(self, rest: str) -> tuple[list[str], int]:
+        """Landmarks joined to a first one: '... past X, Y and Z' -> [Y, Z] and chars used."""
+        found: list[str] = []
+        pos = 0
+        while True:
+            joiner = re.match(r"\s*(?:,\s*)?(?:and|,)\s+(?:then\s+)?(?:also\s+)?", rest[pos:])
+            if not joiner or re.match(
+                r"(?:" + "|".join(sorted(_VERBS)) + r")\b", rest[pos + joiner.end() :]
+            ):
+                return found, pos
+            phrase, used = _noun_phrase(self._mask_speeds(rest[pos + joiner.end() :]))
+            if not _valid_phrase(phrase) or self._is_terrain_phrase(phrase):
+                return found, pos
+            found.append(phrase)
+            pos += joiner.end() + used
+
+    def _landmark_list(self, clause: str, drafts: list[_Draft]) -> bool:
+        """A clause of bare noun phrases after a landmark route ('..., the statue, the kiosk')."""
+        phrases, used = self._phrase_list(clause)
+        if (
+            not phrases
+            or clause[used:].strip(" ,.")
+            or any(self._is_terrain_phrase(p) or self.lexicon.find(p) for p in phrases)
+        ):
+            return False
+        for phrase in phrases:
+            self._close(drafts, phrase)
+        self._last_target = len(drafts) - 1
+        return True
 
     def _tail_actionable(self, drafts: list[_Draft], after: str) -> bool:
         """Whether the words after a landmark, up to the next trigger, say something to do."""
@@ -472,6 +595,8 @@ class RulesParser:
             numeric = [sp for sp in items.speeds if sp[1] is None]
             draft.speed, draft.adverb = numeric[0] if numeric else items.speeds[0]
         draft.content = draft.content or items.continues
+        if items.turn and draft.turn is None:
+            draft.turn = items.turn
 
     # ---------------------------------------------------------------------------------------
     def _find_trigger(self, clause: str) -> tuple[str, int, str, int] | None:
@@ -513,6 +638,10 @@ class RulesParser:
                 and not re.match(r"as\s+(?:you|we|soon)", masked[match.start() :])
             ):
                 continue
+            if kind == "past" and self._items(masked[: match.start()]).terrain:
+                continue  # "drive past the old well on the dirt road": description, not a leg
+            if kind == "past" and self._items(masked[match.end() + used :]).terrain:
+                continue
             if kind == "to":
                 kind = "until"
             best = (kind, match.start(), landmark, match.end() + used)
@@ -542,6 +671,7 @@ class RulesParser:
         for mention in self.lexicon.find_all(text, current):
             items.speeds.append((mention.speed, mention.adverb))
         masked = self._mask_speeds(text)
+        masked = self._take_turn(masked, items)
         masked = _CONDITIONAL.sub(_MASK, masked)
         masked = self._take_avoid(masked, items)
         self._take_terrain(masked, items)
@@ -550,6 +680,23 @@ class RulesParser:
         if re.search(r"\b(?:stop|halt|park)\b", masked):
             items.stop = True
         return items
+
+    def _take_turn(self, masked: str, items: _Items) -> str:
+        """'take a left', 'keep right', and 'the left road' when the clause names a landmark."""
+        match = _TURN.search(masked)
+        if match is not None:
+            items.turn = match.group("a") or match.group("b")
+            return masked[: match.start()] + _MASK * len(match.group(0)) + masked[match.end() :]
+        match = _TURN_ADJECTIVE.search(masked)
+        if match is not None and getattr(self, "_clause_landmark", False):
+            items.turn = match.group("c")
+            return (
+                masked[: match.start()]
+                + "the"
+                + " " * (len(match.group(0)) - 3)
+                + masked[match.end() :]
+            )
+        return masked
 
     def _phrase_list(self, text: str) -> tuple[list[str], int]:
         """Noun phrases joined by 'and' / 'or' / ',' at the start of text, and chars used."""
@@ -606,8 +753,8 @@ class RulesParser:
                 self._add_terrain(items, phrase2)
                 rest = rest[alternative.end() + used2 :]
         if not found:
-            for match in re.finditer(r"(?:^|\s)((?:[\w']+\s+){0,3}?[\w']+)(?=\s|$)", masked):
-                phrase, _ = _noun_phrase(match.group(1))
+            for match in re.finditer(r"(?:^|(?<=\s))[\w']+", masked):
+                phrase, _ = _noun_phrase(masked[match.start() :])
                 if (
                     _valid_phrase(phrase)
                     and self._is_terrain_phrase(phrase)
@@ -667,7 +814,14 @@ class RulesParser:
                 )
             try:
                 legs.append(
-                    Leg(terrain=terrain, avoid=avoid, speed=speed, adverb=adverb, until=draft.until)
+                    Leg(
+                        terrain=terrain,
+                        avoid=avoid,
+                        speed=speed,
+                        adverb=adverb,
+                        until=draft.until,
+                        turn=draft.turn,
+                    )
                 )
             except ValidationError as exc:
                 raise InstructionError(

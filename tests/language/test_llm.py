@@ -168,7 +168,8 @@ def test_json_prompt_carries_the_plan_schema():
     system = messages_for(DEMO, "json")[0]["content"]
     assert json.dumps(answer_schema(), separators=(",", ":")) in system
     leg = answer_schema()["$defs"]["Leg"]
-    assert set(leg["required"]) == {"terrain", "avoid", "speed", "adverb", "until"}
+    assert set(leg["required"]) == {"terrain", "avoid", "speed", "adverb", "until", "turn"}
+    assert "warnings" not in answer_schema()["properties"]
     with pytest.raises(ConfigError, match="prompt style"):
         messages_for(DEMO, "yaml")
 
