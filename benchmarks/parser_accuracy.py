@@ -1,12 +1,12 @@
 """Parser accuracy on instruction sets: exact plans, unsafe plans, landmark routes, numbers, time.
 
-    python benchmarks/parser_accuracy.py [--parser rules|llm] [--set gold|dev|test|numbers|all]
+    python benchmarks/parser_accuracy.py [--parser rules|llm] [--set gold|dev|test|test2|numbers|all]
     python benchmarks/parser_accuracy.py --gold FILE [--show-errors]
     python benchmarks/parser_accuracy.py --parser llm --llm-model FILE.gguf [--prompt paper|json]
     python benchmarks/parser_accuracy.py --parser llm --llm-url URL --llm-model NAME [--record F]
 
-Sets (tests/language/): ``gold`` the 140 gold plans; ``dev`` and ``test`` instructions written as
-people say them (styles in each item's ``style``; ``lmnav`` items are landmark routes in the
+Sets (tests/language/): ``gold`` the 140 gold plans; ``dev``, ``test`` and ``test2`` instructions
+written as people say them (styles in each item's ``style``; ``lmnav`` items are landmark routes in the
 style of LM-Nav's); ``numbers`` speeds that must come out right or end in an error.
 
 A plan is exact when it has the gold's number of legs and every leg matches in terrain list
@@ -36,6 +36,7 @@ SETS = {
     "gold": HERE / "gold_plans.jsonl",
     "dev": HERE / "people_dev.jsonl",
     "test": HERE / "people_test.jsonl",
+    "test2": HERE / "people_test2.jsonl",
     "numbers": HERE / "numbers.jsonl",
 }
 DEFAULT_GOLD = SETS["gold"]
