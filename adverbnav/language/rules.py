@@ -191,6 +191,11 @@ _TRIGGERS = [
     ),
     ("to", re.compile(r"\b(?:enter|entering)\s+")),
     ("to", re.compile(r"\btowards?\s+")),
+    ("to_after", re.compile(r"\s(?:all\s+the\s+way\s+)?to\s+")),
+    (
+        "until",
+        re.compile(r"^\s*(?:and\s+)?(?:reach|find|see|spot|come\s+to|get\s+to|arrive\s+at)\s+"),
+    ),
     ("to", re.compile(r"^\s*(?:and\s+)?(?:straight\s+)?(?:on\s+)?(?:to|towards?)\s+")),
     (
         "until",
@@ -250,7 +255,8 @@ _AVOID = re.compile(
 )
 _NEG_VERB = re.compile(
     r"\b(?:don't|do\s+not|dont|never|don\s+t|not|no)\s+(?:ever\s+)?(?:drive|go|ride|get|step|enter|touch|"
-    r"cross|use|head|move|wander|roll|turn|veer|stray|drive|travel|leave\s+\w+\s+for)\s*"
+    r"cross|use|head|move|wander|roll|turn|veer|stray|drive|travel|take|follow|choose|pick|"
+    r"leave\s+\w+\s+for)\s*"
     r"(?:on(?:to)?|into|in|over|through|across|along|onto|off\s+onto)?\s+"
 )
 _NEG_NO = re.compile(r"\bno\s+(?:driving|going)\s+(?:on|onto|in|into|over|through)\s+")
@@ -642,6 +648,11 @@ class RulesParser:
                 continue  # "drive past the old well on the dirt road": description, not a leg
             if kind == "past" and self._items(masked[match.end() + used :]).terrain:
                 continue
+            if kind == "to_after":
+                before_word = re.findall(r"[\w']+", masked[: match.start()])[-1:]
+                if not before_word or before_word[0] not in _TERRAIN_HEADS:
+                    continue  # "the gravel road to the tower", not "switch to" or "want to"
+                kind = "to"
             if kind == "to":
                 kind = "until"
             best = (kind, match.start(), landmark, match.end() + used)

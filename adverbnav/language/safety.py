@@ -24,7 +24,7 @@ from adverbnav.language.adverbs import UNIT_FACTORS, SpeedConfig, SpeedLexicon
 from adverbnav.language.reading import prepare
 from adverbnav.plan import Leg, Plan
 
-__all__ = ["check_plan", "check_speeds_said", "is_landmark_phrase"]
+__all__ = ["check_plan", "check_speeds_said", "is_landmark_phrase", "said_to_avoid"]
 
 
 def _word_set(text: str) -> frozenset[str]:
@@ -123,6 +123,35 @@ def is_landmark_phrase(phrase: str) -> bool:
     return sum(len(w) == 1 for w in words) < 2
 
 
+_AVOID_CUE = re.compile(
+    r"\b(?:avoid|avoiding|shun|bypass|skirt|don't|do not|dont|never|not|no|stay off|keep off|"
+    r"get off|steer clear of|keep clear of|stay clear of|clear of|away from|instead of|rather than|"
+    r"berth|without)\b"
+)
+_SCOPE_BREAK = re.compile(
+    r"\b(?:but|instead|rather|then|use|take|follow|stick|prefer|keep to|stay on|choose|drive on|go on)\b"
+)
+
+
+def said_to_avoid(text: str, terrain: str, lexicon: SpeedLexicon) -> bool:
+    """Whether ``terrain`` lies in the scope of an avoid word or negation of ``text``.
+
+    The scope runs from the cue to the end of its clause (comma, 'but', 'then', 'use' ...);
+    a speed phrase inside it takes the negation ("don't go fast on the gravel road").
+    """
+    lowered = " ".join(prepare(text).casefold().replace("’", "'").split())
+    for match in re.finditer(rf"(?<![\w']){re.escape(terrain)}(?![\w'])", lowered):
+        clause = re.split(r"[,.;:!?]", lowered[: match.start()])[-1]
+        cues = list(_AVOID_CUE.finditer(clause))
+        if not cues:
+            continue
+        scope = clause[cues[-1].end() :]
+        if _SCOPE_BREAK.search(scope) or lexicon.find(cues[-1].group(0) + scope):
+            continue
+        return True
+    return False
+
+
 def _avoid_fix(leg: Leg, avoided: Iterable[str], warnings: list[str]) -> Leg:
     bad = [t for t in leg.terrain if t in avoided]
     if not bad:
@@ -160,7 +189,9 @@ def check_plan(
         if m.adverb
         and re.match(r"(?:don't|do not|dont|never|no|there's no|you don't|in no)\b", m.adverb)
     ]
-    avoided = set(avoided)
+    avoided = set(avoided) | {
+        t for leg in plan.legs for t in leg.terrain if said_to_avoid(text, t, lexicon)
+    }
     warnings = list(dict.fromkeys([*plan.warnings, *notes]))
     legs: list[Leg] = []
     for leg in plan.legs:
