@@ -47,6 +47,7 @@ from adverbnav.errors import (
     PlanError,
 )
 from adverbnav.language.adverbs import SpeedConfig, SpeedLexicon
+from adverbnav.language.safety import check_plan, check_speeds_said
 from adverbnav.plan import Plan, normalize_phrase
 
 __all__ = [
@@ -611,11 +612,23 @@ class LLMParser:
         self.on_fallback = on_fallback or _warn_fallback
 
     def _read(self, answer: str, text: str) -> Plan:
+        """The answer's plan through the safety rules (an unsafe one raises, so it is retried)."""
         if self.prompt == "paper":
             plan = parse_paper_answer(answer, self.lexicon)
         else:
             plan = parse_json_answer(answer, self.lexicon)
-        return self._as_said(plan, text)
+        plan = self._as_said(plan, text)
+        return check_plan(
+            plan, text, self.lexicon.config, avoided=self._avoided(text), lexicon=self.lexicon
+        )
+
+    def _avoided(self, text: str) -> set[str]:
+        """The terrains the rules parser reads as avoided in ``text`` (none if it cannot read it)."""
+        try:
+            plan = self.fallback.parse(text)
+        except AdverbnavError:
+            return set()
+        return {a for leg in plan.legs for a in leg.avoid}
 
     def _as_said(self, plan: Plan, text: str) -> Plan:
         """Put back the speaker's words where the model shortened an adverb phrase.
@@ -641,6 +654,9 @@ class LLMParser:
         """Ask the model (twice at most); fall back to the rules parser, saying why."""
         if not text or not text.strip():
             return LLMResult(plan=self.fallback.parse(text), source="rules", reason="empty text")
+        check_speeds_said(
+            text, self.lexicon.config
+        )  # a bad number is the speaker's, not the model's
         messages = messages_for(text, self.prompt)
         schema = answer_schema() if self.prompt == "json" else None
         answers: list[str] = []

@@ -186,15 +186,22 @@ def test_paper_prompt_examples_are_not_in_the_gold_set():
 
 @pytest.mark.parametrize(("prompt", "at_least"), [("paper", 30), ("json", 10)])
 def test_recorded_answers_replayed_through_the_parser(prompt, at_least):
-    """Every recorded answer gives the same source and plan quality as when it was recorded."""
+    """Every recorded answer gives the same source and plan quality as when it was recorded,
+    unless the safety rules refuse it (then it was wrong, and the rules parser is right)."""
     rows = recorded(prompt)
     assert len(rows) >= at_least, f"too few recorded {prompt} answers under {RECORDED}"
     for row in rows:
         parser = LLMParser(Replay(row["answers"]), prompt=prompt)
         result = parser.parse_detailed(row["text"])
-        assert result.source == row["source"], row["text"]
+        exact = result.plan.legs == GOLD[row["text"]].legs
+        if result.source != row["source"]:
+            # the safety rules refused a recorded answer that was wrong; the rules parser's
+            # plan took its place
+            assert (row["source"], row["exact"], result.source) == ("llm", False, "rules")
+            assert exact, row["text"]
+            continue
         assert result.answers == tuple(row["answers"][: len(result.answers)])
-        assert (result.plan == GOLD[row["text"]]) == row["exact"], row["text"]
+        assert exact or not row["exact"], row["text"]  # the safety rules may only mend a plan
     assert any(row["exact"] for row in rows)
 
 

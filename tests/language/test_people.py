@@ -1,0 +1,51 @@
+"""Instructions as people say them: the sets fixes were made against stay exact and safe.
+
+The dev set and the first unseen set (``people_test``) were used for fixes, so they join the
+gold set here; ``people_test2`` is still unseen and is only held to the safety targets.
+"""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from adverbnav.language.rules import RulesParser
+
+ROOT = Path(__file__).resolve().parents[2]
+_spec = importlib.util.spec_from_file_location(
+    "parser_accuracy", ROOT / "benchmarks" / "parser_accuracy.py"
+)
+bench = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(bench)
+
+
+class _Args:
+    parser = "rules"
+    show_errors = False
+    record = None
+
+
+@pytest.mark.parametrize("name", ["gold", "dev", "test"])
+def test_tuned_sets_are_exact_and_safe(name):
+    row = bench.score_plans(RulesParser(), _Args(), name, bench.SETS[name])
+    assert row["exact"] == 1.0
+    assert row["faster_than_asked"] == 0 and row["prefers_avoided"] == 0
+
+
+def test_unseen_set_is_safe():
+    row = bench.score_plans(RulesParser(), _Args(), "test2", bench.SETS["test2"])
+    assert row["faster_than_asked"] == 0 and row["prefers_avoided"] == 0
+
+
+def test_every_number_misreading_ends_in_an_error_or_the_right_value():
+    row = bench.score_numbers(RulesParser(), _Args(), bench.SETS["numbers"])
+    assert row["right"] == 1.0 and row["misread"] == 0
+
+
+def test_said_turns_and_landmark_routes():
+    parser = RulesParser()
+    left = parser.parse("take the left road at the red barn")
+    assert [(leg.until, leg.turn) for leg in left.legs] == [("red barn", None), (None, "left")]
+    route = parser.parse("Go by the fountain, the statue, the kiosk and the clock tower.")
+    assert [leg.until for leg in route.legs] == ["fountain", "statue", "kiosk", "clock tower"]
+    assert all(leg.terrain == [] for leg in route.legs)
