@@ -40,12 +40,31 @@ def test_parse_text_format_is_a_readback():
 
 def test_parse_stdin_one_plan_per_line_and_error_lines():
     out = run("parse", "-", stdin="drive fast on grass\nhello there\nstop at the water tower\n")
-    assert out.returncode == 0
+    assert out.returncode == 2  # after every line's result
+    assert "1 instruction line failed" in out.stderr
     rows = [json.loads(line) for line in out.stdout.strip().splitlines()]
     assert len(rows) == 3
     assert rows[0]["legs"][0]["terrain"] == ["grass"]
     assert "error" in rows[1]
     assert rows[2]["legs"][-1]["until"] == "water tower"
+
+
+def test_parse_stdin_all_good_exits_0_and_garbage_never_becomes_a_plan():
+    out = run("parse", "-", stdin="drive fast on grass\n")
+    assert out.returncode == 0
+    out = run("parse", "-", stdin="j k 9 h b f\ndrive at 180 km/h\ngo at -5 m/s\n")
+    assert out.returncode == 2
+    rows = [json.loads(line) for line in out.stdout.strip().splitlines()]
+    assert all("error" in row for row in rows)
+    assert "180 km/h" in rows[1]["error"] and "-5 m/s" in rows[2]["error"]
+
+
+def test_parse_text_shows_warnings_and_strict_refuses_them():
+    out = run("parse", "--format", "text", "Maybe drive slowly on the grass")
+    assert out.returncode == 0 and "Note: ignored 'maybe'" in out.stdout
+    out = run("parse", "--strict", "Maybe drive slowly on the grass")
+    assert out.returncode == 2 and "--strict" in out.stderr and "maybe" in out.stderr
+    assert run("parse", "--strict", "drive slowly on the grass").returncode == 0
 
 
 @pytest.mark.parametrize("text", ["", "   "])

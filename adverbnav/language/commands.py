@@ -26,6 +26,11 @@ def _add_parser_options(cmd: argparse.ArgumentParser) -> None:
         default="rules",
         help="embedded rules (default) or an LLM",
     )
+    cmd.add_argument(
+        "--strict",
+        action="store_true",
+        help="a plan with any warning (something assumed or ignored) is an error (exit 2)",
+    )
     cmd.add_argument("--llm-url", help="OpenAI-compatible endpoint, e.g. http://localhost:8080/v1")
     cmd.add_argument("--llm-model", help="model name at --llm-url, or a local FILE.gguf")
     cmd.add_argument(
@@ -89,6 +94,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _render(plan: Any, fmt: str) -> str:
     return plan.readback() if fmt == "text" else plan.to_json()
+
+
+def _checked(plan: Any, args: argparse.Namespace) -> Any:
+    """The plan, or under --strict an error when the parser had to assume or ignore something."""
+    if getattr(args, "strict", False) and plan.warnings:
+        raise InstructionError(
+            f"--strict: the plan needed assumptions ({'; '.join(plan.warnings)}); "
+            "say the instruction more plainly or leave out --strict."
+        )
+    return plan
 
 
 def _warn(message: str) -> None:
@@ -170,15 +185,25 @@ def _parse(args: argparse.Namespace) -> int:
     parser = _Parser(args)
     try:
         if text is None and args.text == "-":
+            failed = 0
             for line in sys.stdin:
                 if not line.strip():
                     continue
                 try:
-                    print(_render(parser.parse(line), args.format), flush=True)
+                    print(_render(_checked(parser.parse(line), args), args.format), flush=True)
                 except AdverbnavError as exc:
+                    failed += 1
                     print(json.dumps({"error": str(exc)}), flush=True)
-            return 0
-        print(_render(parser.parse(text if text is not None else args.text), args.format))
+            if failed:
+                print(
+                    f"adverbnav: {failed} instruction line{'s' if failed > 1 else ''} failed; "
+                    "see the error lines above.",
+                    file=sys.stderr,
+                    flush=True,
+                )
+            return 2 if failed else 0
+        plan = parser.parse(text if text is not None else args.text)
+        print(_render(_checked(plan, args), args.format))
         return 0
     finally:
         parser.close()
@@ -209,7 +234,7 @@ def _listen(args: argparse.Namespace) -> int:
     print(f"heard: {transcript.text}", file=sys.stderr, flush=True)
     parser = _Parser(args)
     try:
-        print(_render(parser.parse(transcript.text), args.format))
+        print(_render(_checked(parser.parse(transcript.text), args), args.format))
     finally:
         parser.close()
     return 0
