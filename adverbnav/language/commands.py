@@ -89,6 +89,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     listen.add_argument("--device", help="input device index or name (default: system default)")
     listen.add_argument("--no-enter", action="store_true", help="start listening at once")
+    listen.add_argument(
+        "--confirm", action="store_true", help="read the plan back and ask before printing it"
+    )
     listen.set_defaults(func=_listen)
 
 
@@ -234,7 +237,12 @@ def _listen(args: argparse.Namespace) -> int:
     print(f"heard: {transcript.text}", file=sys.stderr, flush=True)
     parser = _Parser(args)
     try:
-        print(_render(_checked(parser.parse(transcript.text), args), args.format))
+        plan = _checked(parser.parse(transcript.text), args)
+        if args.confirm:
+            from adverbnav.language.confirm import confirm_plan
+
+            confirm_plan(plan)
+        print(_render(plan, args.format))
     finally:
         parser.close()
     return 0
