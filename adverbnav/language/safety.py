@@ -146,7 +146,9 @@ def said_to_avoid(text: str, terrain: str, lexicon: SpeedLexicon) -> bool:
         if not cues:
             continue
         scope = clause[cues[-1].end() :]
-        scope = re.sub(r"^\s*(?:ever\s+)?(?:take|use|follow|choose|prefer|go|drive|ride)\b", "", scope)
+        scope = re.sub(
+            r"^\s*(?:ever\s+)?(?:take|use|follow|choose|prefer|go|drive|ride)\b", "", scope
+        )
         if _SCOPE_BREAK.search(scope) or lexicon.find(cues[-1].group(0) + scope):
             continue
         return True
