@@ -398,7 +398,7 @@ def test_cli_parse_stdin_with_the_llm_one_plan_per_line():
             text=True,
             timeout=120,
         )
-    assert out.returncode == 0, out.stderr
+    assert out.returncode == 2, out.stderr  # a line failed: reported after every line
     first, second = (json.loads(line) for line in out.stdout.strip().splitlines())
     assert (
         Plan.from_dict(first) == GOLD["Drive slowly on the dirt road until you see the red barn."]
