@@ -30,7 +30,7 @@ DEMO_AUDIO = "demo_instruction.wav"
 def _instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
     """(what was said, Plan) from --instruction TEXT or --audio FILE."""
     from adverbnav.errors import InstructionError
-    from adverbnav.language.commands import open_parser, open_transcriber
+    from adverbnav.language.commands import checked_plan, open_parser, open_transcriber
 
     if (args.instruction is None) == (args.audio is None):
         raise InstructionError("Give exactly one of --instruction TEXT or --audio FILE.")
@@ -42,9 +42,14 @@ def _instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
         raise InstructionError("The instruction is empty; say where and how to drive.")
     parser = open_parser(args)
     try:
-        return text, parser.parse(text)
+        plan = checked_plan(parser.parse(text), args)
     finally:
         parser.close()
+    if args.confirm:
+        from adverbnav.language.confirm import confirm_plan
+
+        confirm_plan(plan)
+    return text, plan
 
 
 def _drive(args: argparse.Namespace, text: str, plan) -> int:
@@ -155,6 +160,9 @@ def _drive_options(cmd: argparse.ArgumentParser, scenario: str | None) -> None:
         "--max-time", type=float, default=None, help="stop after this many simulated seconds"
     )
     cmd.add_argument("--no-video", action="store_true", help="skip the camera video")
+    cmd.add_argument(
+        "--confirm", action="store_true", help="read the plan back and ask before driving"
+    )
     cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
     from adverbnav.language.commands import add_asr_options, add_llm_options
 

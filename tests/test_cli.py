@@ -95,3 +95,20 @@ def test_unknown_study_variant_exits_2_before_any_run(tmp_path):
     assert out.returncode == 2
     assert "Unknown study variant 'fast'" in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "t.json").exists()
+
+
+def test_run_confirm_declined_drives_nothing(tmp_path):
+    out = run(
+        "run", "--scenario", "short_road", "--instruction", "drive slowly on the asphalt road",
+        "--confirm", "--out", str(tmp_path), "--no-video", stdin="n\n",
+    )  # fmt: skip
+    assert out.returncode == 2, out.stderr
+    assert "Leg 1: asphalt road at 1.5 m/s" in out.stderr and "not confirmed" in out.stderr
+    assert not any(tmp_path.iterdir())
+
+
+def test_parse_auto_without_a_model_is_the_rules_parser():
+    out = run("parse", "--parser", "auto", "Maybe drive slowly on the grass")
+    assert out.returncode == 0, out.stderr
+    plan = json.loads(out.stdout)
+    assert plan["legs"][0]["terrain"] == ["grass"] and plan["warnings"] == ["ignored 'maybe'"]

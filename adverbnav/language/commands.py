@@ -23,6 +23,7 @@ __all__ = [
     "add_asr_options",
     "add_llm_options",
     "asr_settings",
+    "checked_plan",
     "open_parser",
     "open_transcriber",
     "parser_settings",
@@ -47,7 +48,7 @@ def add_llm_options(cmd: argparse.ArgumentParser) -> None:
         "--parser",
         choices=PARSERS,
         default="rules",
-        help="embedded rules (default) or an LLM",
+        help="embedded rules (default), an LLM, or auto (the rules; the LLM where they guessed)",
     )
     cmd.add_argument(
         "--strict",
@@ -87,7 +88,7 @@ def parser_settings(args: argparse.Namespace) -> ParserSettings:
     from adverbnav.language.llm import LLMSettings
 
     llm = None
-    if args.parser == "llm":
+    if args.parser == "llm" or (args.parser == "auto" and (args.llm_url or args.llm_model)):
         llm = LLMSettings(
             url=args.llm_url, model=args.llm_model, prompt=args.prompt, api_key_env=args.llm_key_env
         )
@@ -154,7 +155,7 @@ def _render(plan: Any, fmt: str) -> str:
     return plan.readback() if fmt == "text" else plan.to_json()
 
 
-def _checked(plan: Any, args: argparse.Namespace) -> Any:
+def checked_plan(plan: Any, args: argparse.Namespace) -> Any:
     """The plan, or under --strict an error when the parser had to assume or ignore something."""
     if getattr(args, "strict", False) and plan.warnings:
         raise InstructionError(
@@ -195,7 +196,7 @@ def _parse(args: argparse.Namespace) -> int:
                 if not line.strip():
                     continue
                 try:
-                    print(_render(_checked(parser.parse(line), args), args.format), flush=True)
+                    print(_render(checked_plan(parser.parse(line), args), args.format), flush=True)
                 except AdverbnavError as exc:
                     failed += 1
                     print(json.dumps({"error": str(exc)}), flush=True)
@@ -208,7 +209,7 @@ def _parse(args: argparse.Namespace) -> int:
                 )
             return 2 if failed else 0
         plan = parser.parse(text if text is not None else args.text)
-        print(_render(_checked(plan, args), args.format))
+        print(_render(checked_plan(plan, args), args.format))
         return 0
     finally:
         parser.close()
@@ -239,7 +240,7 @@ def _listen(args: argparse.Namespace) -> int:
     print(f"heard: {transcript.text}", file=sys.stderr, flush=True)
     parser = open_parser(args)
     try:
-        plan = _checked(parser.parse(transcript.text), args)
+        plan = checked_plan(parser.parse(transcript.text), args)
         if args.confirm:
             from adverbnav.language.confirm import confirm_plan
 

@@ -26,7 +26,7 @@ if TYPE_CHECKING:
 
 __all__ = ["PARSERS", "InstructionParser", "ParserSettings", "make_parser", "make_transcriber"]
 
-PARSERS = ("rules", "llm")
+PARSERS = ("rules", "llm", "auto")
 
 
 class InstructionParser(Protocol):
@@ -41,8 +41,9 @@ class InstructionParser(Protocol):
 class ParserSettings:
     """Which parser turns an instruction into a Plan."""
 
-    kind: Literal["rules", "llm"] = "rules"
-    """``rules`` (embedded, offline) or ``llm``."""
+    kind: Literal["rules", "llm", "auto"] = "rules"
+    """``rules`` (embedded, offline), ``llm``, or ``auto``: the rules parser, and the LLM
+    where the rules plan has warnings and ``llm`` names a model (see ``language/auto.py``)."""
     speed_config: str | None = None
     """Speed tiers file (TOML or YAML); None: the shipped tiers."""
     llm: LLMSettings | None = None
@@ -78,6 +79,15 @@ def make_parser(
 
         return make_llm_parser(settings.llm or LLMSettings(), config, on_fallback=on_fallback)
     from adverbnav.language.rules import RulesParser
+
+    if settings.kind == "auto":
+        from adverbnav.language.auto import AutoParser
+        from adverbnav.language.llm import make_llm_parser
+
+        llm = settings.llm
+        configured = llm is not None and (llm.url or llm.model)
+        model = make_llm_parser(llm, config, on_fallback=on_fallback) if configured else None
+        return AutoParser(RulesParser(config), model)
 
     return _RulesParser(RulesParser(config))
 
