@@ -74,6 +74,8 @@ class EventKind(StrEnum):
 
     LANDMARK = "landmark"
     LEG_SWITCH = "leg_switch"
+    SKIP_AHEAD = "skip_ahead"
+    FORK = "fork"
     STOP = "stop"
     STOPPED = "stopped"
     TERRAIN_LOST = "terrain_lost"

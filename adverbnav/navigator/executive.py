@@ -66,6 +66,8 @@ class NavigatorSettings:
     """Speed under which a stop counts as done (m/s)."""
     stop_margin_m: float = 1.5
     """Distance short of the last landmark at which the car should stand (m)."""
+    fork_passed_frames: int = 10
+    """Frames in a row without a fork after one was seen: the leg's said turn is used up."""
 
 
 class Navigator:
@@ -103,7 +105,8 @@ class Navigator:
         self.fan = goal.RayFan(self.grid.visible, g)
         params = self.vehicle.params
         front = params.length - 0.5 * (params.length - params.wheelbase)
-        self.landmarks = LandmarkTracker(camera, segmenter, front, s.landmarks, check_lookalikes)
+        self._tracker_args = (camera, segmenter, front, s.landmarks, check_lookalikes)
+        self.landmarks = LandmarkTracker(*self._tracker_args)
         self.reset()
 
     def reset(self, initial_state: np.ndarray | None = None) -> None:
@@ -122,6 +125,8 @@ class Navigator:
         self._passed: str | None = None
         self._terrain_frames = 0
         self.landmarks.reset()
+        self._later: dict[str, LandmarkTracker] = {}
+        self._reset_turn()
         self.mpc.reset()
         self.mhe.reset()
 
@@ -142,7 +147,16 @@ class Navigator:
     def queries(self) -> list[str]:
         """Text queries for the current leg (see ``navigator.queries``)."""
         s = self.settings
-        return leg_queries(self.leg, s.hazards, s.obstacles, self._passed, self._fallback)
+        later = self._later_landmarks()
+        return leg_queries(self.leg, s.hazards, s.obstacles, self._passed, self._fallback, later)
+
+    def _later_landmarks(self) -> list[str]:
+        """The landmarks of the legs after this one, in order, each once (not this leg's)."""
+        names: list[str] = []
+        for leg in self.plan.legs[self.leg_index + 1 :]:
+            if leg.until and leg.until != self.leg.until and leg.until not in names:
+                names.append(leg.until)
+        return names
 
     def step(self, image: np.ndarray, measurements: list[Measurement], t: float) -> NavStep:
         """One control step on a camera frame and the measurements since the last one."""
@@ -187,6 +201,9 @@ class Navigator:
                 return self._fail(error, t, queries, pooled.class_map, events, timings)
             cells = self.grid.project(scores)
         angle, reach = self._direction(cells, queries)
+        if self._fork_event is not None:
+            events.append(NavEvent(t, EventKind.FORK, self._fork_event, self.leg_index))
+            self._fork_event = None
         lower = pooled.uncertain[int(0.55 * pooled.uncertain.shape[0]) :]
         uncertain_share = float(lower.mean()) if lower.size else 0.0
         lost_for = self._lost_for(reach, t, events)
@@ -237,18 +254,41 @@ class Navigator:
         preferred = goal.wins(cells, list(range(len(terrain))))
         angles = self.fan.angles
         reaches = self.fan.reaches(preferred)
-        angle, reach = goal.choose_direction(reaches, angles, self._last_angle, speed_now, g)
+        turn = self._pending_turn(reaches, speed_now)
+        angle, reach = goal.choose_direction(reaches, angles, self._last_angle, speed_now, g, turn)
         seen = reach >= g.min_reach_m
         self._terrain_frames = self._terrain_frames + 1 if seen else 0
         if self._fallback and self._terrain_frames < self.settings.terrain_confirm_frames:
             fallback = [queries.index(f) for f in self._fallback]
             old = goal.wins(cells, fallback + list(range(len(terrain))))
             old_angle, old_reach = goal.choose_direction(
-                self.fan.reaches(old), angles, self._last_angle, speed_now, g
+                self.fan.reaches(old), angles, self._last_angle, speed_now, g, turn
             )
             if old_reach >= g.min_reach_m or not seen:
                 angle, reach = old_angle, old_reach
         return angle, reach
+
+    def _pending_turn(self, reaches: np.ndarray, speed_now: float) -> str | None:
+        """The leg's said turn while it is still to be taken: it holds from the first frame
+        that sees the leg's next fork until ``fork_passed_frames`` frames in a row see none."""
+        if self.leg.turn is None or self._turn_done:
+            return None
+        if goal.fork_branches(reaches, speed_now, self.settings.goal):
+            if not self._at_fork:
+                self._fork_event = f"took the {self.leg.turn} branch at the fork (as said)"
+            self._at_fork = True
+            self._no_fork_frames = 0
+        elif self._at_fork:
+            self._no_fork_frames += 1
+            if self._no_fork_frames >= self.settings.fork_passed_frames:
+                self._turn_done = True
+        return self.leg.turn
+
+    def _reset_turn(self) -> None:
+        self._turn_done = False
+        self._at_fork = False
+        self._no_fork_frames = 0
+        self._fork_event: str | None = None
 
     def _lost_for(self, reach: float, t: float, events: list[NavEvent]) -> float | None:
         """How long the preferred terrain has been out of view (s); None while it is in view."""
@@ -303,6 +343,7 @@ class Navigator:
             )
         remaining = self.landmarks.remaining(self._odometer)
         if remaining is None:
+            self._look_ahead(image, pooled, queries, t, events)
             return
         if self.leg_index + 1 < len(self.plan.legs):
             if remaining <= 0.0:
@@ -315,13 +356,55 @@ class Navigator:
             self.status = Status.STOPPING
             events.append(NavEvent(t, EventKind.STOP, f"reached '{leg.until}'", self.leg_index))
 
-    def _next_leg(self, t: float, events: list[NavEvent]) -> None:
+    def _look_ahead(
+        self,
+        image: np.ndarray,
+        pooled: postprocess.PooledResult,
+        queries: list[str],
+        t: float,
+        events: list[NavEvent],
+    ) -> None:
+        """While this leg's landmark is unsighted, watch for the later legs' landmarks; one
+        sighted first means this leg's landmark was missed (or never there): skip to its leg,
+        so a route that names a landmark in passing still stops at its last one."""
+        for name in self._later_landmarks():
+            tracker = self._later.setdefault(name, LandmarkTracker(*self._tracker_args))
+            seen = tracker.update(image, pooled, queries.index(name), name, self._odometer)
+            if seen is None:
+                continue
+            target = next(
+                j for j in range(self.leg_index + 1, len(self.plan.legs))
+                if self.plan.legs[j].until == name
+            )  # fmt: skip
+            missed = self.leg.until
+            detail = (
+                f"'{name}' (leg {target + 1}) seen before '{missed}' (leg {self.leg_index + 1}): "
+                f"skipping to leg {target + 1}"
+            )
+            self._next_leg(t, events, to=target, tracker=tracker)
+            events.append(NavEvent(t, EventKind.SKIP_AHEAD, detail, self.leg_index))
+            events.append(NavEvent(t, EventKind.LANDMARK, name, self.leg_index, seen.distance_m))
+            return
+
+    def _next_leg(
+        self,
+        t: float,
+        events: list[NavEvent],
+        to: int | None = None,
+        tracker: LandmarkTracker | None = None,
+    ) -> None:
+        """Switch to leg ``to`` (default: the next); ``tracker`` has already sighted its landmark."""
         previous = preferred_terrain(self.leg)
         self._passed = self.leg.until
         self._terrain_frames = 0
-        self.leg_index += 1
+        self.leg_index = self.leg_index + 1 if to is None else to
         self._fallback = fallback_terrains(previous, self.leg)
-        self.landmarks.reset()
+        if tracker is None:
+            self.landmarks.reset()
+        else:
+            self.landmarks = tracker
+        self._later = {n: k for n, k in self._later.items() if n in self._later_landmarks()}
+        self._reset_turn()
         self._lost_since = None
         detail = self.leg.readback(self.leg_index + 1)
         events.append(NavEvent(t, EventKind.LEG_SWITCH, detail, self.leg_index))

@@ -17,7 +17,15 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-__all__ = ["GoalSettings", "RayFan", "arc_path", "choose_direction", "runs", "wins"]
+__all__ = [
+    "GoalSettings",
+    "RayFan",
+    "arc_path",
+    "choose_direction",
+    "fork_branches",
+    "runs",
+    "wins",
+]
 
 
 @dataclass(frozen=True)
@@ -118,12 +126,37 @@ class RayFan:
         return out
 
 
+def _lookahead(reaches: np.ndarray, speed: float, s: GoalSettings) -> float:
+    lookahead = float(np.clip(s.lookahead_m + s.lookahead_s * speed, s.min_reach_m, s.max_goal_m))
+    return min(lookahead, float(reaches.max()))
+
+
+def fork_branches(
+    reaches: np.ndarray, speed: float, settings: GoalSettings
+) -> list[tuple[int, int]]:
+    """The ray runs of the branches where the preferred terrain forks ahead; [] for no fork.
+
+    The branches are told apart farther out than the lookahead: the rays that reach
+    ``0.9 * min(max_goal_m, longest reach)`` form more than one run there.
+    """
+    s = settings
+    longest = float(reaches.max())
+    if longest < s.min_reach_m:
+        return []
+    far_radius = 0.9 * min(s.max_goal_m, longest)
+    branches = runs(reaches >= far_radius)
+    if len(branches) > 1 and far_radius > _lookahead(reaches, speed, s):
+        return branches
+    return []
+
+
 def choose_direction(
     reaches: np.ndarray,
     angles: np.ndarray,
     last_angle: float,
     speed: float,
     settings: GoalSettings,
+    turn: str | None = None,
 ) -> tuple[float, float]:
     """(angle rad, distance m) of the goal given each ray's reach.
 
@@ -132,21 +165,22 @@ def choose_direction(
     lookahead distance, so it sits near the middle of the terrain and the path does not cut
     corners. At a fork the near fan spans both branches; the branches separate farther out,
     so the branch is chosen there (the one nearest the previous direction: the car stays on
-    the road it is on) and the near fan is cut at the gap between branches. With no ray
-    reaching ``min_reach_m`` the previous direction is kept with the longest reach.
+    the road it is on) and the near fan is cut at the gap between branches. A said ``turn``
+    ('left' / 'right') picks the leftmost / rightmost branch instead. With no ray reaching
+    ``min_reach_m`` the previous direction is kept with the longest reach.
     """
     s = settings
     longest = float(reaches.max())
     if longest < s.min_reach_m:
         return last_angle, longest
-    lookahead = float(np.clip(s.lookahead_m + s.lookahead_s * speed, s.min_reach_m, s.max_goal_m))
-    lookahead = min(lookahead, longest)
+    lookahead = _lookahead(reaches, speed, s)
     low_limit, high_limit = 0, len(angles) - 1
-    far_radius = 0.9 * min(s.max_goal_m, longest)
-    branches = runs(reaches >= far_radius)
-    if len(branches) > 1 and far_radius > lookahead:
+    branches = fork_branches(reaches, speed, s)
+    if branches:
         centres = [angles[(a + b) // 2] for a, b in branches]
         k = int(np.argmin([abs(c - last_angle) for c in centres]))
+        if turn in ("left", "right"):  # angles grow to the left
+            k = int(np.argmax(centres) if turn == "left" else np.argmin(centres))
         if k > 0:
             low_limit = (branches[k - 1][1] + branches[k][0]) // 2 + 1
         if k < len(branches) - 1:

@@ -2,8 +2,8 @@
 
 Order: the preferred terrains (or a generic ``road`` when the leg names none), the avoid list,
 the hazards and obstacles (always asked: a robot never drives into them, and naming them
-keeps the segmenter from calling them road), the landmark that ends the leg, the landmark
-just passed (so its pixels are not taken for terrain while it is still in view), the fallback
+keeps the segmenter from calling them road), the landmark that ends the leg, the later legs'
+landmarks (one seen first makes the plan skip ahead), the landmark just passed (so its pixels are not taken for terrain while it is still in view), the fallback
 terrains, and ``other``.
 
 The fallback terrains are the previous leg's, followed until the new leg's terrain is in
@@ -34,6 +34,7 @@ def leg_queries(
     obstacles: Sequence[str],
     passed: str | None = None,
     fallback: Sequence[str] = (),
+    later: Sequence[str] = (),
 ) -> list[str]:
     """The queries of ``leg`` (see the module doc); each phrase once."""
     queries = preferred_terrain(leg)
@@ -41,6 +42,7 @@ def leg_queries(
         queries += [q for q in group if q not in queries]
     if leg.until and leg.until not in queries:
         queries.append(leg.until)
+    queries += [q for q in later if q not in queries]
     if passed and passed not in queries:
         queries.append(passed)
     queries += [f for f in fallback if f not in queries]

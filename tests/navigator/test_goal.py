@@ -7,7 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from adverbnav.navigator.goal import GoalSettings, RayFan, arc_path, choose_direction, runs, wins
+from adverbnav.navigator.goal import (
+    GoalSettings,
+    RayFan,
+    arc_path,
+    choose_direction,
+    fork_branches,
+    runs,
+    wins,
+)
 
 S = GoalSettings()
 NY, NX = 120, 100  # y from -6 to 6 m, x from 0 to 10 m at 0.1 m
@@ -102,3 +110,19 @@ def test_wins_and_runs():
     assert wins(cells, [0, 1, 2]).all()
     assert runs(np.array([1, 1, 0, 1, 0, 0, 1], bool)) == [(0, 1), (3, 3), (6, 6)]
     assert runs(np.zeros(3, bool)) == []
+
+
+def test_a_said_turn_takes_the_leftmost_or_rightmost_branch_whatever_the_heading():
+    fork = road(0.0, start_m=0.0) & (GX < 3.0) | road(35.0, 1.0, 2.0) | road(-35.0, 1.0, 2.0)
+    reaches = FAN.reaches(fork)
+    assert len(fork_branches(reaches, 3.0, S)) == 2
+    left, _ = choose_direction(reaches, FAN.angles, -0.2, 3.0, S, turn="left")
+    right, _ = choose_direction(reaches, FAN.angles, 0.2, 3.0, S, turn="right")
+    assert left > 0.05 and right < -0.05
+
+
+def test_a_straight_road_has_no_fork_and_a_turn_changes_nothing_there():
+    reaches = FAN.reaches(road(0.0))
+    assert fork_branches(reaches, 3.0, S) == []
+    plain = choose_direction(reaches, FAN.angles, 0.0, 3.0, S)
+    assert choose_direction(reaches, FAN.angles, 0.0, 3.0, S, turn="left") == plain

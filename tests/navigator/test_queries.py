@@ -28,3 +28,18 @@ def test_a_leg_without_terrain_asks_for_a_generic_road_and_nothing_twice():
 def test_fallback_is_the_previous_terrain_the_new_leg_neither_prefers_nor_avoids():
     new = Leg(terrain=["sandy road"], avoid=["gravel road"], speed=1.5)
     assert fallback_terrains(["asphalt road", "gravel road", "sandy road"], new) == ["asphalt road"]
+
+
+def test_later_legs_landmarks_follow_this_legs_landmark():
+    leg = Leg(terrain=[], speed=3.0, until="white truck")
+    queries = leg_queries(leg, HAZARDS, OBSTACLES, later=["stop sign", "rock"])
+    assert queries == [
+        "road",
+        "drop",
+        "water",
+        "rock",
+        "barrier",
+        "white truck",
+        "stop sign",
+        "other",
+    ]
