@@ -4,7 +4,9 @@
 
 1. ``fork_same_terrain``: a fork of two asphalt branches just past a red barn. "Take the left
    road at the red barn" must end on the left branch and "... right ..." on the right one, on
-   every seed (nothing in the terrain tells the branches apart; only the turn does).
+   every seed (nothing in the terrain tells the branches apart; only the turn does). The
+   same-run peer "take the road at the red barn" (no turn) shows the branch the navigator
+   takes by itself (the one nearest its heading).
 2. ``short_road``: "Drive past the fire hydrant and stop at the parked car." There is no fire
    hydrant, so the first leg's landmark is never seen; when the second leg's parked car is
    sighted first the plan skips ahead (a ``skip_ahead`` event) and the car stops at it.
@@ -60,8 +62,9 @@ def main(argv: list[str] | None = None) -> int:
     segmenter = create(args.segmenter)
     table: dict[str, Any] = {"fork": {}, "skip": []}
     with tempfile.TemporaryDirectory() as tmp:
-        for side in ("left", "right"):
-            plan = parser.parse(f"take the {side} road at the red barn")
+        for side in ("left", "right", "no turn"):
+            words = "" if side == "no turn" else f" {side}"
+            plan = parser.parse(f"take the{words} road at the red barn")
             runs = [
                 _run(plan, "fork_same_terrain", seed, segmenter, Path(tmp))
                 for seed in range(args.seed_start, args.seed_start + args.seeds)
@@ -82,9 +85,13 @@ def main(argv: list[str] | None = None) -> int:
     for side, runs in table["fork"].items():
         right = sum(r["branch"] == side for r in runs)
         wall = sum(r["wall_s"] for r in runs) / len(runs)
-        print(
-            f"{'take the ' + side + ' road at the red barn':<40}{len(runs):>6}{right:>14}/{len(runs):<5}{wall:>12.1f}"
-        )
+        if side == "no turn":
+            left = sum(r["branch"] == "left" for r in runs)
+            said = f"left {left}, right {sum(r['branch'] == 'right' for r in runs)}"
+            print(f"{'take the road at the red barn':<40}{len(runs):>6}{said:>20}{wall:>12.1f}")
+            continue
+        sentence = f"take the {side} road at the red barn"
+        print(f"{sentence:<40}{len(runs):>6}{right:>14}/{len(runs):<5}{wall:>12.1f}")
     print(f"\n{SKIP_INSTRUCTION}")
     print(f"{'seed':>6}{'skip_ahead':>12}{'stopped':>9}{'success':>9}{'m to the parked car':>21}")
     for r in table["skip"]:
