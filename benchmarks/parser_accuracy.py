@@ -1,11 +1,11 @@
 """Parser accuracy on instruction sets: exact plans, unsafe plans, landmark routes, numbers, time.
 
-    python benchmarks/parser_accuracy.py [--parser rules|llm] [--set gold|dev|test|test2|numbers|all]
+    python benchmarks/parser_accuracy.py [--parser rules|llm] [--set gold|dev|test|test2|test3|numbers|all]
     python benchmarks/parser_accuracy.py --gold FILE [--show-errors]
     python benchmarks/parser_accuracy.py --parser llm --llm-model FILE.gguf [--prompt paper|json]
     python benchmarks/parser_accuracy.py --parser llm --llm-url URL --llm-model NAME [--record F]
 
-Sets (tests/language/): ``gold`` the 140 gold plans; ``dev``, ``test`` and ``test2`` instructions
+Sets (tests/language/): ``gold`` the 140 gold plans; ``dev``, ``test``, ``test2`` and ``test3`` instructions
 written as people say them (styles in each item's ``style``; ``lmnav`` items are landmark routes in the
 style of LM-Nav's); ``numbers`` speeds that must come out right or end in an error.
 
@@ -37,6 +37,7 @@ SETS = {
     "dev": HERE / "people_dev.jsonl",
     "test": HERE / "people_test.jsonl",
     "test2": HERE / "people_test2.jsonl",
+    "test3": HERE / "people_test3.jsonl",
     "numbers": HERE / "numbers.jsonl",
 }
 DEFAULT_GOLD = SETS["gold"]
