@@ -23,6 +23,7 @@ __all__ = [
     "add_asr_options",
     "add_llm_options",
     "asr_settings",
+    "checked_plan",
     "open_parser",
     "open_transcriber",
     "parser_settings",
@@ -47,7 +48,12 @@ def add_llm_options(cmd: argparse.ArgumentParser) -> None:
         "--parser",
         choices=PARSERS,
         default="rules",
-        help="embedded rules (default) or an LLM",
+        help="embedded rules (default), an LLM, or auto (the rules; the LLM where they guessed)",
+    )
+    cmd.add_argument(
+        "--strict",
+        action="store_true",
+        help="a plan with any warning (something assumed or ignored) is an error (exit 2)",
     )
     cmd.add_argument("--llm-url", help="OpenAI-compatible endpoint, e.g. http://localhost:8080/v1")
     cmd.add_argument("--llm-model", help="model name at --llm-url, or a local FILE.gguf")
@@ -82,7 +88,7 @@ def parser_settings(args: argparse.Namespace) -> ParserSettings:
     from adverbnav.language.llm import LLMSettings
 
     llm = None
-    if args.parser == "llm":
+    if args.parser == "llm" or (args.parser == "auto" and (args.llm_url or args.llm_model)):
         llm = LLMSettings(
             url=args.llm_url, model=args.llm_model, prompt=args.prompt, api_key_env=args.llm_key_env
         )
@@ -139,11 +145,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     listen.add_argument("--device", help="input device index or name (default: system default)")
     listen.add_argument("--no-enter", action="store_true", help="start listening at once")
+    listen.add_argument(
+        "--confirm", action="store_true", help="read the plan back and ask before printing it"
+    )
     listen.set_defaults(func=_listen)
 
 
 def _render(plan: Any, fmt: str) -> str:
     return plan.readback() if fmt == "text" else plan.to_json()
+
+
+def checked_plan(plan: Any, args: argparse.Namespace) -> Any:
+    """The plan, or under --strict an error when the parser had to assume or ignore something."""
+    if getattr(args, "strict", False) and plan.warnings:
+        raise InstructionError(
+            f"--strict: the plan needed assumptions ({'; '.join(plan.warnings)}); "
+            "say the instruction more plainly or leave out --strict."
+        )
+    return plan
 
 
 def _warn(message: str) -> None:
@@ -172,15 +191,25 @@ def _parse(args: argparse.Namespace) -> int:
     parser = open_parser(args)
     try:
         if text is None and args.text == "-":
+            failed = 0
             for line in sys.stdin:
                 if not line.strip():
                     continue
                 try:
-                    print(_render(parser.parse(line), args.format), flush=True)
+                    print(_render(checked_plan(parser.parse(line), args), args.format), flush=True)
                 except AdverbnavError as exc:
+                    failed += 1
                     print(json.dumps({"error": str(exc)}), flush=True)
-            return 0
-        print(_render(parser.parse(text if text is not None else args.text), args.format))
+            if failed:
+                print(
+                    f"adverbnav: {failed} instruction line{'s' if failed > 1 else ''} failed; "
+                    "see the error lines above.",
+                    file=sys.stderr,
+                    flush=True,
+                )
+            return 2 if failed else 0
+        plan = parser.parse(text if text is not None else args.text)
+        print(_render(checked_plan(plan, args), args.format))
         return 0
     finally:
         parser.close()
@@ -211,7 +240,12 @@ def _listen(args: argparse.Namespace) -> int:
     print(f"heard: {transcript.text}", file=sys.stderr, flush=True)
     parser = open_parser(args)
     try:
-        print(_render(parser.parse(transcript.text), args.format))
+        plan = checked_plan(parser.parse(transcript.text), args)
+        if args.confirm:
+            from adverbnav.language.confirm import confirm_plan
+
+            confirm_plan(plan)
+        print(_render(plan, args.format))
     finally:
         parser.close()
     return 0
