@@ -129,7 +129,11 @@ def load_class_map(path: str | Path) -> ClassMap:
     try:
         data = yaml.safe_load(file.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:
-        raise ConfigError(f"The class map {file} is not valid YAML: {exc}") from exc
+        from adverbnav.inputs import parse_reason
+
+        raise ConfigError(
+            f"The class map {file} is not valid YAML ({parse_reason(exc)}); fix its syntax."
+        ) from None
     return _parse_class_map(data, str(file), lenient=False)
 
 

@@ -55,6 +55,10 @@ class CameraConfig:
             raise ConfigError(
                 f"Camera size {self.width}x{self.height} is too small; use at least 8x8 pixels."
             )
+        if self.width > 4096 or self.height > 4096:
+            raise ConfigError(
+                f"Camera size {self.width}x{self.height} is too large; use at most 4096x4096 pixels."
+            )
         if not 10.0 <= self.hfov_deg <= 170.0:
             raise ConfigError(
                 f"Camera hfov_deg={self.hfov_deg} is outside 10..170 degrees; pick a real lens."

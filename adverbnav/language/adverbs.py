@@ -53,6 +53,22 @@ class SpeedConfig:
         return float(self.tiers[name])
 
 
+_MAX_CONFIG_BYTES = 1 << 20
+
+
+def _table(data: dict, key: str, source: Path) -> dict:
+    """The sub-table ``key`` of a config (empty when absent); anything else is one sentence."""
+    value = data.get(key)
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        example = "slow = 1.2" if key == "tiers" else '"crawl" = "very_slow"'
+        raise ConfigError(
+            f"'{key}' in {source} must be a table like [{key}] {example}, not {value!r}."
+        )
+    return value
+
+
 def _check_speed(value: Any, key: str, source: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise ConfigError(f"'{key}' in {source} must be a number of m/s, not {value!r}.")
@@ -73,6 +89,11 @@ def load_speed_config(path: str | Path | None = None) -> SpeedConfig:
         raise ConfigError(
             f"The config file '{source}' does not exist; give the path of a TOML or YAML file."
         )
+    if source.stat().st_size > _MAX_CONFIG_BYTES:
+        raise ConfigError(
+            f"The config file '{source}' is larger than {_MAX_CONFIG_BYTES // 1024} KiB; "
+            "give a file of speed settings."
+        )
     text = source.read_text(encoding="utf-8", errors="replace")
     try:
         if source.suffix.lower() == ".toml":
@@ -82,19 +103,26 @@ def load_speed_config(path: str | Path | None = None) -> SpeedConfig:
 
             data = yaml.safe_load(text) or {}
     except Exception as exc:  # both parsers raise their own error families
+        from adverbnav.inputs import parse_reason
+
+        reason = parse_reason(exc)
         raise ConfigError(
-            f"The config file '{source}' cannot be parsed ({exc}); fix its syntax."
+            f"The config file '{source}' cannot be parsed ({reason}); fix its syntax."
         ) from None
     if not isinstance(data, dict):
         raise ConfigError(f"The config file '{source}' must hold a table of settings.")
     data = data.get("speed", data)
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"'speed' in {source} must be a table of cruise, tiers and words, not {data!r}."
+        )
     unknown = set(data) - {"cruise", "tiers", "words"}
     if unknown:
         raise ConfigError(
-            f"Unknown key '{sorted(unknown)[0]}' in {source}; the speed settings are cruise, tiers and words."
+            f"Unknown key '{sorted(unknown, key=str)[0]}' in {source}; the speed settings are cruise, tiers and words."
         )
     tiers = dict(_DEFAULT_TIERS)
-    for key, value in (data.get("tiers") or {}).items():
+    for key, value in _table(data, "tiers", source).items():
         if key not in TIER_ORDER:
             raise ConfigError(
                 f"Unknown tier '{key}' in {source}; tiers are {', '.join(TIER_ORDER)}."
@@ -104,10 +132,18 @@ def load_speed_config(path: str | Path | None = None) -> SpeedConfig:
     if ordered != sorted(ordered) or len(set(ordered)) != len(ordered):
         raise ConfigError(f"The tiers in {source} must increase from very_slow to very_fast.")
     words = {}
-    for phrase, tier in (data.get("words") or {}).items():
-        if tier not in TIER_ORDER:
-            raise ConfigError(f"Word '{phrase}' in {source} maps to unknown tier '{tier}'.")
-        words[" ".join(str(phrase).lower().split())] = tier
+    for phrase, tier in _table(data, "words", source).items():
+        if not isinstance(tier, str) or tier not in TIER_ORDER:
+            raise ConfigError(
+                f"Word '{phrase}' in {source} maps to unknown tier {tier!r}; "
+                f"use one of {', '.join(TIER_ORDER)}."
+            )
+        key = " ".join(str(phrase).lower().split())
+        if not key or len(key) > 100:
+            raise ConfigError(
+                f"Word {phrase!r} in {source} must be a phrase of 1 to 100 characters."
+            )
+        words[key] = tier
     cruise = _check_speed(data.get("cruise", 3.0), "cruise", str(source))
     return SpeedConfig(cruise=cruise, tiers=MappingProxyType(tiers), words=MappingProxyType(words))
 

@@ -9,16 +9,20 @@ import tempfile
 from pathlib import Path
 
 from adverbnav.errors import ConfigError, DatasetError
+from adverbnav.inputs import bounded_float, bounded_int, check_output_folder, parse_frame_size, seed
 
 __all__ = ["register"]
 
 
 def parse_size(text: str) -> tuple[int, int]:
-    """'320x240' -> (320, 240)."""
-    w, sep, h = text.lower().partition("x")
-    if not sep or not w.isdigit() or not h.isdigit() or int(w) < 8 or int(h) < 8:
-        raise ConfigError(f"--size '{text}' must look like WIDTHxHEIGHT, for example 320x240.")
-    return int(w), int(h)
+    """'320x240' -> (320, 240), each side 8 to 4096 pixels."""
+    return parse_frame_size(text)
+
+
+MAX_TOP_PIXELS = 64_000_000
+"""Largest top view (pixels, about 250 MB with its labels): caps ``--top-res`` on big worlds."""
+MAX_FRAMES = 1_000_000
+"""Most frames one ``sim dataset`` writes."""
 
 
 def _write_png(path: Path, rgb) -> None:
@@ -51,22 +55,23 @@ def _view(args: argparse.Namespace) -> int:
         else args.scenario
     )
     scenario = load_scenario(name)
+    size = parse_size(args.size)
+    x0, y0, x1, y1 = scenario.bounds
+    pixels = math.ceil((x1 - x0) / args.top_res) * math.ceil((y1 - y0) / args.top_res)
+    if pixels > MAX_TOP_PIXELS:
+        finest = math.sqrt((x1 - x0) * (y1 - y0) / MAX_TOP_PIXELS)
+        raise ConfigError(
+            f"--top-res {args.top_res:g} would make a top view of {pixels:,} pixels (at most "
+            f"{MAX_TOP_PIXELS:,}); use at least {math.ceil(finest * 1000) / 1000:g} m per pixel."
+        )
+    pose = _parse_pose(args.pose, scenario.bounds) if args.pose else None
+    out = check_output_folder(args.out or f"sim_view_{scenario.name.replace(':', '_')}", "--out")
     world = World(scenario)
-    out = Path(args.out or f"sim_view_{scenario.name.replace(':', '_')}")
+    pose = pose or world.start_pose
     out.mkdir(parents=True, exist_ok=True)
     stem = scenario.name.replace(":", "_")
     top, _ = world.top_view(args.top_res)
-    if args.pose:
-        try:
-            x, y, yaw_deg = (float(v) for v in args.pose.split(","))
-        except ValueError:
-            raise ConfigError(
-                f"--pose '{args.pose}' must be X,Y,YAW_DEG in metres and degrees, e.g. 20,0,0."
-            ) from None
-        pose = (x, y, math.radians(yaw_deg))
-    else:
-        pose = world.start_pose
-    cam = Camera(CameraConfig().resized(*parse_size(args.size)))
+    cam = Camera(CameraConfig().resized(*size))
     frame = Renderer(world, cam).render(*pose, Lighting(), rng=np.random.default_rng(0))
     paths = [out / f"{stem}_top.png", out / f"{stem}_camera.png", out / f"{stem}_labels.png"]
     for p, img in zip(paths, (top, frame.image, colorize(frame.labels)), strict=True):
@@ -76,15 +81,33 @@ def _view(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_pose(text: str, bounds: tuple[float, float, float, float]) -> tuple[float, float, float]:
+    """'X,Y,YAW_DEG' -> (x, y, yaw in rad); the point must lie inside the world."""
+    try:
+        x, y, yaw_deg = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ConfigError(
+            f"--pose '{text}' must be X,Y,YAW_DEG in metres and degrees, e.g. 20,0,0."
+        ) from None
+    if not all(math.isfinite(v) for v in (x, y, yaw_deg)):
+        raise ConfigError(f"--pose '{text}' must hold finite numbers, e.g. 20,0,0.")
+    if not (bounds[0] <= x <= bounds[2] and bounds[1] <= y <= bounds[3]):
+        raise ConfigError(
+            f"--pose '{text}' lies outside the world [{bounds[0]:g}, {bounds[2]:g}] x "
+            f"[{bounds[1]:g}, {bounds[3]:g}] m; give a point inside it."
+        )
+    return x, y, math.radians(yaw_deg % 360.0)
+
+
 def _dataset(args: argparse.Namespace) -> int:
     import time
 
     from adverbnav.sim.dataset import export_dataset
 
-    if args.n < 1:
-        raise ConfigError(f"--n {args.n} must be at least 1 frame.")
+    size = parse_size(args.size)
+    check_output_folder(args.out, "--out")
     t0 = time.perf_counter()
-    out = export_dataset(args.out, args.n, args.seed, parse_size(args.size))
+    out = export_dataset(args.out, args.n, args.seed, size)
     dt = time.perf_counter() - t0
     print(f"wrote {args.n} frames in {dt:.1f} s ({1000 * dt / args.n:.1f} ms per frame)")
     print(out)
@@ -103,21 +126,28 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="shipped name (paper_study1, paper_study2, short_road), 'random', or a YAML path",
     )
     view.add_argument(
-        "--seed", type=int, default=None, help="seed of a random world (with 'random')"
+        "--seed", type=seed, default=None, help="seed of a random world (with 'random')"
     )
     view.add_argument("--out", help="output folder (default: sim_view_NAME)")
     view.add_argument("--pose", help="camera pose X,Y,YAW_DEG (default: the scenario's start)")
-    view.add_argument("--size", default="320x240", help="camera frame size WIDTHxHEIGHT")
     view.add_argument(
-        "--top-res", type=float, default=0.2, help="top view resolution (m per pixel)"
+        "--size", default="320x240", help="camera frame size WIDTHxHEIGHT (8 to 4096 a side)"
+    )
+    view.add_argument(
+        "--top-res",
+        type=bounded_float(0.01, 100.0),
+        default=0.2,
+        help="top view resolution (m per pixel, 0.01 to 100; the view is capped at 64 Mpixel)",
     )
     view.set_defaults(func=_view)
 
     ds = sub.add_parser("dataset", help="export labelled frames from random worlds")
-    ds.add_argument("--n", type=int, required=True, help="number of frames")
     ds.add_argument(
-        "--seed", type=int, default=0, help="seed (the same seed gives the same frames)"
+        "--n", type=bounded_int(1, MAX_FRAMES), required=True, help="number of frames (1 to 1e6)"
+    )
+    ds.add_argument(
+        "--seed", type=seed, default=0, help="seed (the same seed gives the same frames)"
     )
     ds.add_argument("--out", required=True, help="output folder (must not exist or be empty)")
-    ds.add_argument("--size", default="320x240", help="frame size WIDTHxHEIGHT")
+    ds.add_argument("--size", default="320x240", help="frame size WIDTHxHEIGHT (8 to 4096 a side)")
     ds.set_defaults(func=_dataset)

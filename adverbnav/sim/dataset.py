@@ -12,11 +12,13 @@ random lighting, noise and motion blur. The same seed gives the same frames.
     out_dir/classes.json        {"classes": [{"id", "name", "group"}], "groups": {"road": [...]}}
     out_dir/frames.jsonl        one line of metadata per frame
 
-into a temporary folder beside ``out_dir`` and renames it into place when complete.
+into a temporary folder beside ``out_dir`` and renames it into place when complete; a temp
+folder left by a killed export is removed by the next export to the same name.
 """
 
 from __future__ import annotations
 
+import glob
 import json
 import math
 import os
@@ -234,31 +236,65 @@ def generate_frames(
 _ROAD_IDS = np.array([CLASS_IDS[m] for m in ROAD_MATERIALS], np.uint8)
 
 
+def _stale_temps(parent: Path, name: str) -> list[Path]:
+    """Temp folders of earlier exports to ``name`` whose process is gone (killed)."""
+    stale = []
+    for tmp in parent.glob(f".{glob.escape(name)}.partial-*"):
+        pid_text = tmp.name.rsplit("-", 2)[-2] if tmp.name.count("-") >= 2 else ""
+        if pid_text.isdigit() and not _alive(int(pid_text)):
+            stale.append(tmp)
+    return stale
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _write_image(path: Path, image: np.ndarray) -> None:
+    if not cv2.imwrite(str(path), image):
+        raise DatasetError(f"Could not write '{path}'; check the free space and permissions.")
+
+
 def export_dataset(
     out_dir: str | Path, n: int, seed: int, size: tuple[int, int] = (320, 240)
 ) -> Path:
-    """Write ``n`` frames to ``out_dir`` (see the module docstring); returns the folder."""
+    """Write ``n`` frames to ``out_dir`` (see the module docstring); returns the folder.
+
+    The frames go to ``.NAME.partial-PID-RANDOM`` beside ``out_dir`` first; a temp folder
+    left by a killed export (its process gone) is removed by the next export to that name.
+    The finished folder gets the modes the umask allows, like any folder the user makes.
+    """
     out = Path(out_dir)
-    if out.exists() and any(out.iterdir()):
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise DatasetError(
             f"Output folder '{out}' already exists and is not empty; choose a new folder."
         )
     parent = out.resolve().parent
     parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
+    for stale in _stale_temps(parent, out.name):
+        shutil.rmtree(stale, ignore_errors=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-{os.getpid()}-", dir=parent))
     try:
         (tmp / "images").mkdir()
         (tmp / "masks").mkdir()
         with open(tmp / "frames.jsonl", "w", encoding="utf-8") as meta:
             for i, frame in enumerate(generate_frames(n, seed, size)):
                 stem = f"{i:06d}"
-                cv2.imwrite(
-                    str(tmp / "images" / f"{stem}.png"),
-                    cv2.cvtColor(frame.image, cv2.COLOR_RGB2BGR),
+                _write_image(
+                    tmp / "images" / f"{stem}.png", cv2.cvtColor(frame.image, cv2.COLOR_RGB2BGR)
                 )
-                cv2.imwrite(str(tmp / "masks" / f"{stem}.png"), frame.labels)
+                _write_image(tmp / "masks" / f"{stem}.png", frame.labels)
                 meta.write(json.dumps({"stem": stem, **frame.meta}) + "\n")
         (tmp / "classes.json").write_text(json.dumps(classes_json(), indent=1), encoding="utf-8")
+        umask = os.umask(0)
+        os.umask(umask)
+        tmp.chmod(0o777 & ~umask)
         if out.exists():
             out.rmdir()
         os.replace(tmp, out)

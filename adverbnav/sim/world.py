@@ -37,6 +37,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from adverbnav.errors import ScenarioError
+from adverbnav.inputs import MAX_SEED, parse_reason
 from adverbnav.sim.classes import (
     CLASS_IDS,
     MATERIALS,
@@ -66,12 +67,23 @@ TILE = 256
 """Tile side (pixels); one tile covers 12.8 m."""
 SCENARIO_DIR = Path(__file__).parent / "scenarios"
 
-Point = tuple[float, float]
-Pos = Annotated[float, Field(gt=0)]
+MAX_COORD_M = 1e6
+"""Largest absolute coordinate in a scenario (m)."""
+MAX_ROAD_M = 20_000.0
+"""Longest road, summed over its pieces (m): a road is sampled every 0.2 m."""
+MAX_ITEMS = 5000
+"""Most entries in any list of a scenario (roads, objects, points, segments)."""
+MAX_SCENARIO_BYTES = 8 << 20
+"""Largest scenario file (bytes)."""
+
+Coord = Annotated[float, Field(ge=-MAX_COORD_M, le=MAX_COORD_M)]
+Point = tuple[Coord, Coord]
+Pos = Annotated[float, Field(gt=0, le=MAX_ROAD_M)]
+Angle = Annotated[float, Field(ge=-3600.0, le=3600.0)]
 
 
 class _Spec(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 def _check_material(value: str, allowed: tuple[str, ...]) -> str:
@@ -85,14 +97,14 @@ class Patch(_Spec):
 
     material: str
     share: float = Field(ge=0.0, le=1.0)
-    scale_m: Pos = 6.0
+    scale_m: float = Field(default=6.0, ge=2.0, le=1000.0)
 
     _m = field_validator("material")(lambda v: _check_material(v, TERRAIN_MATERIALS))
 
 
 class Background(_Spec):
     material: str = "grass"
-    patches: list[Patch] = []
+    patches: list[Patch] = Field(default=[], max_length=8)
 
     _m = field_validator("material")(lambda v: _check_material(v, TERRAIN_MATERIALS))
 
@@ -101,19 +113,19 @@ class Along(_Spec):
     """A place given by arc length along a road and a signed offset (left positive)."""
 
     road: str
-    s_m: float = Field(ge=0.0)
-    offset_m: float = 0.0
-    turn_deg: float = 0.0
+    s_m: float = Field(ge=0.0, le=MAX_ROAD_M)
+    offset_m: float = Field(default=0.0, ge=-1000.0, le=1000.0)
+    turn_deg: Angle = 0.0
 
 
 class Circle(_Spec):
     center: Point
-    radius_m: Pos
+    radius_m: float = Field(gt=0, le=2000.0)
 
 
 class Area(_Spec):
     material: str
-    polygon: list[Point] | None = None
+    polygon: Annotated[list[Point], Field(max_length=MAX_ITEMS)] | None = None
     circle: Circle | None = None
 
     _m = field_validator("material")(lambda v: _check_material(v, TERRAIN_MATERIALS))
@@ -129,7 +141,7 @@ class Area(_Spec):
 
 class Arc(_Spec):
     radius_m: Pos
-    angle_deg: float
+    angle_deg: Angle
     """Turn angle (deg, left positive)."""
 
 
@@ -148,7 +160,7 @@ class Border(_Spec):
     """A band of material along both sides of a road (a cliff edge: ``drop``)."""
 
     material: str
-    width_m: Pos
+    width_m: float = Field(gt=0, le=100.0)
 
     _m = field_validator("material")(lambda v: _check_material(v, TERRAIN_MATERIALS))
 
@@ -156,13 +168,13 @@ class Border(_Spec):
 class RoadSpec(_Spec):
     id: str
     material: str
-    width_m: Pos
-    points: list[Point] | None = None
+    width_m: float = Field(gt=0, le=100.0)
+    points: Annotated[list[Point], Field(max_length=MAX_ITEMS)] | None = None
     closed: bool = False
-    start: Along | tuple[float, float, float] | None = None
+    start: Along | tuple[Coord, Coord, Angle] | None = None
     """Start pose for ``segments``: a place on another road, or [x, y, heading_deg]."""
-    segments: list[Segment] | None = None
-    mu: Pos | None = None
+    segments: Annotated[list[Segment], Field(max_length=MAX_ITEMS)] | None = None
+    mu: float | None = Field(default=None, gt=0, le=10.0)
     """Lateral friction of this road's surface when it differs from its material's."""
     border: Border | None = None
     markings: bool = False
@@ -179,17 +191,37 @@ class RoadSpec(_Spec):
                 raise ValueError("'points' needs at least 2 points")
         elif self.segments is None or self.start is None or not self.segments:
             raise ValueError("give 'points', or 'start' with a non-empty 'segments' list")
+        if self.length_m > MAX_ROAD_M:
+            raise ValueError(
+                f"the road is {self.length_m:.0f} m long; a road may be at most {MAX_ROAD_M:.0f} m"
+            )
         return self
+
+    @property
+    def length_m(self) -> float:
+        """Length of the centre line as given (m): the sum of its straights, arcs or chords."""
+        if self.points is not None:
+            p = np.asarray(self.points, float)
+            if self.closed:
+                p = np.vstack([p, p[:1]])
+            return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
+        total = 0.0
+        for seg in self.segments or []:
+            if seg.straight is not None:
+                total += seg.straight
+            elif seg.arc is not None:
+                total += abs(math.radians(seg.arc.angle_deg)) * seg.arc.radius_m
+        return total
 
 
 class ObjectSpec(_Spec):
     kind: str
     at: Point | None = None
     along: Along | None = None
-    heading_deg: float = 0.0
+    heading_deg: Angle = 0.0
     """Heading of the footprint (deg); along a road it is relative to the road."""
-    scale: Pos = 1.0
-    variant: int = Field(default=0, ge=0)
+    scale: float = Field(default=1.0, gt=0, le=20.0)
+    variant: int = Field(default=0, ge=0, le=1000)
 
     @field_validator("kind")
     @classmethod
@@ -206,8 +238,8 @@ class ObjectSpec(_Spec):
 class StartSpec(_Spec):
     at: Point | None = None
     along: Along | None = None
-    heading_deg: float = 0.0
-    speed: float = Field(default=0.0, ge=0.0)
+    heading_deg: Angle = 0.0
+    speed: float = Field(default=0.0, ge=0.0, le=50.0)
 
     @model_validator(mode="after")
     def _place(self) -> StartSpec:
@@ -219,7 +251,7 @@ class StartSpec(_Spec):
 class GoalSpec(_Spec):
     center: Point | None = None
     along: Along | None = None
-    radius_m: Pos = 3.0
+    radius_m: float = Field(default=3.0, gt=0, le=1000.0)
 
     @model_validator(mode="after")
     def _place(self) -> GoalSpec:
@@ -231,21 +263,22 @@ class GoalSpec(_Spec):
 class Scenario(_Spec):
     """A validated scenario (see the module docstring for the format)."""
 
-    name: str
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.:-]{0,99}$")
+    """Letters, digits and ``_ . : -`` (it names output files), at most 100 characters."""
     description: str = ""
-    bounds: tuple[float, float, float, float]
-    seed: int = 0
+    bounds: tuple[Coord, Coord, Coord, Coord]
+    seed: int = Field(default=0, ge=0, le=MAX_SEED)
     """Seed of the world's appearance (textures, patches, edge noise)."""
     background: Background = Background()
-    areas: list[Area] = []
-    roads: list[RoadSpec] = []
-    objects: list[ObjectSpec] = []
+    areas: list[Area] = Field(default=[], max_length=MAX_ITEMS)
+    roads: list[RoadSpec] = Field(default=[], max_length=200)
+    objects: list[ObjectSpec] = Field(default=[], max_length=MAX_ITEMS)
     start: StartSpec
     goal: GoalSpec | None = None
-    time_limit_s: Pos | None = 600.0
-    stuck_time_s: Pos = 10.0
+    time_limit_s: float | None = Field(default=600.0, gt=0, le=86400.0)
+    stuck_time_s: float = Field(default=10.0, gt=0, le=86400.0)
     """Failure 'stuck' when the car moved less than ``stuck_distance_m`` in this long (s)."""
-    stuck_distance_m: Pos = 0.3
+    stuck_distance_m: float = Field(default=0.3, gt=0, le=1000.0)
 
     @field_validator("bounds")
     @classmethod
@@ -268,6 +301,15 @@ class Scenario(_Spec):
                     f"road '{r.id}' starts on road '{r.start.road}', which is not defined before it"
                 )
             known.add(r.id)
+        x0, y0, x1, y1 = self.bounds
+        for key, point in (
+            ("start.at", self.start.at),
+            ("goal.center", self.goal and self.goal.center),
+        ):
+            if point is not None and not (x0 <= point[0] <= x1 and y0 <= point[1] <= y1):
+                raise ValueError(
+                    f"'{key}' {list(point)} lies outside the bounds {list(self.bounds)}"
+                )
         places = [o.along for o in self.objects] + [self.start.along]
         places += [self.goal.along] if self.goal else []
         for p in places:
@@ -309,9 +351,10 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
         from adverbnav.sim.random_world import random_scenario
 
         seed_text = text.partition(":")[2] or "0"
-        if not seed_text.isdigit():
+        if not (seed_text.isascii() and seed_text.isdigit()) or int(seed_text) > MAX_SEED:
             raise ScenarioError(
-                f"Scenario '{text}': the seed after 'random:' must be a whole number."
+                f"Scenario '{text}': the seed after 'random:' must be a whole number "
+                f"from 0 to {MAX_SEED}."
             )
         return random_scenario(int(seed_text))
     path = Path(text)
@@ -328,12 +371,21 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
         raise ScenarioError(
             f"Scenario file '{path}' does not exist; give a YAML file or a shipped name."
         )
+    if path.stat().st_size > MAX_SCENARIO_BYTES:
+        raise ScenarioError(
+            f"Scenario file '{path}' is larger than {MAX_SCENARIO_BYTES >> 20} MiB; "
+            "give a scenario YAML file."
+        )
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise ScenarioError(
+            f"Scenario file '{path}' is not UTF-8 text; give a scenario YAML file."
+        ) from None
     except yaml.YAMLError as exc:
         raise ScenarioError(
-            f"Scenario file '{path}' is not valid YAML ({exc}); fix its syntax."
-        ) from exc
+            f"Scenario file '{path}' is not valid YAML ({parse_reason(exc)}); fix its syntax."
+        ) from None
     if not isinstance(data, dict):
         raise ScenarioError(f"Scenario file '{path}' must hold a mapping of keys at the top level.")
     return parse_scenario(data, str(path))
