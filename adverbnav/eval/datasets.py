@@ -57,10 +57,41 @@ def normalise_name(name: str) -> str:
     return " ".join(name.lower().replace("_", " ").replace("-", " ").split())
 
 
+MAX_IMAGE_PIXELS = 64_000_000
+"""Largest image or mask read (pixels): 64 Mpixel, several times any camera data set."""
+_PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+_JPEG_MAGIC = b"\xff\xd8\xff"
+
+
+def _check_file_kind(path: Path, what: str, png_only: bool) -> None:
+    """Read the file's first bytes: a PNG (or a JPEG where allowed) of a sane size, or one sentence."""
+    try:
+        with open(path, "rb") as handle:
+            head = handle.read(24)
+    except OSError as exc:
+        raise DatasetError(f"Cannot open the {what} {path} ({exc.strerror}).") from None
+    if head.startswith(_PNG_MAGIC):
+        width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+        if width * height > MAX_IMAGE_PIXELS:
+            raise DatasetError(
+                f"The {what} {path} is {width}x{height} pixels; at most "
+                f"{MAX_IMAGE_PIXELS:,} pixels are read."
+            )
+        return
+    looks = "a JPEG" if head.startswith(_JPEG_MAGIC) else "neither a PNG nor a JPEG"
+    if png_only or not head.startswith(_JPEG_MAGIC):
+        kind = "a PNG" if png_only else "a PNG or JPEG"
+        raise DatasetError(
+            f"The {what} {path} is not {kind} (its content is {looks}); "
+            f"give {kind} file{' (lossless class ids)' if png_only else ''}."
+        )
+
+
 def read_image(path: Path) -> np.ndarray:
     """An RGB uint8 image from a PNG or JPEG file."""
     import cv2
 
+    _check_file_kind(path, "image", png_only=False)
     image = cv2.imread(str(path), cv2.IMREAD_COLOR)
     if image is None:
         raise DatasetError(f"Cannot read the image {path}; check that it is a PNG or JPEG file.")
@@ -74,6 +105,7 @@ def read_label_png(path: Path, what: str = "mask") -> np.ndarray:
     """
     import cv2
 
+    _check_file_kind(path, what, png_only=True)
     data = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
     if data is None:
         raise DatasetError(f"Cannot read the {what} {path}; check that it is a PNG file.")
@@ -97,6 +129,7 @@ def read_label_png(path: Path, what: str = "mask") -> np.ndarray:
 def _read_rgb_png(path: Path) -> np.ndarray:
     import cv2
 
+    _check_file_kind(path, "colour mask", png_only=True)
     data = cv2.imread(str(path), cv2.IMREAD_COLOR)
     if data is None:
         raise DatasetError(f"Cannot read the colour mask {path}; check that it is a PNG file.")
@@ -247,18 +280,43 @@ def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dat
     return Dataset(spec, "sim", classes, groups, n, _sim=(n, seed, (int(size[0]), int(size[1]))))
 
 
+MAX_CLASS_ID = 65535
+"""Largest class id: masks are 8- or 16-bit PNGs."""
+
+
+def _class_id(value: object, where: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | str):
+        raise DatasetError(f"The class id {value!r} in {where} must be a whole number.")
+    try:
+        class_id = int(value)
+    except ValueError:
+        raise DatasetError(f"The class id {value!r} in {where} must be a whole number.") from None
+    if not 0 <= class_id <= MAX_CLASS_ID:
+        raise DatasetError(
+            f"The class id {class_id} in {where} must lie in 0..{MAX_CLASS_ID} "
+            "(masks are 8- or 16-bit PNGs)."
+        )
+    return class_id
+
+
 def _class_table(classes: object, where: str) -> dict[int, str]:
     """Accept {id: name}, a list of names (index = id), or a list of objects with id, name."""
     if isinstance(classes, dict):
-        return {int(k): str(v) for k, v in classes.items()}
+        return {_class_id(k, where): str(v) for k, v in classes.items()}
+    if not isinstance(classes, list | tuple):
+        raise DatasetError(f"The class table of {where} must be a list or a mapping of classes.")
+    if len(classes) > MAX_CLASS_ID + 1:
+        raise DatasetError(
+            f"The class table of {where} names more than {MAX_CLASS_ID + 1} classes."
+        )
     table: dict[int, str] = {}
-    for index, item in enumerate(classes):  # type: ignore[attr-defined]
+    for index, item in enumerate(classes):
         if isinstance(item, str):
             table[index] = item
         elif isinstance(item, dict):
-            table[int(item["id"])] = str(item["name"])
+            table[_class_id(item["id"], where)] = str(item["name"])
         else:
-            table[int(item.id)] = str(item.name)
+            table[_class_id(item.id, where)] = str(item.name)
     if not table:
         raise DatasetError(f"The class table of {where} is empty.")
     return table
@@ -346,7 +404,7 @@ def _read_id_name_lines(path: Path) -> dict[int, str]:
         parts = line.split(maxsplit=1)
         if len(parts) != 2 or not parts[0].isdigit():
             raise DatasetError(f"Line {number} of {path} must read 'ID NAME', not '{line}'.")
-        classes[int(parts[0])] = parts[1].strip()
+        classes[_class_id(parts[0], f"line {number} of {path}")] = parts[1].strip()
     if not classes:
         raise DatasetError(f"The class file {path} names no class.")
     return classes

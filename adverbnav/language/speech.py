@@ -49,6 +49,13 @@ SAMPLE_RATE = 16_000
 """Whisper's input rate (Hz); every input is resampled to it."""
 MIN_DURATION_S = 0.3
 """Shorter audio is refused: no instruction fits in it (s)."""
+MAX_DURATION_S = 600.0
+"""Longer audio is refused before it is decoded: an instruction is seconds, not hours (s)."""
+MAX_FILE_BYTES = 64 << 20
+"""Larger audio files are refused before they are decoded (bytes)."""
+RATE_RANGE_HZ = (1_000, 384_000)
+"""Sample rates a header may give (Hz); anything else is a broken or hostile header."""
+_MAX_CHANNELS = 32
 _SILENCE_PEAK = 1e-3
 """Audio whose absolute peak stays below this (full scale = 1) is taken as silence."""
 _FORMATS = "WAV, FLAC, MP3 or OGG"
@@ -144,6 +151,25 @@ def _to_mono_16k(samples: np.ndarray, rate: int) -> np.ndarray:
 _SNDFILE_SUFFIXES = {".wav", ".wave", ".flac", ".ogg", ".oga", ".aif", ".aiff", ".au"}
 
 
+def _check_header(path: Path, rate: int, channels: int, frames: int) -> None:
+    """Refuse a header whose rate, channels or length would make no sense or no sane array."""
+    low, high = RATE_RANGE_HZ
+    if not low <= rate <= high:
+        raise AudioError(
+            f"The audio file '{path}' claims a sample rate of {rate} Hz; rates from {low} to "
+            f"{high} Hz are read, so re-export it as 16 kHz WAV."
+        )
+    if not 1 <= channels <= _MAX_CHANNELS:
+        raise AudioError(
+            f"The audio file '{path}' claims {channels} channels; 1 to {_MAX_CHANNELS} are read."
+        )
+    if frames > MAX_DURATION_S * rate:
+        raise AudioError(
+            f"The audio file '{path}' is {frames / rate:.0f} s long; give at most "
+            f"{MAX_DURATION_S:.0f} s of speech."
+        )
+
+
 def _decode(path: Path) -> np.ndarray:
     """soundfile for WAV, FLAC and OGG; PyAV (FFmpeg) for MP3 and anything soundfile cannot read.
 
@@ -153,10 +179,16 @@ def _decode(path: Path) -> np.ndarray:
         import soundfile as sf
 
         try:
-            samples, rate = sf.read(str(path), dtype="float32", always_2d=True)
-            return _to_mono_16k(samples, rate)
+            info = sf.info(str(path))
         except (sf.LibsndfileError, RuntimeError, ValueError, TypeError):
-            pass
+            info = None
+        if info is not None:
+            _check_header(path, info.samplerate, info.channels, info.frames)
+            try:
+                samples, rate = sf.read(str(path), dtype="float32", always_2d=True)
+                return _to_mono_16k(samples, rate)
+            except (sf.LibsndfileError, RuntimeError, ValueError, TypeError):
+                pass
     try:
         import av
         from faster_whisper.audio import decode_audio
@@ -213,7 +245,18 @@ def load_audio(source: str | os.PathLike[str]) -> np.ndarray:
         raise AudioError(
             f"The audio file '{path}' is empty (0 bytes); give a {_FORMATS} file with speech."
         )
-    return check_samples(_decode(path), f"'{path}'")
+    if path.stat().st_size > MAX_FILE_BYTES:
+        raise AudioError(
+            f"The audio file '{path}' is larger than {MAX_FILE_BYTES >> 20} MiB; give at most "
+            f"{MAX_DURATION_S:.0f} s of speech."
+        )
+    samples = check_samples(_decode(path), f"'{path}'")
+    if samples.size > MAX_DURATION_S * SAMPLE_RATE:
+        raise AudioError(
+            f"The audio file '{path}' is {samples.size / SAMPLE_RATE:.0f} s long; give at most "
+            f"{MAX_DURATION_S:.0f} s of speech."
+        )
+    return samples
 
 
 # ---------------------------------------------------------------------------------------------
