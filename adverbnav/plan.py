@@ -112,8 +112,22 @@ class Plan(BaseModel):
     @classmethod
     def from_dict(cls, data: Any) -> Plan:
         """Validate a plain dict; a broken field raises PlanError naming it."""
+        return cls.model_validate(data)
+
+    @classmethod
+    def model_validate(cls, obj: Any, **kwargs: Any) -> Plan:
+        """Pydantic's entry point, kept on the documented path: a broken field raises
+        PlanError naming it (as ``from_dict`` does), never a raw ValidationError."""
         try:
-            return cls.model_validate(data)
+            return super().model_validate(obj, **kwargs)
+        except ValidationError as exc:
+            raise PlanError(_describe(exc)) from None
+
+    @classmethod
+    def model_validate_json(cls, json_data: str | bytes, **kwargs: Any) -> Plan:
+        """As ``from_json``: bad JSON or a broken field raises PlanError."""
+        try:
+            return super().model_validate_json(json_data, **kwargs)
         except ValidationError as exc:
             raise PlanError(_describe(exc)) from None
 

@@ -147,7 +147,8 @@ class Estimate:
     solve_ms: float
     """Wall time of the whole step (ms)."""
     ok: bool
-    """False before the first position fix or when the solve failed (then the prediction)."""
+    """False before the first position fix (then ``state`` is zeros, never NaN) or when the
+    solve failed (then the prediction)."""
 
 
 def _wrap(angle: float) -> float:
@@ -331,7 +332,7 @@ class Mhe:
         if not self._initialised:
             if values[0] is None or values[1] is None:
                 return Estimate(
-                    state=np.full(NX, np.nan),
+                    state=np.zeros(NX),
                     theta=self.settings.initial_theta,
                     status="waiting for a position fix" + _join(notes),
                     solve_ms=(time.perf_counter() - start) * 1e3,

@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import argparse
 import os
-from pathlib import Path
 
 from adverbnav.errors import ConfigError
+from adverbnav.inputs import (
+    MAX_WORKERS,
+    check_output_file,
+    check_output_folder,
+    parse_frame_size,
+    seed,
+)
 
 __all__ = ["register"]
 
@@ -39,25 +45,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--segmenters", required=True, metavar="NAME[,NAME...]", help="segmenters to score"
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of sim:N frames (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="seed of sim:N frames (default 0)")
     p.add_argument("--size", default="320x240", help="WxH of sim:N frames (default 320x240)")
     p.add_argument(
         "--workers",
         type=int,
-        help="worker processes (local) or Ray actors; default: all CPUs (1 runs in-process)",
+        help="worker processes (local) or Ray actors; default: all CPUs (1 runs in-process; "
+        f"at most {MAX_WORKERS})",
     )
     p.add_argument("--executor", choices=("local", "ray"), default="local",
                    help="local worker processes (default) or a Ray cluster (pip extra 'ray')")  # fmt: skip
     p.add_argument("--json", metavar="FILE", help="write the summary as JSON")
     p.add_argument("--out", metavar="DIR", help="write per-image CSV, summary.json and figure")
     p.set_defaults(func=_eval_seg)
-
-
-def _parse_size(text: str) -> tuple[int, int]:
-    width, sep, height = text.lower().partition("x")
-    if sep and width.isdigit() and height.isdigit() and int(width) > 0 and int(height) > 0:
-        return int(width), int(height)
-    raise ConfigError(f"--size '{text}' must read WIDTHxHEIGHT in pixels, e.g. 320x240.")
 
 
 def _eval_seg(args: argparse.Namespace) -> int:
@@ -68,12 +68,10 @@ def _eval_seg(args: argparse.Namespace) -> int:
         workers = 0 if args.executor == "ray" else (os.cpu_count() or 1)
     else:
         workers = args.workers
-        if workers <= 0:
-            raise ConfigError(f"--workers must be a positive number, not {workers}.")
-    out = Path(args.out).expanduser() if args.out else None
-    json_path = Path(args.json).expanduser() if args.json else None
-    if out is not None and out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {out} is a file; give a folder.")
+        if not 0 < workers <= MAX_WORKERS:
+            raise ConfigError(f"--workers must be a number from 1 to {MAX_WORKERS}, not {workers}.")
+    out = check_output_folder(args.out, "--out") if args.out else None
+    json_path = check_output_file(args.json, "--json") if args.json else None
     if out is not None:
         results_csv = out / "per_image.csv"
     elif json_path is not None:
@@ -86,7 +84,7 @@ def _eval_seg(args: argparse.Namespace) -> int:
         segmenters=tuple(args.segmenters.split(",")),
         class_map=args.class_map,
         seed=args.seed,
-        size=_parse_size(args.size),
+        size=parse_frame_size(args.size),
         workers=workers,
         executor=args.executor,
         results_csv=results_csv,

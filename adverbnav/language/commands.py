@@ -137,8 +137,8 @@ def _transcriber(args: argparse.Namespace) -> Any:
         from adverbnav.language.adverbs import load_speed_config
 
         words = tuple(load_speed_config(args.config).words)
-    if args.beam_size < 1:
-        raise ConfigError(f"--beam-size must be 1 or more, not {args.beam_size}.")
+    if not 1 <= args.beam_size <= 64:
+        raise ConfigError(f"--beam-size must be a number from 1 to 64, not {args.beam_size}.")
     settings = AsrSettings(
         model=args.asr_model,
         vocabulary_bias=not args.no_bias,
@@ -198,9 +198,9 @@ def _listen(args: argparse.Namespace) -> int:
     device: int | str | None = args.device
     if isinstance(device, str) and device.isdigit():
         device = int(device)
-    if not 0 < args.max_seconds <= 600 or args.silence_seconds < 0:
+    if not (0 < args.max_seconds <= 600 and 0 <= args.silence_seconds <= 600):
         raise ConfigError(
-            "--max-seconds must be in (0, 600] and --silence-seconds 0 or more; "
+            "--max-seconds must be in (0, 600] and --silence-seconds in [0, 600]; "
             f"got {args.max_seconds} and {args.silence_seconds}."
         )
     settings = RecordSettings(max_s=args.max_seconds, silence_s=args.silence_seconds, device=device)

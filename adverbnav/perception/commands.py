@@ -5,16 +5,13 @@ from __future__ import annotations
 import argparse
 
 from adverbnav.errors import ConfigError
+from adverbnav.inputs import bounded_int, check_output_file, frame_size, seed
 
 __all__ = ["register"]
 
 
-def _size(text: str) -> tuple[int, int]:
-    try:
-        width, height = (int(part) for part in text.lower().split("x"))
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(f"'{text}' is not WIDTHxHEIGHT, e.g. 320x240") from exc
-    return width, height
+MAX_IMAGES = 1_000_000
+"""Most frames one training run renders."""
 
 
 def _command_line(args: argparse.Namespace) -> list[str]:
@@ -45,6 +42,9 @@ def _train_seg(args: argparse.Namespace) -> int:
 
     from adverbnav.perception.train import TrainSettings, train
 
+    if Path(args.out).suffix.lower() != ".onnx":
+        raise ConfigError(f"--out {args.out} must name an .onnx file, e.g. lseg_mini.onnx.")
+    check_output_file(args.out, "--out")
     if args.max_steps is not None and args.max_steps < 1:
         raise ConfigError(f"--max-steps must be at least 1, got {args.max_steps}.")
     if not 0.0 <= args.balance <= 2.0:
@@ -83,12 +83,28 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="train the lseg-mini segmenter on simulator frames and export it to ONNX",
     )
     cmd.add_argument("--out", required=True, help="the .onnx file to write")
-    cmd.add_argument("--n-images", type=int, default=8000, help="frames to render (default 8000)")
-    cmd.add_argument("--epochs", type=int, default=2, help="passes over the frames (default 2)")
-    cmd.add_argument("--seed", type=int, default=0, help="seed of worlds, labels and weights")
-    cmd.add_argument("--batch-size", type=int, default=16, help="images per step (default 16)")
-    cmd.add_argument("--threads", type=int, default=2, help="CPU threads (default 2)")
-    cmd.add_argument("--size", type=_size, default=(320, 240), help="render size WxH (320x240)")
+    cmd.add_argument(
+        "--n-images",
+        type=bounded_int(1, MAX_IMAGES),
+        default=8000,
+        help="frames to render (default 8000, at most 1e6)",
+    )
+    cmd.add_argument(
+        "--epochs", type=bounded_int(1, 1000), default=2, help="passes over the frames (default 2)"
+    )
+    cmd.add_argument("--seed", type=seed, default=0, help="seed of worlds, labels and weights")
+    cmd.add_argument(
+        "--batch-size", type=bounded_int(1, 1024), default=16, help="images per step (default 16)"
+    )
+    cmd.add_argument(
+        "--threads", type=bounded_int(1, 256), default=2, help="CPU threads (default 2)"
+    )
+    cmd.add_argument(
+        "--size",
+        type=frame_size,
+        default=(320, 240),
+        help="render size WxH (320x240, at most 4096)",
+    )
     cmd.add_argument("--max-steps", type=int, help="stop after this many steps (quick checks)")
     cmd.add_argument("--no-bf16", action="store_true", help="train in float32 (slower)")
     cmd.add_argument(

@@ -169,3 +169,12 @@ def test_traction_is_held_without_excitation(mhe: Mhe, vehicle: Vehicle) -> None
         x = vehicle.step(x, u, TRUE_THETA, DT)
     assert abs(e.theta - mhe.settings.initial_theta) < 1e-3
     assert abs(e.state[3] - x[3]) < 0.1
+
+
+def test_a_nan_first_measurement_gives_a_finite_waiting_estimate(mhe: Mhe) -> None:
+    nan = float("nan")
+    e = mhe.step(Measurement(t=0.0, x=nan, y=nan, yaw=nan, speed=nan), np.zeros(2), 0.0)
+    assert not e.ok and "waiting for a position fix" in e.status
+    assert np.all(np.isfinite(e.state))
+    e = mhe.step(Measurement(t=0.1, x=1.0, y=2.0, yaw=0.0, speed=0.0), np.zeros(2), 0.1)
+    assert e.ok and e.state[0] == pytest.approx(1.0) and e.state[1] == pytest.approx(2.0)
