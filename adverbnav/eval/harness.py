@@ -283,6 +283,9 @@ _WORKER: _Evaluator | None = None
 
 def _init_worker(mapping: LabelMapping, specs: tuple[str, ...], threads: int) -> None:
     global _WORKER
+    from adverbnav.lifeline import worker_init
+
+    worker_init()
     os.environ.setdefault("OMP_NUM_THREADS", str(threads))
     _WORKER = _Evaluator(mapping, specs)
 
@@ -473,13 +476,16 @@ def _run_processes(
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
+    from adverbnav.lifeline import spawning, stop_pool
+
     threads = max(1, (os.cpu_count() or 1) // workers)
-    pool = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=_init_worker,
-        initargs=(mapping, specs, threads),
-    )
+    with spawning():
+        pool = ProcessPoolExecutor(
+            max_workers=workers,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_init_worker,
+            initargs=(mapping, specs, threads),
+        )
     try:
         in_flight: dict = {}
         exhausted = False
@@ -489,7 +495,8 @@ def _run_processes(
                 if chunk is None:
                     exhausted = True
                     break
-                in_flight[pool.submit(_run_chunk, chunk)] = len(chunk)
+                with spawning():
+                    in_flight[pool.submit(_run_chunk, chunk)] = len(chunk)
             if not in_flight:
                 break
             finished, _ = wait(in_flight, return_when=FIRST_COMPLETED)
@@ -499,6 +506,9 @@ def _run_processes(
                 if outcome[0] == "error":
                     _raise_remote(outcome[1], outcome[2])
                 sink(n, outcome[1])
+    except BaseException:
+        stop_pool(pool)
+        raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
