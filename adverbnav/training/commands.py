@@ -1,11 +1,12 @@
-"""Subcommands of perception: ``train-seg`` (train and export ``lseg-mini``)."""
+"""Subcommands of training: ``train-seg`` (train and export ``lseg-mini``)."""
 
 from __future__ import annotations
 
 import argparse
 
 from adverbnav.errors import ConfigError
-from adverbnav.inputs import bounded_int, check_output_file, frame_size, seed
+from adverbnav.inputs import MAX_WORKERS, bounded_int, check_output_file, frame_size, seed
+from adverbnav.parallel import EXECUTORS
 
 __all__ = ["register"]
 
@@ -34,17 +35,25 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--terrain-negatives", str(args.terrain_negatives)]
     if args.landmark_negatives:
         line += ["--landmark-negatives", str(args.landmark_negatives)]
+    if args.data != "sim":
+        line += ["--data", args.data]
+    if args.workers != 1:
+        line += ["--workers", str(args.workers)]
+    if args.executor != "local":
+        line += ["--executor", args.executor]
     return line
 
 
 def _train_seg(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from adverbnav.perception.train import TrainSettings, train
+    from adverbnav.training.train import TrainSettings, train
 
     if Path(args.out).suffix.lower() != ".onnx":
         raise ConfigError(f"--out {args.out} must name an .onnx file, e.g. lseg_mini.onnx.")
     check_output_file(args.out, "--out")
+    if not 1 <= args.workers <= MAX_WORKERS:
+        raise ConfigError(f"--workers must be from 1 to {MAX_WORKERS}, got {args.workers}.")
     if args.max_steps is not None and args.max_steps < 1:
         raise ConfigError(f"--max-steps must be at least 1, got {args.max_steps}.")
     if not 0.0 <= args.balance <= 2.0:
@@ -67,6 +76,9 @@ def _train_seg(args: argparse.Namespace) -> int:
         balance=args.balance,
         terrain_negatives=args.terrain_negatives,
         landmark_negatives=args.landmark_negatives,
+        data=args.data,
+        render_workers=args.workers,
+        executor=args.executor,
     )
     result = train(Path(args.out), settings, command=_command_line(args))
     print(
@@ -80,14 +92,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add ``train-seg`` to the CLI."""
     cmd = sub.add_parser(
         "train-seg",
-        help="train the lseg-mini segmenter on simulator frames and export it to ONNX",
+        help="train the lseg-mini segmenter (on simulator frames by default) and export it to ONNX",
     )
+    cmd.add_argument(
+        "--data",
+        default="sim",
+        help="frames: sim (default), folder:DIR, rugd:DIR, rellis:DIR or goose:DIR",
+    )
+    cmd.add_argument(
+        "--workers", type=int, default=1, help="processes rendering simulator frames (default 1)"
+    )
+    cmd.add_argument("--executor", choices=EXECUTORS, default="local", help="local or ray")
     cmd.add_argument("--out", required=True, help="the .onnx file to write")
     cmd.add_argument(
         "--n-images",
         type=bounded_int(1, MAX_IMAGES),
         default=8000,
-        help="frames to render (default 8000, at most 1e6)",
+        help="frames to train on (default 8000, at most 1e6)",
     )
     cmd.add_argument(
         "--epochs", type=bounded_int(1, 1000), default=2, help="passes over the frames (default 2)"
@@ -103,7 +124,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--size",
         type=frame_size,
         default=(320, 240),
-        help="render size WxH (320x240, at most 4096)",
+        help="render size WxH (320x240, at most 4096 a side)",
     )
     cmd.add_argument("--max-steps", type=int, help="stop after this many steps (quick checks)")
     cmd.add_argument("--no-bf16", action="store_true", help="train in float32 (slower)")
@@ -113,16 +134,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=0.0,
         help="class balance: pixel weight = (query's share of the image) ** -B (default 0: off)",
     )
-    cmd.add_argument(
-        "--terrain-negatives",
-        type=float,
-        default=0.0,
-        help="share of label sets that also name every terrain material not in view (default 0)",
-    )
-    cmd.add_argument(
-        "--landmark-negatives",
-        type=float,
-        default=0.0,
-        help="share of label sets that also name every landmark not in view (default 0)",
-    )
+    for kind, what in (("terrain", "terrain material"), ("landmark", "landmark")):
+        cmd.add_argument(
+            f"--{kind}-negatives",
+            type=float,
+            default=0.0,
+            help=f"share of label sets that also name every {what} not in view (default 0)",
+        )
     cmd.set_defaults(func=_train_seg)
