@@ -5,7 +5,8 @@
 ``fn(item)`` runs in a worker (``workers == 1``: in this process) and must be a module-level
 function, ``items`` may be a lazy iterator (at most two items per worker are in flight), and
 the results come back in the order of ``items`` while ``on_result(item, result)`` is called
-as each one finishes. ``setup(*setup_args)`` runs once in every worker before its first item
+as each one finishes. Local workers ignore Ctrl-C (the caller handles it and stops them) and
+die with the calling process (``adverbnav.lifeline``). ``setup(*setup_args)`` runs once in every worker before its first item
 (load a model once per process); ``teardown()`` runs after the last item when the work ran
 in this process. Used by the closed-loop studies, ``eval-seg`` and training-data rendering.
 """
@@ -70,6 +71,9 @@ def _run_inline(fn, items, setup, setup_args, teardown, on_result) -> list[Any]:
 
 def _init_process(setup: Setup | None, setup_args: tuple, threads: int) -> None:
     """Worker start: a fair share of the CPU threads each, then the caller's setup."""
+    from adverbnav.lifeline import worker_init
+
+    worker_init()
     os.environ.setdefault("OMP_NUM_THREADS", str(threads))
     if "torch" in sys.modules:
         import torch
@@ -83,22 +87,33 @@ def _run_processes(fn, items, workers, setup, setup_args, on_result) -> list[Any
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
+    from adverbnav.lifeline import spawning, stop_pool
+
     threads = max(1, (os.cpu_count() or 1) // workers)
-    pool = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=_init_process,
-        initargs=(setup, setup_args, threads),
-    )
+    with spawning():
+        pool = ProcessPoolExecutor(
+            max_workers=workers,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_init_process,
+            initargs=(setup, setup_args, threads),
+        )
+
+    def submit(item: Any) -> Any:
+        with spawning():
+            return pool.submit(fn, item)
+
     try:
         return _window(
             items,
             2 * workers,
-            lambda item: pool.submit(fn, item),
+            submit,
             lambda pending: wait(pending, return_when=FIRST_COMPLETED)[0],
             lambda future: future.result(),
             on_result,
         )
+    except BaseException:
+        stop_pool(pool)
+        raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 

@@ -99,6 +99,8 @@ def asr_settings(args: argparse.Namespace) -> AsrSettings:
     """The Whisper settings the options of :func:`add_asr_options` name."""
     from adverbnav.language.speech import AsrSettings
 
+    if not 1 <= args.beam_size <= 64:
+        raise ConfigError(f"--beam-size must be a number from 1 to 64, not {args.beam_size}.")
     return AsrSettings(
         model=args.asr_model, vocabulary_bias=not args.no_bias, beam_size=args.beam_size
     )
@@ -229,9 +231,9 @@ def _listen(args: argparse.Namespace) -> int:
     device: int | str | None = args.device
     if isinstance(device, str) and device.isdigit():
         device = int(device)
-    if not 0 < args.max_seconds <= 600 or args.silence_seconds < 0:
+    if not (0 < args.max_seconds <= 600 and 0 <= args.silence_seconds <= 600):
         raise ConfigError(
-            "--max-seconds must be in (0, 600] and --silence-seconds 0 or more; "
+            "--max-seconds must be in (0, 600] and --silence-seconds in [0, 600]; "
             f"got {args.max_seconds} and {args.silence_seconds}."
         )
     settings = RecordSettings(max_s=args.max_seconds, silence_s=args.silence_seconds, device=device)
