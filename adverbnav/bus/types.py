@@ -91,7 +91,9 @@ def message(msgtype: str, **fields: Any) -> Any:
 def ros_time(t: float) -> Any:
     """``builtin_interfaces/msg/Time`` for ``t`` seconds."""
     ns = int(round(t * 1e9))
-    return message("builtin_interfaces/msg/Time", sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    return message(
+        "builtin_interfaces/msg/Time", sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000
+    )
 
 
 def stamp_seconds(stamp: Any) -> float:
