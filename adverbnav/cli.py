@@ -22,6 +22,7 @@ COMMAND_MODULES = (
     "adverbnav.eval.commands",
     "adverbnav.perception.commands",
     "adverbnav.sim.commands",
+    "adverbnav.bus.commands",
 )
 
 DEMO_AUDIO = "demo_instruction.wav"

@@ -113,18 +113,23 @@ def image_msg(rgb: np.ndarray, t: float, frame_id: str = "camera") -> Any:
     )  # fmt: skip
 
 
-def compressed_image(rgb: np.ndarray, t: float, frame_id: str = "camera", quality: int = 90) -> Any:
-    """``sensor_msgs/CompressedImage`` (JPEG) of an RGB uint8 array."""
+def compressed_image(
+    rgb: np.ndarray, t: float, frame_id: str = "camera", fmt: str = "jpeg", quality: int = 90
+) -> Any:
+    """``sensor_msgs/CompressedImage`` of an RGB uint8 array: ``jpeg`` (small) or ``png``
+    (lossless: a bag replayed sees the very pixels the navigator saw)."""
     import cv2
 
-    ok, jpeg = cv2.imencode(
-        ".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality]
-    )
+    bgr = cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)
+    if fmt == "png":
+        ok, data = cv2.imencode(".png", bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1])
+    else:
+        ok, data = cv2.imencode(".jpg", bgr, [cv2.IMWRITE_JPEG_QUALITY, quality])
     if not ok:
-        raise ValueError("the frame could not be JPEG-encoded")
+        raise ValueError(f"the frame could not be encoded as {fmt}")
     return message(
-        "sensor_msgs/msg/CompressedImage", header=header(t, frame_id), format="jpeg",
-        data=jpeg.reshape(-1),
+        "sensor_msgs/msg/CompressedImage", header=header(t, frame_id), format=fmt,
+        data=data.reshape(-1),
     )  # fmt: skip
 
 

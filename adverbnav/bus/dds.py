@@ -131,11 +131,14 @@ class Node:
         from cyclonedds.core import Listener
         from cyclonedds.sub import DataReader
 
+        sample_type = idl_class(msgtype)
+
         def on_data(reader: Any) -> None:
             for sample in reader.take(N=64):
                 if self._closed:
                     return
-                callback(from_wire(sample, msgtype))
+                if isinstance(sample, sample_type):  # not a writer's disposal notice
+                    callback(from_wire(sample, msgtype))
 
         reader = DataReader(
             self._participant,

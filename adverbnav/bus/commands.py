@@ -1,0 +1,216 @@
+"""`adverbnav drive --bus ros2`, `adverbnav sim serve --bus ros2`, `adverbnav replay BAG`."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from adverbnav.errors import ConfigError, PlanError
+
+__all__ = ["register"]
+
+
+def _topics(args: argparse.Namespace):
+    from adverbnav.bus.topics import Topics
+
+    try:
+        return Topics().renamed(args.topic or [])
+    except ValueError as error:
+        raise ConfigError(f"{error}.") from None
+
+
+def _datum(text: str | None):
+    from adverbnav.bus.convert import Datum
+
+    if text is None:
+        return None
+    try:
+        lat, lon = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ConfigError(
+            f"--datum '{text}' must be LAT,LON in degrees, e.g. 45.5,-73.6."
+        ) from None
+    return Datum(lat, lon)
+
+
+def _pilot_settings(args: argparse.Namespace):
+    from adverbnav.bus.pilot import PilotSettings
+    from adverbnav.geometry.camera import CameraConfig
+
+    mount = CameraConfig(
+        height_m=args.camera_height, pitch_deg=args.camera_pitch,
+        forward_m=args.camera_forward, lateral_m=args.camera_lateral,
+    )  # fmt: skip
+    return PilotSettings(mount=mount, datum=_datum(args.datum), odom_pose=args.odom_pose)
+
+
+def _plan(args: argparse.Namespace):
+    """The plan from --plan FILE, --instruction or --audio; None to wait for one on the bus."""
+    from adverbnav.plan import Plan
+
+    if args.plan is not None:
+        if args.instruction or args.audio:
+            raise ConfigError("Give one of --plan FILE, --instruction TEXT or --audio FILE.")
+        path = Path(args.plan)
+        if not path.is_file():
+            raise PlanError(f"Plan file '{path}' does not exist; write one with `adverbnav parse`.")
+        return Plan.from_json(path.read_text())
+    if args.instruction is None and args.audio is None:
+        return None
+    from adverbnav.cli import _instruction_plan
+
+    return _instruction_plan(args)[1]
+
+
+def _text_parser(args: argparse.Namespace):
+    from adverbnav.language.adverbs import load_speed_config
+    from adverbnav.language.rules import RulesParser
+
+    return RulesParser(load_speed_config(args.config)).parse
+
+
+def _drive(args: argparse.Namespace) -> int:
+    from adverbnav.bus.drive import DriveNode, DriveSettings
+    from adverbnav.perception.segmenter import create
+
+    if args.bus != "ros2":
+        raise ConfigError(f"--bus {args.bus} is not supported; use --bus ros2.")
+    plan = _plan(args)
+    if plan is not None:
+        print(plan.readback(), flush=True)
+    else:
+        print(f"waiting for an instruction on {_topics(args).instruction}", flush=True)
+    settings = DriveSettings(
+        topics=_topics(args), camera_type=args.camera_type, pilot=_pilot_settings(args),
+        ackermann=args.ackermann, max_time_s=args.max_time, exit_on_silence_s=args.exit_on_silence,
+    )  # fmt: skip
+    live = _live(args)
+    segmenter = create(args.segmenter)
+    try:
+        node = DriveNode(segmenter, plan, settings, parse=_text_parser(args), live=live)
+        summary, folder = node.run(Path(args.out))
+    finally:
+        segmenter.close()
+        if live is not None:
+            live.close()
+    lat = summary["frame_to_cmd_ms"]["median"]
+    lat_text = "-" if lat is None else f"{lat:.1f} ms"
+    print(f"Ended: {summary['end']} ({summary['status']}) after {summary['steps']} frames; "
+          f"frame -> cmd_vel median {lat_text}")  # fmt: skip
+    print(f"Run folder: {folder}")
+    return 0 if summary["end"] in ("plan ended", "sensors silent", "time limit") else 1
+
+
+def _live(args: argparse.Namespace):
+    if getattr(args, "foxglove", None) is None:
+        return None
+    from adverbnav.live.foxglove import LiveView
+
+    view = LiveView(port=args.foxglove)
+    print(f"Foxglove: ws://127.0.0.1:{view.port}", flush=True)
+    return view
+
+
+def _serve(args: argparse.Namespace) -> int:
+    from adverbnav.bus.convert import Datum
+    from adverbnav.bus.robot import RobotSettings, SimRobot
+
+    if args.bus != "ros2":
+        raise ConfigError(f"--bus {args.bus} is not supported; use --bus ros2.")
+    settings = RobotSettings(
+        topics=_topics(args), camera_type=args.camera_type, command=args.command,
+        datum=_datum(args.datum) or Datum(), max_time_s=args.max_time,
+    )  # fmt: skip
+    robot = SimRobot(args.scenario, args.seed, settings)
+    print(f"serving {args.scenario} (seed {args.seed}) on ROS 2 domain; waiting for commands",
+          flush=True)  # fmt: skip
+    summary, folder = robot.run(Path(args.out))
+    outcome = "success" if summary["success"] else f"failed ({summary['failure_cause']})"
+    print(f"Result: {outcome} after {summary['time_s']:.1f} s and {summary['distance_m']:.1f} m")
+    print(f"Run folder: {folder}")
+    return 0 if summary["success"] else 1
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from adverbnav.bus.replay import ReplaySettings, replay
+    from adverbnav.perception.segmenter import create
+
+    plan = _plan(args)
+    if plan is None:
+        raise ConfigError("Give the plan to replay with --plan FILE, --instruction or --audio.")
+    settings = ReplaySettings(topics=_topics(args), pilot=_pilot_settings(args),
+                              video=not args.no_video)  # fmt: skip
+    segmenter = create(args.segmenter)
+    try:
+        summary, folder = replay(Path(args.bag), plan, segmenter, Path(args.out), settings)
+    finally:
+        segmenter.close()
+    print(json.dumps({k: summary[k] for k in ("frames", "compared", "max_speed_diff",
+                                              "max_yaw_rate_diff", "status")}))  # fmt: skip
+    print(f"Run folder: {folder}")
+    return 0
+
+
+def _bus_options(cmd: argparse.ArgumentParser) -> None:
+    cmd.add_argument("--bus", default="ros2", choices=("ros2",), help="the robot's bus")
+    cmd.add_argument("--topic", action="append", metavar="NAME=/TOPIC",
+                     help="rename a topic (e.g. camera=/front/image); repeatable")  # fmt: skip
+    cmd.add_argument("--camera-type", choices=("raw", "compressed"), default="raw",
+                     help="sensor_msgs/Image or CompressedImage")  # fmt: skip
+    cmd.add_argument("--datum", help="GNSS origin LAT,LON (default: the first fix)")
+
+
+def _camera_options(cmd: argparse.ArgumentParser) -> None:
+    cmd.add_argument("--camera-height", type=float, default=0.28, help="camera height (m)")
+    cmd.add_argument("--camera-pitch", type=float, default=12.0, help="downward pitch (deg)")
+    cmd.add_argument("--camera-forward", type=float, default=0.20, help="ahead of rear axle (m)")
+    cmd.add_argument("--camera-lateral", type=float, default=0.0, help="left of centre (m)")
+    cmd.add_argument("--odom-pose", action="store_true",
+                     help="take position and heading from odometry too")  # fmt: skip
+
+
+def _plan_options(cmd: argparse.ArgumentParser) -> None:
+    from adverbnav.cli import _drive_options
+
+    cmd.add_argument("--instruction", help="the instruction as text")
+    cmd.add_argument("--audio", help="the instruction as an audio file")
+    cmd.add_argument("--plan", help="a plan JSON file")
+    _drive_options(cmd, scenario=None)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``drive``, ``replay`` and ``sim serve``."""
+    drive = sub.add_parser("drive", help="the navigator as a ROS 2 node (DDS)")
+    _plan_options(drive)
+    _bus_options(drive)
+    _camera_options(drive)
+    drive.add_argument("--ackermann", action="store_true", help="also publish Ackermann commands")
+    drive.add_argument("--exit-on-silence", type=float, default=None, metavar="S",
+                       help="end when every sensor is silent this long (s)")  # fmt: skip
+    drive.add_argument("--foxglove", nargs="?", type=int, const=8765, default=None,
+                       metavar="PORT", help="live Foxglove view on 127.0.0.1 (default 8765)")  # fmt: skip
+    drive.set_defaults(func=_drive)
+
+    rep = sub.add_parser("replay", help="run the navigator open-loop over a ROS 2 bag")
+    rep.add_argument("bag", help="an .mcap file or a rosbag2 folder (MCAP or sqlite3)")
+    _plan_options(rep)
+    _bus_options(rep)
+    _camera_options(rep)
+    rep.set_defaults(func=_replay)
+
+    sim = sub.choices.get("sim")
+    actions = [
+        a for a in (sim._actions if sim else []) if isinstance(a, argparse._SubParsersAction)
+    ]
+    if not actions:
+        return
+    serve = actions[0].add_parser("serve", help="the simulator as a ROS 2 robot (DDS)")
+    serve.add_argument("--scenario", required=True, help="shipped scenario name or a YAML file")
+    serve.add_argument("--seed", type=int, default=0, help="simulator seed")
+    serve.add_argument("--max-time", type=float, default=None, help="simulated seconds at most")
+    serve.add_argument("--out", default="runs", help="folder for run folders (default: runs)")
+    serve.add_argument("--command", choices=("twist", "ackermann"), default="twist",
+                       help="obey cmd_vel (Twist) or Ackermann commands")  # fmt: skip
+    _bus_options(serve)
+    serve.set_defaults(func=_serve)
