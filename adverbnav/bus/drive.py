@@ -182,6 +182,8 @@ class DriveNode:
     def _new_plan(self, plan: Plan, t: float) -> None:
         self.pilot.set_plan(plan)
         self.pub["plan"].publish(convert.json_string(json.loads(plan.to_json())))
+        if self.live is not None:
+            self.live.plan(plan)
         self._event(t, "plan", plan.readback())
 
     def _event(self, t: float, kind: str, detail: str, **extra: Any) -> None:
