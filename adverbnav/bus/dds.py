@@ -132,20 +132,27 @@ class Node:
         from cyclonedds.sub import DataReader
 
         sample_type = idl_class(msgtype)
+        lock = threading.Lock()
 
-        def on_data(reader: Any) -> None:
-            for sample in reader.take(N=64):
-                if self._closed:
+        def drain(reader: Any) -> None:
+            if reader is None:  # a callback before the reader's Python object exists
+                return
+            while not self._closed:
+                with lock:
+                    samples = reader.take(N=64)
+                if not samples:
                     return
-                if isinstance(sample, sample_type):  # not a writer's disposal notice
-                    callback(from_wire(sample, msgtype))
+                for sample in samples:
+                    if isinstance(sample, sample_type):  # not a writer's disposal notice
+                        callback(from_wire(sample, msgtype))
 
         reader = DataReader(
             self._participant,
             self._topic(name, msgtype),
             qos=_qos(qos),
-            listener=Listener(on_data_available=on_data),
+            listener=Listener(on_data_available=drain),
         )
+        drain(reader)  # samples delivered while the reader was being made (latched ones)
         self._entities.append(reader)
         return reader
 

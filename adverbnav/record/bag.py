@@ -136,16 +136,21 @@ def _read_mcap(path: Path, topics: set[str] | None) -> Iterator[BagMessage]:
 
 def _read_rosbag2(path: Path, topics: set[str] | None) -> Iterator[BagMessage]:
     from rosbags.highlevel import AnyReader
-    from rosbags.interfaces import ConnectionExtRosbag2  # noqa: F401 (rosbag2 support present)
+    from rosbags.highlevel.anyreader import AnyReaderError
     from rosbags.rosbag2 import ReaderError
 
+    if not (path / "metadata.yaml").is_file():
+        raise DatasetError(
+            f"Bag folder '{path}' cannot be read (no metadata.yaml); give a rosbag2 folder "
+            "(MCAP or sqlite3 storage) or an .mcap file."
+        )
     try:
         with AnyReader([path], default_typestore=TYPESTORE) as reader:
             wanted = [c for c in reader.connections if topics is None or c.topic in topics]
             for connection, timestamp, raw in reader.messages(connections=wanted):
                 msg = reader.deserialize(raw, connection.msgtype)
                 yield BagMessage(connection.topic, connection.msgtype, timestamp, msg)
-    except ReaderError as error:
+    except (ReaderError, AnyReaderError) as error:
         raise DatasetError(
             f"Bag folder '{path}' cannot be read ({error}); give a rosbag2 folder with "
             "metadata.yaml (MCAP or sqlite3 storage) or an .mcap file."

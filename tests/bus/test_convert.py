@@ -102,7 +102,9 @@ def test_image_encodings(encoding: str) -> None:
 
 def test_png_is_lossless_and_unknown_encodings_are_refused() -> None:
     rgb = np.random.default_rng(2).integers(0, 255, (6, 8, 3), dtype=np.uint8)
-    assert np.array_equal(convert.image_from_msg(convert.compressed_image(rgb, 0.0, fmt="png")), rgb)
+    assert np.array_equal(
+        convert.image_from_msg(convert.compressed_image(rgb, 0.0, fmt="png")), rgb
+    )
     msg = convert.image_msg(rgb, 0.0)
     msg.encoding = "yuv422"
     with pytest.raises(ValueError, match="yuv422"):

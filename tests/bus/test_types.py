@@ -75,7 +75,10 @@ def test_rosbags_bytes_decode_as_dds_samples() -> None:
         ("sensor_msgs/msg/Image", "sensor_msgs::msg::dds_::Image_"),
         ("nav_msgs/msg/OccupancyGrid", "nav_msgs::msg::dds_::OccupancyGrid_"),
         ("std_msgs/msg/Header", "std_msgs::msg::dds_::Header_"),
-        ("ackermann_msgs/msg/AckermannDriveStamped", "ackermann_msgs::msg::dds_::AckermannDriveStamped_"),
+        (
+            "ackermann_msgs/msg/AckermannDriveStamped",
+            "ackermann_msgs::msg::dds_::AckermannDriveStamped_",
+        ),
     ],
 )
 def test_dds_type_names_follow_ros2(msgtype: str, name: str) -> None:

@@ -48,7 +48,9 @@ class FoxgloveClient:
         deadline = time.monotonic() + timeout_s
         while any(len(self.received.get(t, [])) < n for t, n in counts.items()):
             if time.monotonic() > deadline:
-                raise TimeoutError(f"received only {({t: len(v) for t, v in self.received.items()})}")
+                raise TimeoutError(
+                    f"received only { ({t: len(v) for t, v in self.received.items()}) }"
+                )
             self._receive_one(max(0.1, deadline - time.monotonic()))
 
     def _receive_one(self, timeout: float) -> None:
