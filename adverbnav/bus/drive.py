@@ -82,12 +82,17 @@ class DriveNode:
         self.latencies_ms: list[float] = []
         self.watchdog = Watchdog(("camera", "odom"), self.settings.watchdog_s)
         self._sensors_heard = time.monotonic()
+        self._last_frame_stamp = float("-inf")
         self.node: Node | None = None
 
     # -- listener thread
     def _on_frame(self, msg: Any) -> None:
         arrived = time.perf_counter()
+        stamp = stamp_seconds(msg.header.stamp)
         with self._cond:
+            if stamp > self._last_frame_stamp:  # a fresh frame, not one sent again
+                self._last_frame_stamp = stamp
+                self.watchdog.feed("camera")
             self._frame = (msg, arrived)
             self._sensors_heard = time.monotonic()
             self._cond.notify_all()
@@ -227,7 +232,6 @@ class DriveNode:
                 out = self.pilot.frame(msg)
             if out is None:
                 continue
-            self.watchdog.feed("camera")
             silent_since_zero = 0.0
             self.pub["cmd"].publish(out.twist)
             self.latencies_ms.append((time.perf_counter() - arrived) * 1e3)

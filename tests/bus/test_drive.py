@@ -1,0 +1,149 @@
+"""The whole loop as two processes over DDS on 127.0.0.1: ``sim serve`` and ``drive``."""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SHORT_ROAD = "Drive on the asphalt road. After the parked car take the sandy road."
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _adverbnav(*args: str, log: Path) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    handle = open(log, "w")  # noqa: SIM115 (closed with the process)
+    return subprocess.Popen([sys.executable, "-m", "adverbnav", *args], env=env,
+                            stdout=handle, stderr=subprocess.STDOUT)  # fmt: skip
+
+
+def _folder(out: Path, prefix: str) -> Path:
+    (folder,) = [p for p in out.iterdir() if p.name.startswith(prefix) and p.is_dir()]
+    assert not folder.name.endswith(".partial")
+    return folder
+
+
+@pytest.mark.slow
+def test_short_road_over_the_bus_reaches_its_goal_and_replays(
+    tmp_path: Path, ros_domain: int
+) -> None:
+    from tests.live.foxglove_client import FoxgloveClient, jpeg_in
+
+    port = _free_port()
+    serve = _adverbnav("sim", "serve", "--bus", "ros2", "--scenario", "short_road", "--seed", "0",
+                       "--out", str(tmp_path), log=tmp_path / "serve.log")  # fmt: skip
+    drive = _adverbnav("drive", "--bus", "ros2", "--instruction", SHORT_ROAD, "--out", str(tmp_path),
+                       "--exit-on-silence", "3", "--foxglove", str(port), log=tmp_path / "drive.log")  # fmt: skip
+    try:
+        client = FoxgloveClient(port, timeout_s=120)
+        client.subscribe(["/camera", "/cmd"], timeout_s=120)
+        client.collect({"/camera": 3, "/cmd": 3}, timeout_s=120)
+        client.close()
+        assert serve.wait(timeout=900) == 0, (tmp_path / "serve.log").read_text()
+        assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
+    finally:
+        for proc in (serve, drive):
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    import cv2
+
+    frame = cv2.imdecode(np.frombuffer(jpeg_in(client.received["/camera"][-1]), np.uint8), 1)
+    assert frame.shape == (240, 320, 3)
+    assert json.loads(client.received["/cmd"][-1])["speed"] > 0.0
+
+    robot = _folder(tmp_path, "serve-short_road")
+    summary = json.loads((robot / "summary.json").read_text())
+    assert summary["success"], summary
+    node = _folder(tmp_path, "drive")
+    drove = json.loads((node / "summary.json").read_text())
+    assert drove["legs_completed"] >= 1 and drove["steps"] > 100
+    assert (node / "run.mcap").stat().st_size > 0
+
+    from adverbnav.bus.replay import ReplaySettings, replay
+    from adverbnav.language.adverbs import load_speed_config
+    from adverbnav.language.rules import RulesParser
+    from adverbnav.perception.segmenter import create
+
+    plan = RulesParser(load_speed_config(None)).parse(SHORT_ROAD)
+    segmenter = create("lseg-mini")
+    try:
+        result, folder = replay(robot / "run.mcap", plan, segmenter, tmp_path / "replay",
+                                ReplaySettings(video=False))  # fmt: skip
+    finally:
+        segmenter.close()
+    assert result["compared"] == summary["commands"] == drove["steps"]
+    assert result["max_speed_diff"] < 1e-3 and result["max_yaw_rate_diff"] < 1e-3, result
+    assert (folder / "commands.csv").is_file() and (folder / "run.mcap").is_file()
+
+
+WATCHED_ROBOT = """
+import sys, time
+from adverbnav.bus import convert
+from adverbnav.bus.dds import LATCHED, SENSOR, Node
+from adverbnav.geometry.camera import CameraConfig
+from adverbnav.sim import Sim
+sim = Sim("short_road", seed=1)
+obs = sim.reset()
+node = Node("robot")
+pubs = {n: node.publisher(t, ty, SENSOR) for n, t, ty in [
+    ("cam", "/camera/image_raw", "sensor_msgs/msg/Image"), ("fix", "/fix", "sensor_msgs/msg/NavSatFix"),
+    ("imu", "/imu", "sensor_msgs/msg/Imu"), ("odom", "/odom", "nav_msgs/msg/Odometry")]}
+info = node.publisher("/camera/camera_info", "sensor_msgs/msg/CameraInfo", LATCHED)
+info.publish(convert.camera_info(CameraConfig(), 0.0))
+datum = convert.Datum()
+moves = 0
+t0 = time.monotonic()
+while moves < 30 and time.monotonic() - t0 < 120:
+    x, y, yaw, v = sim.truth.state[:4]
+    pubs["fix"].publish(convert.navsat(x, y, obs.t, datum, 0.03))
+    pubs["imu"].publish(convert.imu(yaw, obs.t, 0.01))
+    pubs["odom"].publish(convert.odometry(v, obs.t, 0.02))
+    pubs["cam"].publish(convert.image_msg(obs.image, obs.t))
+    time.sleep(0.1)
+    obs, _ = sim.step([0.5, 0.0])
+    moves += 1
+print("silent now", flush=True)
+time.sleep(3)  # stay on the graph, publishing nothing
+"""
+
+
+@pytest.mark.slow
+def test_silent_sensors_bring_a_zero_command(tmp_path: Path, ros_domain: int) -> None:
+    from adverbnav.bus.dds import Node
+
+    plan = tmp_path / "plan.json"
+    plan.write_text('{"legs": [{"terrain": ["asphalt road"], "speed": 1.0}]}')
+    commands: list[tuple[float, float]] = []
+    events: list[dict] = []
+    with Node("observer") as node:
+        node.subscribe("/cmd_vel", "geometry_msgs/msg/Twist",
+                       lambda m: commands.append((time.monotonic(), m.linear.x)))  # fmt: skip
+        node.subscribe("/adverbnav/events", "std_msgs/msg/String",
+                       lambda m: events.append(json.loads(m.data)))  # fmt: skip
+        drive = _adverbnav("drive", "--plan", str(plan), "--out", str(tmp_path),
+                           "--exit-on-silence", "2", log=tmp_path / "drive.log")  # fmt: skip
+        env = {**os.environ, "PYTHONPATH": str(ROOT)}
+        robot = subprocess.run([sys.executable, "-c", WATCHED_ROBOT], env=env, timeout=300,
+                               capture_output=True, text=True)  # fmt: skip
+        silent_at = time.monotonic() - 3.0
+        assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
+    assert "silent now" in robot.stdout, robot.stderr
+    moving = [v for t, v in commands if t < silent_at]
+    after = [v for t, v in commands if t > silent_at + 0.6]
+    assert moving and max(moving) > 0.0
+    assert after and all(v == 0.0 for v in after)
+    assert any(e["kind"] == "watchdog" and "silent" in e["detail"] for e in events)
