@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from adverbnav.errors import ConfigError, DependencyNotInstalled
+from adverbnav.errors import ConfigError
 
 __all__ = ["LiveView"]
 
@@ -34,11 +34,9 @@ class LiveView:
     """A Foxglove websocket server fed one navigator step at a time; ``close()`` stops it."""
 
     def __init__(self, port: int = 8765, name: str = "adverbnav") -> None:
-        try:
-            import foxglove
-            from foxglove.channels import CompressedImageChannel, GridChannel, PoseInFrameChannel
-        except ImportError:
-            raise DependencyNotInstalled("foxglove-sdk", "robot") from None
+        import foxglove
+        from foxglove.channels import CompressedImageChannel, GridChannel, PoseInFrameChannel
+
         if not 0 <= port <= 65535:
             raise ConfigError(f"--foxglove port {port} is not a port; give 1024..65535 (or 0).")
         self._context = foxglove.Context()
