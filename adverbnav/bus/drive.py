@@ -36,7 +36,7 @@ from adverbnav.plan import Plan
 from adverbnav.record.bag import BagWriter
 from adverbnav.record.folder import new_run_folder
 
-__all__ = ["DriveNode", "DriveSettings"]
+__all__ = ["DriveNode", "DriveSettings", "record_step"]
 
 
 @dataclass(frozen=True)
@@ -103,11 +103,17 @@ class DriveNode:
             self._cond.notify_all()
 
     def _on_measurement(self, stream: str) -> Callable[[Any], None]:
+        topic = getattr(self.settings.topics, stream)
+
         def take(msg: Any) -> None:
             with self._cond:
                 self._sensors_heard = time.monotonic()
-                if self.pilot.measurement(msg, stream) and stream == "odom":
+                if not self.pilot.measurement(msg, stream):
+                    return
+                if stream == "odom":
                     self.watchdog.feed("odom")
+                if self.bag is not None:
+                    self.bag.write(topic, msg, stamp_seconds(msg.header.stamp))
 
         return take
 
@@ -121,7 +127,7 @@ class DriveNode:
         s, topics = self.settings, self.settings.topics
         self.node = node = Node("adverbnav")
         folder = new_run_folder(out_dir, "drive")
-        self.bag = BagWriter(folder.partial / "run.mcap") if folder else None
+        self.bag = BagWriter(folder.partial / "run.mcap", background=True) if folder else None
         self.rows: list[list[Any]] = []
         self.events: list[dict[str, Any]] = []
         self.pub = {
@@ -131,6 +137,7 @@ class DriveNode:
             "events": node.publisher(topics.events, "std_msgs/msg/String"),
             "overlay": node.publisher(topics.overlay, "sensor_msgs/msg/Image", SENSOR),
             "grid": node.publisher(topics.grid, "nav_msgs/msg/OccupancyGrid"),
+            "estimate": node.publisher(topics.estimate, "nav_msgs/msg/Odometry"),
         }
         if s.ackermann:
             self.pub["ackermann"] = node.publisher(
@@ -267,6 +274,7 @@ class DriveNode:
         self.pub["overlay"].publish(overlay)
         grid = pilot.grid(out)
         self.pub["grid"].publish(grid)
+        self.pub["estimate"].publish(pilot.estimate(out))
         for event in out.step.events:
             self._event(event.t, event.kind, event.detail, leg=event.leg)
         step = out.step
@@ -279,22 +287,7 @@ class DriveNode:
         if self.live is not None:
             self.live.step(out, status, pilot)
         if self.bag is not None:
-            bag = self.bag
-            bag.write(
-                topics.camera_compressed,
-                convert.compressed_image(out.image, out.t, fmt="png"),
-                out.t,
-            )
-            bag.write(topics.cmd_vel, out.twist, out.t)
-            bag.write(topics.status, status_msg, out.t)
-            bag.write(
-                topics.overlay,
-                convert.compressed_image(
-                    np.asarray(overlay.data).reshape(overlay.height, overlay.width, 3), out.t
-                ),
-                out.t,
-            )
-            bag.write(topics.grid, grid, out.t)
+            record_step(self.bag, topics, out, status_msg, overlay, grid, pilot.estimate(out))
 
     def _summary(self, cause: str | None) -> dict[str, Any]:
         nav = self.pilot.navigator
@@ -327,3 +320,24 @@ class DriveNode:
         (folder.partial / "events.json").write_text(json.dumps(self.events, indent=2) + "\n")
         (folder.partial / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
         return folder.finish()
+
+
+def record_step(
+    bag: BagWriter,
+    topics: Topics,
+    out: PilotStep,
+    status: Any,
+    overlay: Any,
+    grid: Any,
+    estimate: Any,
+) -> None:
+    """One navigator step into a run's bag: the frame (lossless PNG, encoded by the bag's
+    thread), the command, status, estimate, overlay (JPEG) and grid."""
+    image, t = out.image, out.t
+    bag.write(topics.camera_compressed, lambda: convert.compressed_image(image, t, fmt="png"), t)
+    bag.write(topics.cmd_vel, out.twist, t)
+    bag.write(topics.status, status, t)
+    bag.write(topics.estimate, estimate, t)
+    pixels = np.asarray(overlay.data).reshape(overlay.height, overlay.width, 3)
+    bag.write(topics.overlay_compressed, lambda: convert.compressed_image(pixels, t), t)
+    bag.write(topics.grid, grid, t)

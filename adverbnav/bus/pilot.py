@@ -180,6 +180,13 @@ class Pilot:
     def overlay(self, out: PilotStep) -> Any:
         return convert.image_msg(overlay(out.image, out.step.class_map, out.step.queries), out.t)
 
+    def estimate(self, out: PilotStep) -> Any:
+        """The estimated pose and speed as ``nav_msgs/Odometry`` in ``world``."""
+        x, y, yaw, v = (float(a) for a in out.step.state[:4])
+        msg = convert.odometry(v, out.t, 0.0, pose=(x, y, yaw))
+        msg.header.frame_id = "world"
+        return msg
+
     def status(self, out: PilotStep) -> dict[str, Any]:
         step = out.step
         return {

@@ -101,7 +101,11 @@ def replay(
                 writer.write(topics.cmd_vel, out.twist, out.t)
                 writer.write(topics.status, convert.json_string(pilot.status(out)), out.t)
                 writer.write(topics.grid, pilot.grid(out), out.t)
-                writer.write(topics.overlay, overlay, out.t)
+                pixels = np.asarray(overlay.data).reshape(overlay.height, overlay.width, 3)
+                writer.write(
+                    topics.overlay_compressed, convert.compressed_image(pixels, out.t), out.t
+                )
+                writer.write(topics.estimate, pilot.estimate(out), out.t)
             if s.video and len(rows) % 3 == 1 and len(frames) < 400:
                 frames.append(np.asarray(overlay.data).reshape(overlay.height, overlay.width, 3))
             if pilot.navigator.finished:

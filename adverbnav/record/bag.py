@@ -11,6 +11,8 @@ one schema per message type (``ros2msg`` definitions, dependencies appended), ch
 
 from __future__ import annotations
 
+import queue
+import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,12 +45,20 @@ class BagMessage:
 
 
 class BagWriter:
-    """Writes ROS 2 messages into one MCAP file (rosbag2's MCAP storage layout)."""
+    """Writes ROS 2 messages into one MCAP file (rosbag2's MCAP storage layout).
 
-    def __init__(self, path: Path | str) -> None:
+    With ``background=True`` messages are queued and encoded, serialised and written by a
+    thread of their own (a live node keeps its control loop free of image encoding); a message
+    may then be given as a function that makes it.
+    """
+
+    def __init__(self, path: Path | str, background: bool = False) -> None:
         from mcap.writer import CompressionType, Writer
 
         self.path = Path(path)
+        self._queue: queue.Queue | None = None
+        self._thread: threading.Thread | None = None
+        self.error: BaseException | None = None
         self._file = open(self.path, "wb")  # noqa: SIM115 (closed in close())
         self._writer = Writer(self._file, compression=CompressionType.ZSTD)
         self._writer.start(profile="ros2", library="adverbnav")
@@ -56,6 +66,10 @@ class BagWriter:
         self._channels: dict[str, tuple[int, str]] = {}
         self._sequence = 0
         self.count = 0
+        if background:
+            self._queue = queue.Queue(maxsize=2000)
+            self._thread = threading.Thread(target=self._drain, name="bag-writer", daemon=True)
+            self._thread.start()
 
     def _channel(self, topic: str, msgtype: str) -> int:
         known = self._channels.get(topic)
@@ -76,7 +90,24 @@ class BagWriter:
         return channel
 
     def write(self, topic: str, msg: Any, t: float) -> None:
-        """Record ``msg`` (a rosbags message) on ``topic`` at ``t`` seconds."""
+        """Record ``msg`` (a rosbags message, or a function making one) on ``topic`` at ``t`` s."""
+        if self._queue is not None:
+            self._queue.put((topic, msg, t))
+            return
+        self._write(topic, msg() if callable(msg) else msg, t)
+
+    def _drain(self) -> None:
+        while True:
+            item = self._queue.get()
+            if item is None:
+                return
+            topic, msg, t = item
+            try:
+                self._write(topic, msg() if callable(msg) else msg, t)
+            except Exception as error:  # kept for close(); the control loop must not stop
+                self.error = error
+
+    def _write(self, topic: str, msg: Any, t: float) -> None:
         msgtype = msg.__msgtype__
         channel = self._channel(topic, msgtype)
         data = bytes(TYPESTORE.serialize_cdr(msg, msgtype))
@@ -90,6 +121,10 @@ class BagWriter:
         """Finish the file (summary, index); idempotent."""
         if self._file.closed:
             return
+        if self._thread is not None:
+            self._queue.put(None)
+            self._thread.join()
+            self._thread = None
         try:
             self._writer.finish()
         finally:

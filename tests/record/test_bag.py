@@ -85,3 +85,16 @@ def test_not_a_bag_is_one_sentence(tmp_path: Path) -> None:
         list(read_bag(junk))
     with pytest.raises(DatasetError, match="cannot be read"):
         list(read_bag(tmp_path))
+
+
+def test_background_writer_encodes_in_its_thread(tmp_path: Path) -> None:
+    path = tmp_path / "bg.mcap"
+    writer = BagWriter(path, background=True)
+    rgb = np.full((8, 8, 3), 7, np.uint8)
+    for i in range(20):
+        writer.write("/cam", lambda i=i: convert.compressed_image(rgb, i * 0.1, fmt="png"), i * 0.1)
+    writer.close()
+    assert writer.error is None
+    back = list(read_bag(path))
+    assert len(back) == 20 and back[-1].log_time_ns == int(round(1.9e9))
+    assert np.array_equal(convert.image_from_msg(back[0].message), rgb)
