@@ -214,6 +214,7 @@ class DriveNode:
         driving = False
         silent_since_zero = 0.0
         last_t = 0.0
+        waiting_since = time.monotonic()
         while True:
             with self._cond:
                 if self._frame is None and not self._texts:
@@ -224,7 +225,7 @@ class DriveNode:
             for text in texts:
                 self._instruction(text, last_t)
             if frame is None:
-                silent = self.watchdog.silent()
+                silent = self.watchdog.silent(waiting_since)
                 if driving and silent and time.monotonic() - silent_since_zero > 0.1:
                     self.pub["cmd"].publish(zero_twist())
                     if silent_since_zero == 0.0:
@@ -238,9 +239,14 @@ class DriveNode:
             with self._cond:
                 out = self.pilot.frame(msg)
             if out is None:
+                if driving and self.pilot.held:
+                    self.pub["cmd"].publish(zero_twist())
+                    self._event(stamp_seconds(msg.header.stamp), "watchdog", self.pilot.held)
+                    waiting_since = time.monotonic()
                 continue
             silent_since_zero = 0.0
             self.pub["cmd"].publish(out.twist)
+            waiting_since = time.monotonic()
             self.latencies_ms.append((time.perf_counter() - arrived) * 1e3)
             driving = True
             last_t = out.t

@@ -4,7 +4,8 @@
 out of order (``FreshnessGate``), and on each camera frame steps the navigator with the
 samples stamped up to the frame, returning the command as ROS 2 messages plus everything
 worth publishing and recording. The first step waits until a position and a heading are
-known (a robot cannot start from nowhere). The camera model comes from ``CameraInfo`` and
+known (a robot cannot start from nowhere); a frame whose newest odometry is older than
+``max_age_s`` is not acted on (``held``), its command is zero. The camera model comes from ``CameraInfo`` and
 the mount (height, pitch, offsets) from the settings.
 """
 
@@ -83,6 +84,8 @@ class Pilot:
         self._have_position = self._have_heading = False
         self.datum = self.settings.datum
         self.dropped: dict[str, int] = {}
+        self.held: str | None = None
+        """Why the last frame was not acted on although fresh (then the command is zero)."""
 
     # -- inputs
     def camera_info(self, msg: Any) -> None:
@@ -139,6 +142,10 @@ class Pilot:
         if not self.ready or not (self._have_position and self._have_heading):
             return None
         if not self.gate.accept("camera", t):
+            return None
+        self.held = None
+        if self.gate.last("odom") < t - self.settings.max_age_s:
+            self.held = "odometry silent"  # not acted on: the caller commands zero
             return None
         try:
             image = convert.image_from_msg(msg)

@@ -1,8 +1,10 @@
 """Safety on the bus: a watchdog on the sensors and a freshness gate on every stream.
 
 - ``Watchdog``: each watched stream must deliver a fresh message at least every
-  ``timeout_s`` (wall clock, 0.5 s by default); ``silent()`` names those that did not, and the
-  drive node then commands zero until they are back.
+  ``timeout_s`` (wall clock, 0.5 s by default) while the node waits for it; ``silent()``
+  names those that did not, and the drive node then commands zero until they are back.
+- Odometry is also checked in robot time: a frame whose newest odometry is more than
+  ``max_age_s`` older than the frame is not acted on (``Pilot``), the command is zero.
 - ``FreshnessGate``: a message whose stamp is not newer than the last accepted one on its
   stream (out of order, or a repeat) or older than ``max_age_s`` behind the newest stamp seen
   on any stream (stale) is dropped, never acted on.
@@ -35,10 +37,13 @@ class Watchdog:
         if stream in self._last:
             self._last[stream] = self._clock()
 
-    def silent(self) -> list[str]:
-        """Watched streams with no fresh message for more than ``timeout_s``."""
+    def silent(self, waiting_since: float | None = None) -> list[str]:
+        """Watched streams with no fresh message for more than ``timeout_s``; with
+        ``waiting_since`` (a time of ``clock``) only the silence after it counts: a node busy
+        computing is not listening, and a lock-step robot waits for it."""
         now = self._clock()
-        return [name for name, last in self._last.items() if now - last > self.timeout_s]
+        start = float("-inf") if waiting_since is None else waiting_since
+        return [n for n, last in self._last.items() if now - max(last, start) > self.timeout_s]
 
     def restart(self) -> None:
         """Count every stream as heard from now (after a planned pause)."""
@@ -55,6 +60,10 @@ class FreshnessGate:
         self._last: dict[str, float] = {}
         self._newest = float("-inf")
         self.dropped: dict[str, int] = {}
+
+    def last(self, stream: str) -> float:
+        """Stamp of the last message accepted on ``stream`` (-inf when none)."""
+        return self._last.get(stream, float("-inf"))
 
     def accept(self, stream: str, stamp: float) -> bool:
         """True when ``stamp`` (s) is newer than the stream's last and within ``max_age_s`` of

@@ -37,3 +37,15 @@ def test_gate_drops_repeats_out_of_order_and_stale() -> None:
     assert gate.accept("camera", 1.1)
     assert not gate.accept("odom", 0.5)  # stale: 0.6 s behind the newest
     assert gate.dropped == {"camera": 2, "odom": 1}
+
+
+def test_watchdog_counts_only_the_silence_while_waiting() -> None:
+    clock = _Clock()
+    dog = Watchdog(("camera",), timeout_s=0.5, clock=clock)
+    clock.now += 2.0  # the node was busy computing
+    busy_until = clock.now
+    assert dog.silent() == ["camera"]
+    assert dog.silent(waiting_since=busy_until) == []
+    clock.now += 0.6
+    assert dog.silent(waiting_since=busy_until) == ["camera"]
+    assert FreshnessGate().last("odom") == float("-inf")
