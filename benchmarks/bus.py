@@ -4,8 +4,8 @@
 
 Three measurements in the same run, on the same machine, interleaved over ``--rounds``:
 
-- ``in-process``: the navigator's step in ``run_closed_loop`` (the same scenario, seed and
-  plan): the peer the bus is compared with;
+- ``in-process``: the navigator's step on the simulator's frames in one process, as
+  ``run_closed_loop`` does (same scenario, seed and plan): the peer the bus is compared with;
 - ``bus``: ``sim serve`` in a child process, ``drive`` in this one (lock-step, raw
   ``sensor_msgs/Image`` 320x240); per frame, the time from the frame's arrival in the DDS
   listener to ``cmd_vel`` being written, and the navigator step inside it;
@@ -52,29 +52,28 @@ def _env() -> dict[str, str]:
 
 
 def in_process(scenario: str, seconds: float) -> dict[str, list[float]]:
+    """The navigator stepped in this process on the simulator's frames (the runner's loop)."""
     from adverbnav.language.rules import RulesParser
-    from adverbnav.runner import RunConfig, run_closed_loop
+    from adverbnav.navigator import Navigator
+    from adverbnav.perception.segmenter import create
+    from adverbnav.sim import Sim
 
     plan = RulesParser().parse(INSTRUCTION)
-    config = RunConfig(scenario=scenario, seed=0, max_time_s=seconds, video=False, plots=False,
-                       progress=False)  # fmt: skip
+    sim = Sim(scenario, seed=0)
+    segmenter = create("lseg-mini")
+    nav = Navigator(plan, sim.camera, segmenter)
+    obs = sim.reset()
     steps: list[float] = []
-    from adverbnav import runner
-
-    original = runner.Navigator.step
-
-    def timed(self, *args, **kwargs):
-        started = time.perf_counter()
-        try:
-            return original(self, *args, **kwargs)
-        finally:
-            steps.append((time.perf_counter() - started) * 1e3)
-
-    runner.Navigator.step = timed
     try:
-        run_closed_loop(plan, config)
+        for _ in range(int(round(seconds / 0.1))):
+            started = time.perf_counter()
+            step = nav.step(obs.image, obs.measurements, obs.t)
+            steps.append((time.perf_counter() - started) * 1e3)
+            obs, _ = sim.step(step.command.array(), 0.1)
+            if sim.done or nav.finished:
+                break
     finally:
-        runner.Navigator.step = original
+        segmenter.close()
     return {"step": steps}
 
 

@@ -33,7 +33,7 @@ def _instruction(scenario: str) -> str:
 
 def in_process(scenario: str, seed: int) -> dict:
     from adverbnav.language.rules import RulesParser
-    from adverbnav.runner import RunConfig, run_closed_loop
+    from adverbnav.loop.runner import RunConfig, run_closed_loop
 
     plan = RulesParser().parse(_instruction(scenario))
     config = RunConfig(scenario=scenario, seed=seed, video=False, plots=False, progress=False)

@@ -22,9 +22,10 @@ from typing import Any
 import numpy as np
 
 from adverbnav.bus.types import message, ros_time, stamp_seconds
-from adverbnav.control.vehicle import Measurement, VehicleParams
+from adverbnav.control.vehicle import VehicleParams
 from adverbnav.errors import ConfigError
 from adverbnav.geometry.camera import CameraConfig
+from adverbnav.messages import Measurement
 
 __all__ = [
     "Datum",

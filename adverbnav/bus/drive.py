@@ -32,6 +32,7 @@ from adverbnav.bus.safety import Watchdog
 from adverbnav.bus.topics import Topics
 from adverbnav.bus.types import stamp_seconds
 from adverbnav.errors import ConfigError
+from adverbnav.messages import Status
 from adverbnav.plan import Plan
 from adverbnav.record.bag import BagWriter
 from adverbnav.record.folder import new_run_folder
@@ -254,7 +255,7 @@ class DriveNode:
             self._publish(out)
             nav = self.pilot.navigator
             if nav.finished:
-                return None if nav.status == "stopped" else nav.status
+                return None if nav.status is Status.STOPPED else f"failed: {nav.failure}"
             if s.max_time_s is not None and out.t - first_t >= s.max_time_s - 1e-9:
                 return "time limit"
 
@@ -287,7 +288,7 @@ class DriveNode:
         self.rows.append([
             round(out.t, 4), round(float(step.u[0]), 5), round(float(step.u[1]), 5),
             round(out.twist.linear.x, 5), round(out.twist.angular.z, 5), step.leg,
-            round(step.speed_cap, 4), step.status, round(out.navigator_ms, 2),
+            round(step.speed_cap, 4), str(step.status), round(out.navigator_ms, 2),
             round(self.latencies_ms[-1], 2),
         ])  # fmt: skip
         if self.live is not None:
@@ -303,7 +304,8 @@ class DriveNode:
             "bus": "ros2",
             "success": cause is None and nav is not None and nav.status == "stopped",
             "end": cause or "plan ended",
-            "status": nav.status if nav else "no plan",
+            "status": str(nav.status) if nav else "no plan",
+            "failure": nav.failure if nav else None,
             "legs_completed": (nav.leg_index + (nav.status == "stopped")) if nav else 0,
             "steps": len(self.rows),
             "time_s": float(self.rows[-1][0] - self.rows[0][0]) if self.rows else 0.0,

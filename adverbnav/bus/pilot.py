@@ -22,8 +22,9 @@ from adverbnav.bus import convert
 from adverbnav.bus.outputs import occupancy, overlay
 from adverbnav.bus.safety import FreshnessGate
 from adverbnav.bus.types import stamp_seconds
-from adverbnav.control.vehicle import Measurement, VehicleParams
+from adverbnav.control.vehicle import VehicleParams
 from adverbnav.geometry.camera import Camera, CameraConfig
+from adverbnav.messages import Measurement, Status
 from adverbnav.navigator import Navigator, NavigatorSettings, NavStep
 from adverbnav.plan import Plan
 
@@ -161,7 +162,7 @@ class Pilot:
         started = time.perf_counter()
         step = self.navigator.step(image, now, t)
         nav_ms = (time.perf_counter() - started) * 1e3
-        if step.status in ("stopped",) or step.status.startswith("failed"):
+        if step.status in (Status.STOPPED, Status.FAILED):
             twist = zero_twist()
         else:
             twist = convert.twist_from_command(
@@ -181,7 +182,7 @@ class Pilot:
         cells = occupancy(nav.grid, out.step, len(nav.leg.terrain) or 1)
         s = self.settings.navigator
         return convert.occupancy_grid(
-            cells, s.grid_resolution_m, (s.grid_x_m[0], s.grid_y_m[0]), out.t
+            cells, s.goal.resolution_m, (s.goal.x_m[0], s.goal.y_m[0]), out.t
         )
 
     def overlay(self, out: PilotStep) -> Any:
@@ -197,7 +198,7 @@ class Pilot:
     def status(self, out: PilotStep) -> dict[str, Any]:
         step = out.step
         return {
-            "t": round(out.t, 4), "leg": step.leg, "status": step.status,
+            "t": round(out.t, 4), "leg": step.leg, "status": str(step.status), "failure": step.failure,
             "speed_cap": round(step.speed_cap, 4), "state": np.round(step.state, 4).tolist(),
             "theta": round(step.theta, 4), "u": np.round(step.u, 5).tolist(),
             "cmd_speed": round(out.twist.linear.x, 5), "cmd_yaw_rate": round(out.twist.angular.z, 5),

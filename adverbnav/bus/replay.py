@@ -94,7 +94,7 @@ def replay(
                 round(out.t, 4), round(out.twist.linear.x, 6), round(out.twist.angular.z, 6),
                 None if issued is None else round(issued.linear.x, 6),
                 None if issued is None else round(issued.angular.z, 6),
-                out.step.leg, out.step.status,
+                out.step.leg, str(out.step.status),
             ])  # fmt: skip
             overlay = pilot.overlay(out)
             if writer is not None:
@@ -125,9 +125,9 @@ def replay(
         w.writerows(rows)
     (folder.partial / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if frames:
-        from adverbnav import runplots
+        from adverbnav.loop.plots import write_video
 
-        runplots.write_video(folder.partial / "video.mp4", frames, fps=3)
+        write_video(folder.partial / "video.mp4", frames, fps=3)
     return summary, folder.finish()
 
 
@@ -142,7 +142,8 @@ def _summary(rows: list[list[Any]], pilot: Pilot, bag: Path) -> dict[str, Any]:
         "max_yaw_rate_diff": float(np.abs(paired[:, 1] - paired[:, 3]).max())
         if len(paired)
         else None,
-        "status": nav.status if nav else None,
+        "status": str(nav.status) if nav else None,
+        "failure": nav.failure if nav else None,
         "legs_completed": nav.leg_index + (nav.status == "stopped") if nav else 0,
         "dropped": {**pilot.gate.dropped, **pilot.dropped},
     }

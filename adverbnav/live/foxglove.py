@@ -140,7 +140,7 @@ class LiveView:
         nav = pilot.navigator
         s = nav.settings
         cells = occupancy(nav.grid, step, len(nav.leg.terrain) or 1)
-        self.grid(out.t, cells, s.grid_resolution_m, (s.grid_x_m[0], s.grid_y_m[0]))
+        self.grid(out.t, cells, s.goal.resolution_m, (s.goal.x_m[0], s.goal.y_m[0]))
 
     def close(self) -> None:
         """Stop the server (idempotent)."""
