@@ -8,7 +8,7 @@ from pathlib import Path
 
 from adverbnav.errors import ConfigError, PlanError
 
-__all__ = ["register"]
+__all__ = ["add_live_options", "open_live_view", "register"]
 
 
 def _topics(args: argparse.Namespace):
@@ -85,7 +85,7 @@ def _drive(args: argparse.Namespace) -> int:
         topics=_topics(args), camera_type=args.camera_type, pilot=_pilot_settings(args),
         ackermann=args.ackermann, max_time_s=args.max_time, exit_on_silence_s=args.exit_on_silence,
     )  # fmt: skip
-    live = _live(args)
+    live = open_live_view(args)
     segmenter = create(args.segmenter)
     try:
         node = DriveNode(segmenter, plan, settings, parse=_text_parser(args), live=live)
@@ -102,7 +102,14 @@ def _drive(args: argparse.Namespace) -> int:
     return 0 if summary["end"] in ("plan ended", "sensors silent", "time limit") else 1
 
 
-def _live(args: argparse.Namespace):
+def add_live_options(cmd: argparse.ArgumentParser) -> None:
+    """``--foxglove [PORT]``: the live view (on run, demo and drive)."""
+    cmd.add_argument("--foxglove", nargs="?", type=int, const=8765, default=None,
+                     metavar="PORT", help="live Foxglove view on 127.0.0.1 (default port 8765)")  # fmt: skip
+
+
+def open_live_view(args: argparse.Namespace):
+    """The Foxglove view ``--foxglove`` asked for, or None."""
     if getattr(args, "foxglove", None) is None:
         return None
     from adverbnav.live.foxglove import LiveView
@@ -171,12 +178,16 @@ def _camera_options(cmd: argparse.ArgumentParser) -> None:
 
 
 def _plan_options(cmd: argparse.ArgumentParser) -> None:
-    from adverbnav.cli import _drive_options
+    from adverbnav.language.commands import add_asr_options, add_llm_options
 
     cmd.add_argument("--instruction", help="the instruction as text")
     cmd.add_argument("--audio", help="the instruction as an audio file")
     cmd.add_argument("--plan", help="a plan JSON file")
-    _drive_options(cmd, scenario=None)
+    cmd.add_argument("--segmenter", default="lseg-mini", help="segmenter (default: lseg-mini)")
+    cmd.add_argument("--out", default="runs", help="folder for run folders (default: runs)")
+    cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
+    add_llm_options(cmd)
+    add_asr_options(cmd)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -186,14 +197,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     _bus_options(drive)
     _camera_options(drive)
     drive.add_argument("--ackermann", action="store_true", help="also publish Ackermann commands")
+    drive.add_argument("--max-time", type=float, default=None,
+                       help="end after this much robot time (s)")  # fmt: skip
     drive.add_argument("--exit-on-silence", type=float, default=None, metavar="S",
                        help="end when every sensor is silent this long (s)")  # fmt: skip
-    drive.add_argument("--foxglove", nargs="?", type=int, const=8765, default=None,
-                       metavar="PORT", help="live Foxglove view on 127.0.0.1 (default 8765)")  # fmt: skip
+    add_live_options(drive)
     drive.set_defaults(func=_drive)
 
     rep = sub.add_parser("replay", help="run the navigator open-loop over a ROS 2 bag")
     rep.add_argument("bag", help="an .mcap file or a rosbag2 folder (MCAP or sqlite3)")
+    rep.add_argument("--no-video", action="store_true", help="skip the overlay video")
     _plan_options(rep)
     _bus_options(rep)
     _camera_options(rep)

@@ -251,6 +251,23 @@ def odometry(
     )  # fmt: skip
 
 
+def sensor_messages(
+    measurements: list[Measurement], datum: Datum, noise: Any
+) -> list[tuple[str, Any, float]]:
+    """(stream, message, stamp) for every sample: ``fix`` (NavSatFix) for a position, ``imu``
+    for a heading, ``odom`` for a speed; ``noise`` gives ``gnss_std_m``, ``heading_std_rad``
+    and ``speed_std`` (the simulator's PlantConfig) for the covariances."""
+    out = []
+    for m in measurements:
+        if m.x is not None and m.y is not None:
+            out.append(("fix", navsat(m.x, m.y, m.t, datum, noise.gnss_std_m), m.t))
+        if m.yaw is not None:
+            out.append(("imu", imu(m.yaw, m.t, noise.heading_std_rad), m.t))
+        if m.speed is not None:
+            out.append(("odom", odometry(m.speed, m.t, noise.speed_std), m.t))
+    return out
+
+
 def measurement_from_msg(msg: Any, datum: Datum, odom_pose: bool = False) -> Measurement:
     """One navigator ``Measurement`` of a NavSatFix (position), Imu (heading) or Odometry
     (speed; also position and heading with ``odom_pose``). ValueError for a fix without one."""

@@ -28,7 +28,7 @@ from adverbnav.messages import Measurement, Status
 from adverbnav.navigator import Navigator, NavigatorSettings, NavStep
 from adverbnav.plan import Plan
 
-__all__ = ["Pilot", "PilotSettings", "PilotStep"]
+__all__ = ["Pilot", "PilotSettings", "PilotStep", "command_twist", "zero_twist"]
 
 MEASUREMENT_TYPES = ("sensor_msgs/msg/NavSatFix", "sensor_msgs/msg/Imu", "nav_msgs/msg/Odometry")
 CAMERA_TYPES = ("sensor_msgs/msg/Image", "sensor_msgs/msg/CompressedImage")
@@ -162,12 +162,7 @@ class Pilot:
         started = time.perf_counter()
         step = self.navigator.step(image, now, t)
         nav_ms = (time.perf_counter() - started) * 1e3
-        if step.status in (Status.STOPPED, Status.FAILED):
-            twist = zero_twist()
-        else:
-            twist = convert.twist_from_command(
-                step.u, step.state, self.settings.navigator.dt, self.settings.vehicle
-            )
+        twist = command_twist(step, self.settings.navigator.dt, self.settings.vehicle)
         return PilotStep(t, step, twist, image, nav_ms)
 
     # -- outputs
@@ -204,6 +199,13 @@ class Pilot:
             "cmd_speed": round(out.twist.linear.x, 5), "cmd_yaw_rate": round(out.twist.angular.z, 5),
             "navigator_ms": round(out.navigator_ms, 2),
         }  # fmt: skip
+
+
+def command_twist(step: NavStep, dt: float, params: VehicleParams) -> Any:
+    """``cmd_vel`` for a navigator step: zero once stopped or failed."""
+    if step.status in (Status.STOPPED, Status.FAILED):
+        return zero_twist()
+    return convert.twist_from_command(step.u, step.state, dt, params)
 
 
 def zero_twist() -> Any:

@@ -119,7 +119,7 @@ class SimRobot:
         started = False
         try:
             while True:
-                sensed = self._sensor_messages(obs, plant)
+                sensed = convert.sensor_messages(obs.measurements, s.datum, plant)
                 frame = (
                     convert.image_msg(obs.image, obs.t)
                     if s.camera_type == "raw"
@@ -173,19 +173,6 @@ class SimRobot:
         if folder is None:
             return summary, None
         return summary, self._write(folder, rows, events, summary)
-
-    def _sensor_messages(self, obs: Any, plant: Any) -> list[tuple[str, Any, float]]:
-        """(publisher, message, stamp) for every sensor sample of ``obs``, oldest first."""
-        out = []
-        datum = self.settings.datum
-        for m in obs.measurements:
-            if m.x is not None and m.y is not None:
-                out.append(("fix", convert.navsat(m.x, m.y, m.t, datum, plant.gnss_std_m), m.t))
-            if m.yaw is not None:
-                out.append(("imu", convert.imu(m.yaw, m.t, plant.heading_std_rad), m.t))
-            if m.speed is not None:
-                out.append(("odom", convert.odometry(m.speed, m.t, plant.speed_std), m.t))
-        return out
 
     def _exchange(self, pub: dict, sensed: list, frame: Any, clock: Any, budget: float) -> Any:
         """Publish one period's sensors and frame; the command that answers it, or None."""

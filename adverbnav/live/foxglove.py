@@ -131,16 +131,27 @@ class LiveView:
 
     def step(self, out: Any, status: dict[str, Any], pilot: Any) -> None:
         """Everything of one ``drive`` step (a ``PilotStep``)."""
+        self._show(out.t, out.image, out.step, pilot.navigator, out.twist)
+
+    def observe(self, obs: Any, step: Any, nav: Any) -> None:
+        """Everything of one in-process step (a step observer of ``run_closed_loop``)."""
+        from adverbnav.bus.pilot import command_twist
+
+        twist = command_twist(step, nav.settings.dt, nav.vehicle.params)
+        self._show(obs.t, obs.image, step, nav, twist)
+
+    def _show(self, t: float, image: np.ndarray, step: Any, nav: Any, twist: Any) -> None:
         from adverbnav.bus.outputs import occupancy, overlay
 
-        step = out.step
-        self.frame(out.t, out.image, overlay(out.image, step.class_map, step.queries))
-        command = {"speed": float(out.twist.linear.x), "yaw_rate": float(out.twist.angular.z)}
-        self.navigator(out.t, step, command)
-        nav = pilot.navigator
-        s = nav.settings
+        self.frame(t, image, overlay(image, step.class_map, step.queries))
+        self.navigator(
+            t, step, {"speed": float(twist.linear.x), "yaw_rate": float(twist.angular.z)}
+        )
+        g = nav.settings.goal
         cells = occupancy(nav.grid, step, len(nav.leg.terrain) or 1)
-        self.grid(out.t, cells, s.goal.resolution_m, (s.goal.x_m[0], s.goal.y_m[0]))
+        self.grid(t, cells, g.resolution_m, (g.x_m[0], g.y_m[0]))
+        for event in step.events:
+            self.event({"t": event.t, "kind": str(event.kind), "detail": event.detail})
 
     def close(self) -> None:
         """Stop the server (idempotent)."""
