@@ -5,7 +5,7 @@ navigator the camera frame and the measurements a robot would get, applies the c
 simulated car, and records both the true and the estimated state. A segmenter that is handed
 the true labels (the oracle) gets them here, before each step, never through the navigator. The run folder holds
 ``plan.json``, ``trajectory.csv``, ``events.json``, ``summary.json``, ``topview.png``,
-``speed.png`` and a short camera + segmentation video. It is written under a ``.partial`` name
+``speed.png``, a short camera + segmentation video and ``run.mcap`` (a ROS 2 bag). It is written under a ``.partial`` name
 and renamed when complete, also after a failure or Ctrl-C.
 """
 
@@ -16,6 +16,7 @@ import json
 import math
 import shutil
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -67,6 +68,8 @@ class RunConfig:
     """Show a progress bar."""
     navigator: NavigatorSettings = field(default_factory=NavigatorSettings)
     """Navigator settings."""
+    bag: str = "jpeg"
+    """Camera frames in ``run.mcap``: 'jpeg' (small), 'png' (lossless) or 'none' (no bag)."""
 
 
 @dataclass
@@ -82,8 +85,12 @@ def run_closed_loop(
     config: RunConfig,
     out_dir: Path | None = None,
     segmenter: Segmenter | None = None,
+    observers: Sequence[Any] = (),
 ) -> RunResult:
-    """Drive ``plan`` in ``config.scenario``; write a run folder under ``out_dir`` if given."""
+    """Drive ``plan`` in ``config.scenario``; write a run folder under ``out_dir`` if given.
+
+    Each of ``observers`` (a live view) gets ``observe(observation, step, navigator)`` after
+    every step; with ``out_dir`` and ``config.bag`` a ``RunBag`` writes ``run.mcap``."""
     from adverbnav.sim import CLASSES, GROUPS, Sim
 
     sim = Sim(config.scenario, seed=config.seed)
@@ -96,6 +103,12 @@ def run_closed_loop(
     stop_reason = None
     obs = sim.reset()
     nav.reset()
+    bag = None
+    if out_dir is not None and config.bag != "none":
+        from adverbnav.record.runbag import RunBag
+
+        bag = RunBag(Path(out_dir), sim, plan, config.bag)
+    watchers = [*observers, *([bag] if bag else [])]
     limit = config.max_time_s or sim.scenario.time_limit_s or 3600.0
     steps = int(math.ceil(limit / config.dt))
     bar = progress_bar(config.progress)
@@ -108,6 +121,8 @@ def run_closed_loop(
             started = time.perf_counter()
             step = nav.step(obs.image, obs.measurements, obs.t)
             nav_ms = (time.perf_counter() - started) * 1e3
+            for watcher in watchers:
+                watcher.observe(obs, step, nav)
             obs, sim_events = sim.step(step.command.array(), config.dt)
             recorder.record(obs, sim, step, sim_events, nav_ms, plan.legs[step.leg].speed)
             bar.advance(task)
@@ -117,14 +132,22 @@ def run_closed_loop(
             stop_reason = "time limit"
     except KeyboardInterrupt:
         interrupted = True
+    except Exception:
+        if bag is not None:
+            bag.discard()
+        raise
     finally:
         bar.stop()
         if segmenter is None:
             seg.close()
     summary = recorder.summary(plan, sim, nav, interrupted, stop_reason)
     folder = None
-    if out_dir is not None:
-        folder = recorder.write(Path(out_dir), plan, sim, summary)
+    try:
+        if out_dir is not None:
+            folder = recorder.write(Path(out_dir), plan, sim, summary, bag)
+    finally:
+        if bag is not None and folder is None:
+            bag.discard()
     if interrupted:
         raise _Interrupted(RunResult(summary, folder))
     return RunResult(summary, folder)
@@ -250,7 +273,9 @@ class _Recorder:
             "interrupted": interrupted,
         }
 
-    def write(self, out_dir: Path, plan: Plan, sim: Any, summary: dict[str, Any]) -> Path:
+    def write(
+        self, out_dir: Path, plan: Plan, sim: Any, summary: dict[str, Any], bag: Any = None
+    ) -> Path:
         stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
         name = f"{Path(self.config.scenario).stem}-seed{self.config.seed}-{stamp}"
         final = out_dir / name
@@ -288,6 +313,8 @@ class _Recorder:
                 self.frames,
                 fps=max(1, int(round(1 / (self.config.dt * self.config.video_every)))),
             )
+        if bag is not None:
+            bag.finish(partial)
         partial.rename(final)
         return final
 
