@@ -58,14 +58,21 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
     config = RunConfig(
         scenario=args.scenario, seed=args.seed, segmenter=args.segmenter,
         max_time_s=args.max_time, video=not args.no_video, progress=sys.stderr.isatty(),
+        bag=args.bag,
     )  # fmt: skip
+    from adverbnav.bus.commands import open_live_view
+
+    live = open_live_view(args)
     try:
-        result = run_closed_loop(plan, config, Path(args.out))
+        result = run_closed_loop(plan, config, Path(args.out), observers=[live] if live else [])
     except KeyboardInterrupt as stop:
         result = getattr(stop, "result", None)
         if result is None:
             raise
         print("interrupted: the run folder holds what was driven so far")
+    finally:
+        if live is not None:
+            live.close()
     summary = result.summary
     outcome = "success" if summary["success"] else f"failed ({summary['failure_cause']})"
     print(
@@ -157,7 +164,12 @@ def _drive_options(cmd: argparse.ArgumentParser, scenario: str | None) -> None:
     )
     cmd.add_argument("--no-video", action="store_true", help="skip the camera video")
     cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
+    from adverbnav.bus.commands import add_live_options
     from adverbnav.language.commands import add_asr_options, add_llm_options
+
+    add_live_options(cmd)
+    cmd.add_argument("--bag", choices=("jpeg", "png", "none"), default="jpeg",
+                     help="camera frames in run.mcap: jpeg (default), png (lossless), none")  # fmt: skip
 
     add_llm_options(cmd)
     add_asr_options(cmd)
