@@ -61,3 +61,40 @@ def test_a_taken_port_is_one_sentence() -> None:
             LiveView(port=first.port)
     finally:
         first.close()
+
+
+@pytest.mark.slow
+def test_run_with_foxglove_serves_frames_and_commands(tmp_path) -> None:
+    import os
+    import socket
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    run = subprocess.Popen(
+        [sys.executable, "-m", "adverbnav", "run", "--scenario", "short_road", "--instruction",
+         "Drive on the asphalt road.", "--max-time", "8", "--no-video", "--out", str(tmp_path),
+         "--foxglove", str(port)],
+        env={**os.environ, "PYTHONPATH": str(root)}, stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT, text=True,
+    )  # fmt: skip
+    try:
+        client = FoxgloveClient(port, timeout_s=120)
+        client.subscribe(["/camera", "/cmd", "/grid"], timeout_s=120)
+        client.collect({"/camera": 3, "/cmd": 3, "/grid": 1}, timeout_s=120)
+        client.close()
+        output, _ = run.communicate(timeout=300)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    assert "Run folder:" in output, output
+    frame = cv2.imdecode(np.frombuffer(jpeg_in(client.received["/camera"][-1]), np.uint8), 1)
+    assert frame.shape == (240, 320, 3)
+    assert json.loads(client.received["/cmd"][-1])["speed"] > 0.0
+    (folder,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    assert (folder / "run.mcap").is_file()
