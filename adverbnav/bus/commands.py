@@ -63,35 +63,33 @@ def _plan(args: argparse.Namespace):
     return _instruction_plan(args)[1]
 
 
-def _text_parser(args: argparse.Namespace):
-    from adverbnav.language.adverbs import load_speed_config
-    from adverbnav.language.rules import RulesParser
-
-    return RulesParser(load_speed_config(args.config)).parse
-
-
 def _drive(args: argparse.Namespace) -> int:
     from adverbnav.bus.drive import DriveNode, DriveSettings
     from adverbnav.perception.segmenter import create
 
     if args.bus != "ros2":
         raise ConfigError(f"--bus {args.bus} is not supported; use --bus ros2.")
+    from adverbnav.language.commands import open_parser
+
+    settings = DriveSettings(
+        topics=_topics(args), camera_type=args.camera_type, pilot=_pilot_settings(args),
+        ackermann=args.ackermann, max_time_s=args.max_time, exit_on_silence_s=args.exit_on_silence,
+        camera_info_timeout_s=args.camera_info_timeout,
+    )  # fmt: skip
     plan = _plan(args)
     if plan is not None:
         print(plan.readback(), flush=True)
     else:
-        print(f"waiting for an instruction on {_topics(args).instruction}", flush=True)
-    settings = DriveSettings(
-        topics=_topics(args), camera_type=args.camera_type, pilot=_pilot_settings(args),
-        ackermann=args.ackermann, max_time_s=args.max_time, exit_on_silence_s=args.exit_on_silence,
-    )  # fmt: skip
+        print(f"waiting for an instruction on {settings.topics.instruction}", flush=True)
+    parser = open_parser(args)  # for instructions arriving on the bus
     live = open_live_view(args)
     segmenter = create(args.segmenter)
     try:
-        node = DriveNode(segmenter, plan, settings, parse=_text_parser(args), live=live)
+        node = DriveNode(segmenter, plan, settings, parse=parser.parse, live=live)
         summary, folder = node.run(Path(args.out))
     finally:
         segmenter.close()
+        parser.close()
         if live is not None:
             live.close()
     lat = summary["frame_to_cmd_ms"]["median"]
@@ -143,11 +141,11 @@ def _replay(args: argparse.Namespace) -> int:
     from adverbnav.bus.replay import ReplaySettings, replay
     from adverbnav.perception.segmenter import create
 
+    settings = ReplaySettings(topics=_topics(args), pilot=_pilot_settings(args),
+                              video=not args.no_video)  # fmt: skip
     plan = _plan(args)
     if plan is None:
         raise ConfigError("Give the plan to replay with --plan FILE, --instruction or --audio.")
-    settings = ReplaySettings(topics=_topics(args), pilot=_pilot_settings(args),
-                              video=not args.no_video)  # fmt: skip
     segmenter = create(args.segmenter)
     try:
         summary, folder = replay(Path(args.bag), plan, segmenter, Path(args.out), settings)
@@ -199,6 +197,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     drive.add_argument("--ackermann", action="store_true", help="also publish Ackermann commands")
     drive.add_argument("--max-time", type=float, default=None,
                        help="end after this much robot time (s)")  # fmt: skip
+    drive.add_argument("--camera-info-timeout", type=float, default=60.0, metavar="S",
+                       help="longest wait for the first CameraInfo (s)")  # fmt: skip
     drive.add_argument("--exit-on-silence", type=float, default=None, metavar="S",
                        help="end when every sensor is silent this long (s)")  # fmt: skip
     add_live_options(drive)

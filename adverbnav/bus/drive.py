@@ -150,18 +150,26 @@ class DriveNode:
             cause = self._loop()
         except KeyboardInterrupt:
             cause = "interrupted"
-        finally:
-            for _ in range(3):
-                self.pub["cmd"].publish(zero_twist())
-            time.sleep(0.05)
-            node.close()
-            self.node = None
-            if self.bag is not None:
-                self.bag.close()
+        except BaseException:
+            self._stop(node)
+            if folder is not None:
+                folder.discard()
+            raise
+        self._stop(node)
         summary = self._summary(cause)
         if folder is None:
             return summary, None
         return summary, self._write(folder, summary)
+
+    def _stop(self, node: Node) -> None:
+        """Zero commands (reliable, three times), then leave the graph and close the bag."""
+        for _ in range(3):
+            self.pub["cmd"].publish(zero_twist())
+        time.sleep(0.05)
+        node.close()
+        self.node = None
+        if self.bag is not None:
+            self.bag.close()
 
     def _setup(self, node: Node) -> None:
         s, topics = self.settings, self.settings.topics

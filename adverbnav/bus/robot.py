@@ -164,6 +164,10 @@ class SimRobot:
                     break
         except KeyboardInterrupt:
             cause = "interrupted"
+        except BaseException:
+            if folder is not None:
+                folder.discard()
+            raise
         finally:
             node.close()
             self.node = None
