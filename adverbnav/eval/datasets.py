@@ -3,6 +3,9 @@
 A data set is named by a spec:
 
     sim:N          N frames rendered on the fly by ``adverbnav.sim.dataset`` (seeded)
+    sim:N,textures=FAMILY
+                   the same with another ground texture family (``adverbnav.sim.textures``:
+                   ``heldout``, never used in training, or ``dir:PATH``); ``+`` joins several
     folder:DIR     images/<stem>.png|.jpg, masks/<stem>.png (class ids), classes.json or
                    classes.txt; the simulator's export has this layout
     rugd:DIR       RUGD: RUGD_frames-with-annotations/<seq>/*.png, colour-coded
@@ -187,7 +190,7 @@ class Dataset:
     size: int
     """Number of samples."""
     _samples: tuple[Sample, ...] = field(default=(), repr=False)
-    _sim: tuple[int, int, tuple[int, int]] | None = field(default=None, repr=False)
+    _sim: tuple[int, int, tuple[int, int], tuple[str, ...]] | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return self.size
@@ -197,10 +200,11 @@ class Dataset:
         if self._sim is None:
             yield from self._samples
             return
-        from adverbnav.sim.dataset import generate_frames
+        from adverbnav.sim.dataset import DatasetConfig, generate_frames
 
-        n, seed, size = self._sim
-        for index, frame in enumerate(generate_frames(n, seed=seed, size=size)):
+        n, seed, size, textures = self._sim
+        config = DatasetConfig(textures=textures)
+        for index, frame in enumerate(generate_frames(n, seed=seed, size=size, config=config)):
             yield Sample(key=f"{index:06d}", image=frame.image, labels=frame.labels)
 
 
@@ -229,12 +233,28 @@ def open_dataset(spec: str, seed: int = 0, size: tuple[int, int] = (320, 240)) -
 
 
 def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dataset:
+    count, _, options = argument.partition(",")
     try:
-        n = int(argument)
+        n = int(count)
     except ValueError:
         n = -1
     if n <= 0:
         raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. sim:200.")
+    textures: tuple[str, ...] = ("train",)
+    if options:
+        key, sep, value = options.partition("=")
+        if key.strip() != "textures" or not sep or not value.strip():
+            raise DatasetError(
+                f"Unknown option '{options}' in '{spec}'; the only one is textures=FAMILY, "
+                "e.g. sim:200,textures=heldout."
+            )
+        from adverbnav.errors import ConfigError
+        from adverbnav.sim.textures import check_family
+
+        try:
+            textures = tuple(check_family(f.strip()) for f in value.split("+"))
+        except ConfigError as exc:
+            raise DatasetError(f"In '{spec}': {exc}") from exc
     try:
         from adverbnav.sim import dataset as simdata
     except ModuleNotFoundError as exc:
@@ -244,7 +264,9 @@ def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dat
         ) from exc
     classes = _class_table(simdata.CLASSES, spec)
     groups = {str(k): tuple(str(v) for v in vals) for k, vals in dict(simdata.GROUPS).items()}
-    return Dataset(spec, "sim", classes, groups, n, _sim=(n, seed, (int(size[0]), int(size[1]))))
+    return Dataset(
+        spec, "sim", classes, groups, n, _sim=(n, seed, (int(size[0]), int(size[1])), textures)
+    )
 
 
 def _class_table(classes: object, where: str) -> dict[int, str]:

@@ -44,6 +44,7 @@ Factory = Callable[[str | None], Segmenter]
 _FACTORIES: dict[str, Factory] = {}
 _BUILTIN_MODULES = (
     "adverbnav.perception.oracle",
+    "adverbnav.perception.prior",
     "adverbnav.perception.lseg_mini",
     "adverbnav.perception.adapters",
 )

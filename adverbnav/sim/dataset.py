@@ -76,6 +76,8 @@ class DatasetConfig:
     """Share of frames with motion blur."""
     noise_std: float = 3.0
     """Scale of the sensor noise (grey levels)."""
+    textures: tuple[str, ...] = ("train",)
+    """Texture families of the ground (``sim.textures``); each world takes one at random."""
 
 
 def classes_json() -> dict:
@@ -200,9 +202,11 @@ def generate_frames(
     made = 0
     while made < n:
         world_seed = int(rng.integers(0, 2**31 - 1))
-        world = World(
-            random_scenario(world_seed, float(rng.uniform(*cfg.world_size_m))), max_tiles=400
-        )
+        scenario = random_scenario(world_seed, float(rng.uniform(*cfg.world_size_m)))
+        family = cfg.textures[0]
+        if len(cfg.textures) > 1:
+            family = cfg.textures[int(rng.integers(len(cfg.textures)))]
+        world = World(scenario, max_tiles=400, textures=family)
         rend = Renderer(world, pool[0][0], RenderConfig(patch_tiles=3, patch_ahead_m=9.0))
         for _ in range(min(cfg.frames_per_world, n - made)):
             kind = str(rng.choice(POSE_KINDS, p=weights))
@@ -217,6 +221,7 @@ def generate_frames(
                 {
                     "index": made,
                     "world_seed": world_seed,
+                    "textures": family,
                     "pose_kind": kind,
                     "camera": {
                         "height_m": cam.config.height_m,

@@ -4,6 +4,15 @@ Grass, gravel and brick are the real photographs scikit-image ships (``skimage.d
 mirrored to be seamless, tinted per world and mixed with procedural noise; the rest are
 procedural (spectrally shaped noise, periodic by construction). At 5 cm per texel one period
 covers 25.6 m; a smooth brightness field over the world (see ``world.py``) hides the repeat.
+
+Texture families (``world_textures(rng, family=...)``):
+
+    train     the textures above (the shipped weights were trained on them)
+    heldout   never used in training: other parts of the photographs, turned and rescaled,
+              the Moon's surface for mud and dirt, noise of another seed and spectrum, and
+              other base colours (dry grass, blue-black asphalt, red dirt ...); frames made
+              with it measure how far a model carries to textures it has not seen
+    dir:PATH  photographs in a folder, one sub-folder per material (``photo_textures.py``)
 """
 
 from __future__ import annotations
@@ -15,10 +24,20 @@ import numpy as np
 
 from adverbnav.sim.classes import TERRAIN_MATERIALS
 
-__all__ = ["TEXTURE_SIZE", "base_textures", "periodic_noise", "world_textures"]
+__all__ = [
+    "TEXTURE_FAMILIES",
+    "TEXTURE_SIZE",
+    "base_textures",
+    "check_family",
+    "periodic_noise",
+    "world_textures",
+]
 
 TEXTURE_SIZE = 512
 """Period of every ground texture (texels)."""
+
+TEXTURE_FAMILIES = ("train", "heldout")
+"""Built-in texture families; ``dir:PATH`` names a folder of photographs."""
 
 
 def periodic_noise(
@@ -44,15 +63,21 @@ def _wrap_blur(img: np.ndarray, ksize: tuple[int, int], sigma: float) -> np.ndar
     return out[p:-p, p:-p]
 
 
-def _photo(name: str, zoom: float) -> np.ndarray:
-    """A scikit-image photograph as a seamless grey texture (unit std, zero mean)."""
+def _photo(name: str, zoom: float, corner: int = 0, turns: int = 0) -> np.ndarray:
+    """A scikit-image photograph as a seamless grey texture (unit std, zero mean): the
+    quadrant-sized crop at ``corner`` (0 top left, 3 bottom right) of the photograph scaled
+    by ``zoom``, turned ``turns`` quarter turns."""
     import skimage.data
 
     img = getattr(skimage.data, name)().astype(np.float32)
     half = TEXTURE_SIZE // 2
     if zoom != 1.0:
         img = cv2.resize(img, None, fx=zoom, fy=zoom, interpolation=cv2.INTER_AREA)
-    crop = img[:half, :half] if img.shape[0] >= half else cv2.resize(img, (half, half))
+    img = np.ascontiguousarray(np.rot90(img, turns))
+    if min(img.shape[:2]) < half:
+        img = cv2.resize(img, (half, half))
+    r0, c0 = (corner // 2) * (img.shape[0] - half), (corner % 2) * (img.shape[1] - half)
+    crop = img[r0 : r0 + half, c0 : c0 + half]
     tile = np.block([[crop, crop[:, ::-1]], [crop[::-1, :], crop[::-1, ::-1]]])
     return (tile - tile.mean()) / (tile.std() + 1e-6)
 
@@ -72,9 +97,42 @@ _RECIPES: dict[str, tuple[tuple[int, int, int], float]] = {
 }
 
 
-@lru_cache(maxsize=1)
-def base_textures() -> dict[str, np.ndarray]:
+_HELDOUT_RECIPES: dict[str, tuple[tuple[int, int, int], float]] = {
+    "asphalt road": ((58, 62, 72), 0.26),
+    "concrete road": ((188, 182, 170), 0.18),
+    "gravel road": ((122, 118, 110), 0.36),
+    "dirt road": ((140, 92, 58), 0.26),
+    "sandy road": ((222, 204, 160), 0.16),
+    "grass": ((96, 122, 50), 0.40),
+    "tall grass": ((142, 138, 72), 0.46),
+    "mud": ((62, 50, 38), 0.34),
+    "water": ((46, 80, 96), 0.20),
+    "drop": ((96, 112, 132), 0.12),
+}
+
+
+def check_family(family: str) -> str:
+    """``family`` if it names a texture family, else a ConfigError saying which exist."""
+    from adverbnav.errors import ConfigError
+
+    if family in TEXTURE_FAMILIES:
+        return family
+    if family.startswith("dir:") and family[4:].strip():
+        from adverbnav.sim.photo_textures import photo_library
+
+        photo_library(family[4:].strip())
+        return family
+    raise ConfigError(
+        f"Unknown texture family '{family}'; use one of {', '.join(TEXTURE_FAMILIES)} or "
+        "dir:PATH (a folder of photographs, one sub-folder per material)."
+    )
+
+
+@lru_cache(maxsize=2)
+def base_textures(family: str = "train") -> dict[str, np.ndarray]:
     """Grey-level detail per material (float32, zero mean, about unit std), built once."""
+    if family == "heldout":
+        return _heldout_base()
     rng = np.random.default_rng(20240611)
     n = TEXTURE_SIZE
     fine = periodic_noise(rng, n, 0.6)
@@ -109,12 +167,62 @@ def base_textures() -> dict[str, np.ndarray]:
     return out
 
 
-def world_textures(rng: np.random.Generator, colour_jitter: float = 0.08) -> dict[str, np.ndarray]:
-    """Tinted uint8 RGB textures for one world: each material's colour is jittered a little."""
-    base = base_textures()
+def _heldout_base() -> dict[str, np.ndarray]:
+    """The held-out family: the same materials from parts and scales of the photographs that
+    ``train`` does not use, the Moon for mud and dirt, noise of another seed and spectrum."""
+    rng = np.random.default_rng(777001)
+    n = TEXTURE_SIZE
+    fine = periodic_noise(rng, n, 0.8)
+    blotch = periodic_noise(rng, n, 1.7)
+    mid = periodic_noise(rng, n, 1.1)
+    grass = _photo("grass", 1.0, corner=3, turns=1)
+    gravel = _photo("gravel", 1.5, corner=3, turns=3)
+    moon = _photo("moon", 1.0, corner=1)
+    moon_fine = _photo("moon", 2.0, corner=2, turns=1)
+    brick = _photo("brick", 0.7, corner=3, turns=1)
+    yy, xx = np.mgrid[0:n, 0:n].astype(np.float32)
+    ripples = np.sin(2 * np.pi * (xx * 7 - yy * 2) / n + 1.8 * mid).astype(np.float32)
+    streaks = _wrap_blur(periodic_noise(rng, n, 0.4), (13, 1), 0)
+    seams = np.zeros((n, n), np.float32)
+    seams[::64, :] = -3.0
+    seams = _wrap_blur(seams, (3, 3), 0)
+    tex = {
+        "asphalt road": 0.8 * moon_fine + 0.7 * fine + 0.4 * blotch,
+        "concrete road": 0.4 * moon_fine + 0.6 * fine + 0.3 * blotch + seams + 0.3 * brick,
+        "gravel road": 1.0 * gravel + 0.4 * fine + 0.2 * blotch,
+        "dirt road": 0.9 * moon + 0.4 * blotch + 0.3 * fine,
+        "sandy road": 0.4 * ripples + 0.5 * moon_fine + 0.6 * fine,
+        "grass": 1.0 * grass + 0.4 * blotch + 0.3 * fine,
+        "tall grass": 1.0 * _photo("grass", 2.5, corner=3, turns=2) + 0.9 * streaks + 0.3 * mid,
+        "mud": 0.8 * moon + 0.8 * blotch + 0.6 * np.maximum(mid - 1.0, 0) * 4,
+        "water": 0.5 * ripples + 0.7 * mid + 0.3 * fine,
+        "drop": 0.8 * blotch + 0.5 * moon + 0.3 * fine,
+    }
+    out = {k: (v / (v.std() + 1e-6)).astype(np.float32) for k, v in tex.items()}
+    low = _wrap_blur(out["grass"], (0, 0), 28)
+    out["grass low"] = (low / (low.std() + 1e-6)).astype(np.float32)
+    return out
+
+
+def world_textures(
+    rng: np.random.Generator, colour_jitter: float = 0.08, family: str = "train"
+) -> dict[str, np.ndarray]:
+    """Tinted uint8 RGB textures for one world: each material's colour is jittered a little.
+
+    ``family`` picks the textures (see the module doc); a ``dir:PATH`` family that lacks a
+    material takes that material from ``train``."""
     out: dict[str, np.ndarray] = {}
+    if family.startswith("dir:"):
+        from adverbnav.sim.photo_textures import photo_library
+
+        out = photo_library(family[4:].strip()).world_textures(rng, colour_jitter)
+        family = "train"
+    base = base_textures(family)
+    recipes = _HELDOUT_RECIPES if family == "heldout" else _RECIPES
     for name in TERRAIN_MATERIALS:
-        colour, contrast = _RECIPES[name]
+        if name in out:
+            continue
+        colour, contrast = recipes[name]
         tint = np.asarray(colour, np.float32) * (1.0 + colour_jitter * rng.uniform(-1, 1, 3))
         tint *= 1.0 + 0.5 * colour_jitter * rng.uniform(-1, 1)
         c = contrast * (1.0 + 0.3 * rng.uniform(-1, 1))

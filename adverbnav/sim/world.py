@@ -545,8 +545,10 @@ class World:
     for the renderer, ``top_view`` for plots.
     """
 
-    def __init__(self, scenario: Scenario, max_tiles: int = 160) -> None:
+    def __init__(self, scenario: Scenario, max_tiles: int = 160, textures: str = "train") -> None:
         self.scenario = scenario
+        self.texture_family = textures
+        """Texture family of the ground (``sim.textures``): ``train``, ``heldout``, ``dir:PATH``."""
         self.bounds = scenario.bounds
         self.res = RESOLUTION
         self.max_tiles = int(max_tiles)
@@ -630,7 +632,7 @@ class World:
     @cached_property
     def textures(self) -> dict[str, np.ndarray]:
         """Per-material RGB textures of this world (tinted from the shared photographs)."""
-        return world_textures(self._tex_rng)
+        return world_textures(self._tex_rng, family=self.texture_family)
 
     # -- rasterisation
     def rasterize(

@@ -181,6 +181,8 @@ def test_goose_image_without_label(tmp_path: Path) -> None:
         ("folder:", "Unknown dataset"),
         ("sim:0", "positive number"),
         ("sim:many", "positive number"),
+        ("sim:5,seed=3", "only one is textures"),
+        ("sim:5,textures=marble", "Unknown texture family 'marble'"),
         ("folder:/does/not/exist", "does not exist"),
     ],
 )
@@ -200,3 +202,12 @@ def test_two_images_with_one_stem_are_refused(tmp_path: Path) -> None:
     write_rgb(tmp_path / "images" / "frame_001.jpg", np.zeros((20, 30, 3), np.uint8))
     with pytest.raises(DatasetError, match="share the name 'frame_001'"):
         open_dataset(f"folder:{tmp_path}")
+
+
+def test_sim_with_heldout_textures_keeps_the_labels() -> None:
+    plain = list(open_dataset("sim:2", seed=4, size=(64, 48)))
+    heldout = list(open_dataset("sim:2,textures=heldout", seed=4, size=(64, 48)))
+    for a, b in zip(plain, heldout, strict=True):
+        (image_a, labels_a), (image_b, labels_b) = a.load(), b.load()
+        np.testing.assert_array_equal(labels_a, labels_b)
+        assert not np.array_equal(image_a, image_b)
