@@ -38,8 +38,16 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--terrain-negatives", str(args.terrain_negatives)]
     if args.landmark_negatives:
         line += ["--landmark-negatives", str(args.landmark_negatives)]
-    if args.data != "sim":
-        line += ["--data", args.data]
+    data = args.data or ["sim"]
+    if data != ["sim"]:
+        for spec in data:
+            line += ["--data", spec]
+    if args.textures != "train":
+        line += ["--textures", args.textures]
+    if args.views != "default":
+        line += ["--views", args.views]
+    if args.augment != "light":
+        line += ["--augment", args.augment]
     if args.workers != 1:
         line += ["--workers", str(args.workers)]
     if args.executor != "local":
@@ -64,6 +72,14 @@ def _train_seg(args: argparse.Namespace) -> int:
     ):
         if not 0.0 <= share <= 1.0:
             raise ConfigError(f"{flag} must lie between 0 and 1, got {share}.")
+    from adverbnav.sim.textures import check_family
+    from adverbnav.training.sources import data_parts
+
+    textures = tuple(check_family(f.strip()) for f in args.textures.split(",") if f.strip())
+    if not textures:
+        raise ConfigError("--textures is empty; name a family, e.g. --textures train.")
+    data = tuple(args.data or ["sim"])
+    data_parts(data, args.n_images)
     settings = TrainSettings(
         n_images=args.n_images,
         epochs=args.epochs,
@@ -76,7 +92,10 @@ def _train_seg(args: argparse.Namespace) -> int:
         balance=args.balance,
         terrain_negatives=args.terrain_negatives,
         landmark_negatives=args.landmark_negatives,
-        data=args.data,
+        data=data[0] if len(data) == 1 else data,
+        textures=textures,
+        views=args.views,
+        augment=args.augment,
         render_workers=args.workers,
         executor=args.executor,
     )
@@ -96,8 +115,31 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     cmd.add_argument(
         "--data",
-        default="sim",
-        help="frames: sim (default), folder:DIR, rugd:DIR, rellis:DIR or goose:DIR",
+        action="append",
+        metavar="SPEC",
+        help="frame source, repeat to mix: sim (--n-images frames, the default), sim:N, or a "
+        "labelled data set folder:DIR, rugd:DIR, rellis:DIR, goose:DIR (every image; "
+        "KIND:DIR@N for N of them)",
+    )
+    cmd.add_argument(
+        "--textures",
+        default="train",
+        help="ground texture families of simulator frames, comma-separated: train (default), "
+        "heldout, dir:PATH (photographs in PATH/<material>/)",
+    )
+    cmd.add_argument(
+        "--views",
+        choices=("default", "varied"),
+        default="default",
+        help="simulator cameras: default, or varied (off-road views, tilted horizon at any "
+        "height, 0.15-1.7 m cameras, 60-110 deg FOV)",
+    )
+    cmd.add_argument(
+        "--augment",
+        choices=("light", "heavy"),
+        default="light",
+        help="photometric randomisation: light (default) or heavy (hue, saturation, exposure, "
+        "white balance, shadows, haze, blur, JPEG, noise)",
     )
     cmd.add_argument(
         "--workers", type=int, default=1, help="processes rendering simulator frames (default 1)"

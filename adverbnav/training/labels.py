@@ -3,8 +3,8 @@
 Each image gets its own label set: a random subset of the classes it shows (the members of a
 group sometimes merged into the group, e.g. ``road``), the rest of its pixels named by an
 ``other`` query, sometimes (``negatives``) every class of a set that it does not show. Every
-class is named by a random synonym from :data:`adverbnav.perception.synonyms.TRAIN_NAMES`;
-held-out synonyms are never used.
+class is named by a random synonym from :data:`adverbnav.perception.synonyms.TRAIN_NAMES`
+(real data sets' own classes through ``training.ontology``); held-out synonyms are never used.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from adverbnav.perception import synonyms
+from adverbnav.training.ontology import natural_names
 
 __all__ = ["LabelSetSampler"]
 
@@ -57,11 +58,11 @@ class LabelSetSampler:
         """Every phrase the sampler can put in a label set (sorted)."""
         out: set[str] = set(synonyms.OTHER_NAMES)
         for name in list(self.class_names.values()) + list(self.groups):
-            out.update(synonyms.training_names(name))
+            out.update(natural_names(name))
         return sorted(out)
 
     def _name(self, concept: str, used: set[str]) -> str:
-        options = [n for n in synonyms.training_names(concept) if n not in used]
+        options = [n for n in natural_names(concept) if n not in used]
         name = options[int(self.rng.integers(len(options)))] if options else concept
         used.add(name)
         return name

@@ -1,6 +1,8 @@
 """Where training frames come from, behind one interface: ``open_source(spec).frames(n, seed)``.
 
-    sim            frames of random simulator worlds (``adverbnav.sim.dataset``), rendered here
+    sim            frames of random simulator worlds (``adverbnav.sim.dataset``), rendered here;
+                   ``textures`` picks their ground texture families, ``views`` their cameras
+                   (``varied``: no positional shortcut, see ``VARIED_VIEWS``)
     folder:DIR     a folder of images and label PNGs (``adverbnav.eval.datasets`` layout)
     rugd:DIR, rellis:DIR, goose:DIR
                    the real off-road data sets, read by the same readers as ``eval-seg``
@@ -23,7 +25,18 @@ from adverbnav import parallel
 from adverbnav.errors import DatasetError
 from adverbnav.perception.lseg_mini import INPUT_HEIGHT, INPUT_WIDTH
 
-__all__ = ["SHARD_WORLDS", "DatasetFrames", "FrameSet", "FrameSource", "SimFrames", "open_source"]
+__all__ = [
+    "SHARD_WORLDS",
+    "VARIED_VIEWS",
+    "VIEWS",
+    "DatasetFrames",
+    "FrameSet",
+    "FrameSource",
+    "SimFrames",
+    "data_parts",
+    "dataset_config",
+    "open_source",
+]
 
 SHARD_WORLDS = 10
 """Worlds per shard when the simulator renders on several workers."""
@@ -61,15 +74,44 @@ def _shrink(image: np.ndarray, label: np.ndarray) -> tuple[np.ndarray, np.ndarra
     )
 
 
-def _render(job: tuple[int, int, tuple[int, int], int]) -> tuple[np.ndarray, np.ndarray]:
-    """``n`` simulator frames of one seed at the network input size (runs in a worker)."""
-    from adverbnav.sim.dataset import DatasetConfig, generate_frames
+VIEWS = ("default", "varied")
+"""Camera and pose presets of simulator training frames."""
 
-    n, seed, size, frames_per_world = job
+VARIED_VIEWS: dict[str, object] = {
+    "pose_weights": (0.14, 0.22, 0.10, 0.34, 0.20),
+    "height_m": (0.15, 1.7),
+    "pitch_deg": (-6.0, 30.0),
+    "hfov_deg": (60.0, 110.0),
+    "roll_std_deg": 8.0,
+    "hood_share": 0.4,
+    "blur_share": 0.2,
+    "noise_std": 5.0,
+}
+"""``views=varied``: a third of the frames off road (ground below the horizon that is not
+road at all), road seen across and at the sides, the horizon tilted (roll) and anywhere from
+the top to below the middle of the frame (pitch), cameras from a small rover (15 cm) to a
+car roof (1.7 m), fields of view 60-110 deg; so where a pixel lies says little of its class."""
+
+
+def dataset_config(frames_per_world: int, textures: tuple[str, ...], views: str) -> object:
+    """The simulator's ``DatasetConfig`` for these training options."""
+    from adverbnav.sim.dataset import DatasetConfig
+
+    if views not in VIEWS:
+        raise DatasetError(f"Unknown views '{views}'; use one of: {', '.join(VIEWS)}.")
+    extra = VARIED_VIEWS if views == "varied" else {}
+    return DatasetConfig(frames_per_world=frames_per_world, textures=tuple(textures), **extra)
+
+
+def _render(job: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` simulator frames of one seed at the network input size (runs in a worker)."""
+    from adverbnav.sim.dataset import generate_frames
+
+    n, seed, size, frames_per_world, textures, views = job
     images = np.empty((n, INPUT_HEIGHT, INPUT_WIDTH, 3), dtype=np.uint8)
     labels = np.empty((n, INPUT_HEIGHT, INPUT_WIDTH), dtype=np.uint8)
     count = 0
-    config = DatasetConfig(frames_per_world=frames_per_world)
+    config = dataset_config(frames_per_world, textures, views)
     for i, frame in enumerate(generate_frames(n, seed, size, config)):
         images[i], labels[i] = _shrink(frame.image, frame.labels)
         count = i + 1
@@ -92,22 +134,34 @@ class SimFrames:
         frames_per_world: int = 48,
         workers: int = 1,
         executor: str = "local",
+        textures: tuple[str, ...] = ("train",),
+        views: str = "default",
     ) -> None:
         self.size = (int(size[0]), int(size[1]))
         self.frames_per_world = frames_per_world
         self.workers = workers
         self.executor = executor
+        self.textures = tuple(textures)
+        self.views = views
+        dataset_config(frames_per_world, self.textures, views)
 
     def frames(self, n: int, seed: int, progress: Callable[[int], None] | None = None) -> FrameSet:
         from adverbnav.sim.classes import CLASSES, GROUPS, LANDMARKS, TERRAIN_MATERIALS
 
+        look = (self.textures, self.views)
         if self.workers == 1:
-            jobs = [(n, seed, self.size, self.frames_per_world)]
+            jobs = [(n, seed, self.size, self.frames_per_world, *look)]
         else:
             per_shard = SHARD_WORLDS * self.frames_per_world
             jobs = [
-                (min(per_shard, n - start), _shard_seed(seed, k), self.size, self.frames_per_world)
-                for k, start in enumerate(range(0, n, per_shard))
+                (
+                    min(per_shard, n - s),
+                    _shard_seed(seed, k),
+                    self.size,
+                    self.frames_per_world,
+                    *look,
+                )
+                for k, s in enumerate(range(0, n, per_shard))
             ]
         done = [0]
 
@@ -136,13 +190,21 @@ def _shard_seed(seed: int, shard: int) -> int:
 
 class DatasetFrames:
     """Frames of a labelled data set on disk (any ``eval-seg`` reader but ``sim``): a seeded
-    random choice of ``n`` of its images (all of them, in a seeded order, when it has fewer)."""
+    random choice of ``n`` of its images (all of them, in a seeded order, when it has fewer;
+    with ``repeat``, seeded passes over them until there are ``n``).
 
-    def __init__(self, spec: str) -> None:
+    Class names are read through ``training.ontology``: a data set's ``asphalt`` is our
+    ``asphalt road`` (and named by its synonyms), its ``void`` is not scored, and the groups
+    of its ``eval-seg`` class map (RUGD's ``road``) are groups the label sets may name."""
+
+    def __init__(self, spec: str, repeat: bool = False) -> None:
+        from adverbnav.eval.classmap import default_class_map
         from adverbnav.eval.datasets import open_dataset
 
         self.spec = spec
+        self.repeat = repeat
         self.dataset = open_dataset(spec)
+        self.class_map = default_class_map(self.dataset.kind)
 
     def frames(self, n: int, seed: int, progress: Callable[[int], None] | None = None) -> FrameSet:
         samples = list(self.dataset)
@@ -152,7 +214,9 @@ class DatasetFrames:
             raise DatasetError(
                 f"The data set '{self.spec}' has class ids above 255; training needs fewer classes."
             )
-        order = np.random.default_rng(seed).permutation(len(samples))[: min(n, len(samples))]
+        rng = np.random.default_rng(seed)
+        passes = -(-n // len(samples)) if self.repeat else 1
+        order = np.concatenate([rng.permutation(len(samples)) for _ in range(passes)])[:n]
         images = np.empty((len(order), INPUT_HEIGHT, INPUT_WIDTH, 3), dtype=np.uint8)
         labels = np.empty((len(order), INPUT_HEIGHT, INPUT_WIDTH), dtype=np.uint8)
         for i, index in enumerate(order):
@@ -160,8 +224,12 @@ class DatasetFrames:
             images[i], labels[i] = _shrink(image, label.astype(np.uint8))
             if progress is not None:
                 progress(i + 1)
+        from adverbnav.training.ontology import natural_classes
+
         groups = {g: list(members) for g, members in self.dataset.groups.items()}
-        return FrameSet(images, labels, dict(self.dataset.classes), groups)
+        groups.update({g: list(m) for g, m in self.class_map.groups.items()})
+        classes, groups = natural_classes(dict(self.dataset.classes), groups, self.class_map.ignore)
+        return FrameSet(images, labels, classes, groups)
 
 
 def open_source(
@@ -170,11 +238,39 @@ def open_source(
     frames_per_world: int = 48,
     workers: int = 1,
     executor: str = "local",
+    textures: tuple[str, ...] = ("train",),
+    views: str = "default",
+    repeat: bool = False,
 ) -> FrameSource:
-    """The frame source ``spec`` names (see the module doc); ``size``, ``frames_per_world``,
-    ``workers`` and ``executor`` apply to the simulator."""
+    """The frame source ``spec`` names (see the module doc; counts are ``data_parts``'
+    business); ``size`` ... ``views`` apply to the simulator, ``repeat`` to data sets."""
     if spec == "sim":
-        return SimFrames(size, frames_per_world, workers, executor)
+        return SimFrames(size, frames_per_world, workers, executor, textures, views)
     if spec.startswith("sim:"):
-        raise DatasetError("Train on 'sim' (the frame count is --n-images), not 'sim:N'.")
-    return DatasetFrames(spec)
+        raise DatasetError(f"Give '{spec}' to data_parts, which reads the count of sim:N.")
+    return DatasetFrames(spec, repeat)
+
+
+def data_parts(specs: str | tuple[str, ...], n_images: int) -> list[tuple[str, int | None]]:
+    """(source spec, frame count) per ``--data`` entry: ``sim`` is ``n_images`` frames,
+    ``sim:N`` N frames, ``KIND:DIR`` every image of the data set (None), ``KIND:DIR@N`` N of
+    its images (drawn again when it has fewer), so the entries set the shares of the mix."""
+    parts: list[tuple[str, int | None]] = []
+    for spec in (specs,) if isinstance(specs, str) else specs:
+        spec = spec.strip()
+        if spec == "sim":
+            parts.append(("sim", n_images))
+        elif spec.startswith("sim:"):
+            count = spec[4:]
+            if not count.isdigit() or int(count) < 1:
+                raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. sim:20000.")
+            parts.append(("sim", int(count)))
+        else:
+            base, at, count = spec.rpartition("@")
+            if at and count.isdigit() and int(count) >= 1:
+                parts.append((base, int(count)))
+            else:
+                parts.append((spec, None))
+    if not parts:
+        raise DatasetError("--data names no frame source; give e.g. --data sim:8000.")
+    return parts

@@ -24,11 +24,21 @@ from adverbnav.errors import ConfigError
 from adverbnav.perception import synonyms
 from adverbnav.perception.lseg_mini import INPUT_HEIGHT, INPUT_WIDTH, text_cache_path
 from adverbnav.perception.text_encoder import TextEncoder, save_cache_file
+from adverbnav.training.augment import heavy_photometric
 from adverbnav.training.labels import LabelSetSampler
 from adverbnav.training.network import LSegNet, export_onnx
-from adverbnav.training.sources import FrameSet, open_source
+from adverbnav.training.sources import FrameSet, data_parts, open_source
 
-__all__ = ["TrainResult", "TrainSettings", "label_set_loss", "train", "write_text_cache"]
+__all__ = [
+    "AUGMENTS",
+    "TrainResult",
+    "TrainSettings",
+    "label_set_loss",
+    "read_frames",
+    "texture_sources",
+    "train",
+    "write_text_cache",
+]
 
 
 @dataclass(frozen=True)
@@ -74,8 +84,18 @@ class TrainSettings:
     landmark_negatives: float = 0.0
     """Share of images whose label set also names every landmark they do not show, so a blue
     tent learns to be ``other`` when only ``parked car`` is asked for."""
-    data: str = "sim"
-    """Frame source (``training.sources.open_source``): ``sim`` or a labelled data set."""
+    data: str | tuple[str, ...] = "sim"
+    """Frame sources (``training.sources.data_parts``): ``sim``, ``sim:N``, a labelled data
+    set ``KIND:DIR`` (every image) or ``KIND:DIR@N``; several are mixed in those shares."""
+    textures: tuple[str, ...] = ("train",)
+    """Ground texture families of simulator frames (``sim.textures``: ``train``, ``heldout``,
+    ``dir:PATH``); each world takes one at random."""
+    views: str = "default"
+    """Simulator cameras and poses: ``default`` or ``varied`` (``sources.VARIED_VIEWS``)."""
+    augment: str = "light"
+    """Photometric randomisation: ``light`` (gain, contrast, tint) or ``heavy``
+    (``training.augment``: hue, saturation, exposure, white balance, shadows, haze, blur,
+    JPEG, sensor noise)."""
     render_workers: int = 1
     """Workers rendering simulator frames (1: one seeded stream; see ``SimFrames``)."""
     executor: str = "local"
@@ -110,6 +130,30 @@ def _negative_sets(
     return [(names, share) for names, share in sets if share > 0.0 and names]
 
 
+AUGMENTS = ("light", "heavy")
+"""Photometric randomisation levels."""
+
+
+def read_frames(
+    settings: TrainSettings, log: Callable[[str], None] | None = None
+) -> list[FrameSet]:
+    """The frames of every ``settings.data`` entry, each part seeded from the seed (the first
+    with the seed itself, so one ``sim`` source renders as it always did)."""
+    parts = []
+    for k, (spec, count) in enumerate(data_parts(settings.data, settings.n_images)):
+        source = open_source(
+            spec, settings.render_size, settings.frames_per_world, settings.render_workers,
+            settings.executor, settings.textures, settings.views, repeat=count is not None,
+        )  # fmt: skip
+        if count is None:
+            count = len(source.dataset)
+        seed = settings.seed if k == 0 else settings.seed + 1000 * k
+        if log is not None:
+            log(f"reading {count} frames from '{spec}' (seed {seed}) ...")
+        parts.append(source.frames(count, seed))
+    return parts
+
+
 def _cosine_lr(step: int, total: int, settings: TrainSettings) -> float:
     if step < settings.warmup_steps:
         return settings.lr * (step + 1) / settings.warmup_steps
@@ -120,7 +164,7 @@ def _cosine_lr(step: int, total: int, settings: TrainSettings) -> float:
 def train(
     out: Path,
     settings: TrainSettings | None = None,
-    frames: FrameSet | None = None,
+    frames: FrameSet | list[FrameSet] | None = None,
     log: Callable[[str], None] | None = None,
     command: Sequence[str] | None = None,
 ) -> TrainResult:
@@ -138,22 +182,29 @@ def train(
     start = time.perf_counter()
     torch.set_num_threads(settings.threads)
     torch.manual_seed(settings.seed)
+    if settings.augment not in AUGMENTS:
+        raise ConfigError(f"Unknown augment '{settings.augment}'; use one of: light, heavy.")
     if frames is None:
-        log(f"reading {settings.n_images} frames from '{settings.data}' (seed {settings.seed}) ...")
-        source = open_source(
-            settings.data, settings.render_size, settings.frames_per_world,
-            settings.render_workers, settings.executor,
-        )  # fmt: skip
-        frames = source.frames(settings.n_images, settings.seed)
+        parts = read_frames(settings, log)
         log(f"read in {time.perf_counter() - start:.0f} s")
-    n = len(frames.images)
-    sampler = LabelSetSampler(
-        frames.class_names,
-        frames.groups,
-        settings.seed + 1,
-        negatives=_negative_sets(frames, settings),
-    )
-    vocabulary = sampler.names
+    else:
+        parts = [frames] if isinstance(frames, FrameSet) else list(frames)
+    samplers = [
+        LabelSetSampler(
+            part.class_names,
+            part.groups,
+            settings.seed + 1 + 7919 * k,
+            negatives=_negative_sets(part, settings),
+        )
+        for k, part in enumerate(parts)
+    ]
+    part_of = np.concatenate([np.full(len(p.images), k) for k, p in enumerate(parts)])
+    all_images = parts[0].images if len(parts) == 1 else np.concatenate([p.images for p in parts])
+    all_labels = parts[0].labels if len(parts) == 1 else np.concatenate([p.labels for p in parts])
+    n = len(all_images)
+    if n == 0:
+        raise ConfigError("The frame sources gave no frames; check --data.")
+    vocabulary = sorted({name for sampler in samplers for name in sampler.names})
     encoder = TextEncoder()
     text_table = torch.from_numpy(encoder.encode(vocabulary).copy())
     index_of = {name: i for i, name in enumerate(vocabulary)}
@@ -175,7 +226,7 @@ def train(
     if settings.max_steps is not None:
         total = min(total, settings.max_steps)
     order_rng = np.random.default_rng(settings.seed + 2)
-    images_t = torch.from_numpy(frames.images)
+    images_t = torch.from_numpy(all_images)
     losses: list[float] = []
     step = 0
     net.train()
@@ -190,8 +241,8 @@ def train(
             batch_names: list[list[str]] = []
             targets = []
             for j, i in enumerate(idx):
-                labels = frames.labels[i][:, ::-1] if flips[j] else frames.labels[i]
-                names, target = sampler.sample(labels)
+                labels = all_labels[i][:, ::-1] if flips[j] else all_labels[i]
+                names, target = samplers[part_of[i]].sample(labels)
                 batch_names.append(names)
                 targets.append(target)
             used = sorted({index_of[name] for names in batch_names for name in names})
@@ -203,10 +254,17 @@ def train(
                 mask[j, cols] = 0.0
                 mapped = np.where(target >= 0, cols[np.maximum(target, 0)], -100)
                 target_t[j] = torch.from_numpy(mapped)
-            image = images_t[idx].permute(0, 3, 1, 2).float()
-            if flips.any():
-                image[torch.from_numpy(flips)] = image[torch.from_numpy(flips)].flip(-1)
-            image = _photometric(image, order_rng).contiguous(memory_format=torch.channels_last)
+            if settings.augment == "heavy":
+                batch = all_images[idx]
+                batch = np.where(flips[:, None, None, None], batch[:, :, ::-1], batch)
+                batch = heavy_photometric(batch, order_rng)
+                image = torch.from_numpy(batch).permute(0, 3, 1, 2).float()
+            else:
+                image = images_t[idx].permute(0, 3, 1, 2).float()
+                if flips.any():
+                    image[torch.from_numpy(flips)] = image[torch.from_numpy(flips)].flip(-1)
+                image = _photometric(image, order_rng)
+            image = image.contiguous(memory_format=torch.channels_last)
             for group in optimiser.param_groups:
                 group["lr"] = _cosine_lr(step, total, settings)
             with torch.autocast("cpu", dtype=torch.bfloat16, enabled=settings.bf16):
@@ -233,7 +291,12 @@ def train(
     metadata = {
         "command": shlex.join(command) if command else "",
         "settings": repr(asdict(settings)),
-        "classes": ",".join(frames.class_names[i] for i in sorted(frames.class_names)),
+        "classes": ",".join(sorted({c for p in parts for c in p.class_names.values()})),
+        "data": " ".join(_data_specs(settings.data)),
+        "textures": ",".join(settings.textures),
+        "texture_sources": texture_sources(settings.textures),
+        "views": settings.views,
+        "augment": settings.augment,
         "parameters": str(parameters),
         "steps": str(step),
         "train_seconds": f"{seconds:.0f}",
@@ -244,6 +307,22 @@ def train(
     final = float(np.mean(losses[-100:])) if losses else float("nan")
     log(f"wrote {out} after {step} steps in {seconds:.0f} s (loss {final:.3f})")
     return TrainResult(out, step, seconds, final, parameters, losses)
+
+
+def _data_specs(data: str | tuple[str, ...]) -> tuple[str, ...]:
+    return (data,) if isinstance(data, str) else tuple(data)
+
+
+def texture_sources(families: Sequence[str]) -> str:
+    """Where each texture family's pictures come from, and their licence (for the metadata)."""
+    described = {
+        "train": "scikit-image photographs (grass, gravel, brick; BSD-3) + procedural noise",
+        "heldout": "other crops of scikit-image photographs and the Moon (BSD-3) + noise",
+    }
+    return "; ".join(
+        f"{f}: {described.get(f, 'photographs in ' + f[4:] + ' (their own licence)')}"
+        for f in families
+    )
 
 
 def label_set_loss(

@@ -1,0 +1,71 @@
+"""Heavy photometric randomisation of training images (``train-seg --augment heavy``).
+
+Real cameras differ from our renderer in colour, exposure and optics far more than its own
+lighting varies, so each image draws, independently: hue rotation, saturation, exposure
+(gain and gamma), white balance, a cast shadow (a soft dark half-plane or blob), haze (a blend
+toward a bright grey, strongest at the top), Gaussian blur, JPEG compression and sensor noise.
+Geometry is untouched, so the labels stay valid. Seeded by the caller's generator.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+__all__ = ["heavy_photometric"]
+
+
+def _hue_saturation(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV).astype(np.int16)
+    hsv[..., 0] = (hsv[..., 0] + int(rng.integers(-12, 13))) % 180
+    hsv[..., 1] = np.clip(hsv[..., 1] * rng.uniform(0.4, 1.5), 0, 255)
+    return cv2.cvtColor(hsv.astype(np.uint8), cv2.COLOR_HSV2RGB)
+
+
+def _shadow(height: int, width: int, rng: np.random.Generator) -> np.ndarray:
+    """Multiplicative shading map in [depth, 1]: a soft half-plane or an ellipse."""
+    yy, xx = np.mgrid[0:height, 0:width].astype(np.float32)
+    if rng.random() < 0.5:
+        angle = rng.uniform(0, 2 * np.pi)
+        offset = rng.uniform(-0.3, 0.3) * max(height, width)
+        d = (xx - width / 2) * np.cos(angle) + (yy - height / 2) * np.sin(angle) - offset
+        inside = d > 0
+    else:
+        cx, cy = rng.uniform(0, width), rng.uniform(height * 0.3, height)
+        rx, ry = rng.uniform(0.1, 0.5) * width, rng.uniform(0.05, 0.3) * height
+        inside = ((xx - cx) / rx) ** 2 + ((yy - cy) / ry) ** 2 < 1.0
+    soft = cv2.GaussianBlur(inside.astype(np.float32), (0, 0), rng.uniform(1.0, 6.0))
+    depth = rng.uniform(0.35, 0.8)
+    return 1.0 - (1.0 - depth) * soft
+
+
+def _one(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    if rng.random() < 0.8:
+        image = _hue_saturation(image, rng)
+    out = image.astype(np.float32) / 255.0
+    out = out ** rng.uniform(0.6, 1.6) * rng.uniform(0.55, 1.5)
+    out = out * rng.uniform(0.8, 1.2, 3).astype(np.float32)
+    height, width = out.shape[:2]
+    if rng.random() < 0.4:
+        out = out * _shadow(height, width, rng)[..., None]
+    if rng.random() < 0.3:
+        ramp = np.linspace(1.0, 0.3, height, dtype=np.float32)[:, None, None]
+        haze = rng.uniform(0.1, 0.5) * ramp
+        out = out * (1.0 - haze) + haze * rng.uniform(0.7, 0.95)
+    out = np.clip(out * 255.0, 0, 255).astype(np.uint8)
+    if rng.random() < 0.3:
+        out = cv2.GaussianBlur(out, (0, 0), rng.uniform(0.4, 1.5))
+    if rng.random() < 0.4:
+        quality = int(rng.integers(15, 80))
+        ok, code = cv2.imencode(".jpg", out, [cv2.IMWRITE_JPEG_QUALITY, quality])
+        if ok:
+            out = cv2.imdecode(code, cv2.IMREAD_UNCHANGED)
+    if rng.random() < 0.6:
+        noise = rng.normal(0.0, rng.uniform(2.0, 12.0), out.shape)
+        out = np.clip(out + noise, 0, 255).astype(np.uint8)
+    return out
+
+
+def heavy_photometric(images: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Randomised copies of uint8 RGB images [N, H, W, 3] (see the module doc)."""
+    return np.stack([_one(np.ascontiguousarray(image), rng) for image in images])
