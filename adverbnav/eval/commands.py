@@ -12,8 +12,11 @@ __all__ = ["register"]
 
 _EPILOG = """\
 datasets: sim:N | folder:DIR | rugd:DIR | rellis:DIR | goose:DIR
+  sim:N,textures=heldout renders with ground textures training never used (or dir:PATH)
 segmenters: a registered name (oracle, lseg-mini, clipseg:DIR, ...) or file:DIR, a folder of
   prediction PNGs named like the images whose pixel values index --queries (0 = first)
+baselines: oracle:all-but=sky (every non-sky pixel is the target), prior:bottom=0.4 (the
+  lower 40 % of the frame is the target)
 With --out the per-image results are appended as they finish and a rerun resumes from them.
 """
 

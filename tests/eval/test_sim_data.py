@@ -34,3 +34,19 @@ def test_export_reads_back_as_the_same_frames(tmp_path: Path) -> None:
     assert [(r.key, r.counts) for r in from_disk.images] == [
         (r.key, r.counts) for r in on_the_fly.images
     ]
+
+
+def test_the_bottom_prior_is_scored_beside_the_model_and_the_oracle() -> None:
+    result = run_evaluation(
+        EvalSettings(
+            dataset="sim:3,textures=heldout",
+            segmenters=("oracle", "prior:bottom=0.4", "oracle:all-but=sky"),
+            size=(96, 72),
+            seed=2,
+            progress=False,
+        )
+    )
+    assert result.segmenters["oracle"].summary.mean_dice == 1.0
+    prior = [r for r in result.images if r.segmenter == "prior:bottom=0.4"]
+    assert [r.counts.predicted for r in prior] == [29 * 96] * 3
+    assert 0.0 < result.segmenters["prior:bottom=0.4"].summary.mean_dice < 1.0
