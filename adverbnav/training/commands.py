@@ -48,6 +48,10 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--views", args.views]
     if args.augment != "light":
         line += ["--augment", args.augment]
+    if args.width != 1.0:
+        line += ["--width", str(args.width)]
+    if args.context:
+        line += ["--context", str(args.context)]
     if args.workers != 1:
         line += ["--workers", str(args.workers)]
     if args.executor != "local":
@@ -96,6 +100,8 @@ def _train_seg(args: argparse.Namespace) -> int:
         textures=textures,
         views=args.views,
         augment=args.augment,
+        width=args.width,
+        context=args.context,
         render_workers=args.workers,
         executor=args.executor,
     )
@@ -167,4 +173,10 @@ def register(sub: argparse._SubParsersAction) -> None:
             default=0.0,
             help=f"share of label sets that also name every {what} not in view (default 0)",
         )
+    cmd.add_argument(
+        "--width", type=float, default=1.0, help="channel multiplier of the network (default 1)"
+    )
+    cmd.add_argument(
+        "--context", type=int, default=0, help="extra dilated context blocks (default 0)"
+    )
     cmd.set_defaults(func=_train_seg)

@@ -4,6 +4,10 @@ A small U-Net (3x3 conv + BN + ReLU, down to 1/16, one dilated block, decoder ba
 skips, 1x1 head) gives L2-normalised pixel embeddings of a 160x120 input at 80x60; a learned
 Linear(384->64) maps frozen MiniLM sentence embeddings into that space;
 logits = learned scale x cosine(pixel, text).
+
+``width`` scales every layer's channels and ``context`` adds dilated 3x3 blocks (dilation
+4, 8, ...) at 1/16, widening what each pixel sees of the scene: a model that can carry more
+texture variety, trained from scratch; ``width=1, context=0`` is the shipped network.
 """
 
 from __future__ import annotations
@@ -37,16 +41,25 @@ def _conv(cin: int, cout: int, stride: int = 1, dilation: int = 1) -> nn.Sequent
 class LSegNet(nn.Module):
     """Image -> unit pixel embeddings at 1/2 resolution; text -> the same space; a scale."""
 
-    def __init__(self, embed_dim: int = 64, text_dim: int = EMBED_DIM) -> None:
+    def __init__(
+        self, embed_dim: int = 64, text_dim: int = EMBED_DIM, width: float = 1.0, context: int = 0
+    ) -> None:
         super().__init__()
-        self.enc1 = nn.Sequential(_conv(3, 24, 2), _conv(24, 24))
-        self.enc2 = nn.Sequential(_conv(24, 48, 2), _conv(48, 48))
-        self.enc3 = nn.Sequential(_conv(48, 96, 2), _conv(96, 96))
-        self.enc4 = nn.Sequential(_conv(96, 160, 2), _conv(160, 160, dilation=2))
-        self.dec3 = _conv(160 + 96, 96)
-        self.dec2 = _conv(96 + 48, 64)
-        self.dec1 = _conv(64 + 24, 32)
-        self.head = nn.Conv2d(32, embed_dim, 1)
+        c1, c2, c3, c4, d2, d1 = (
+            max(8, 8 * round(c * width / 8)) for c in (24, 48, 96, 160, 64, 32)
+        )
+        self.enc1 = nn.Sequential(_conv(3, c1, 2), _conv(c1, c1))
+        self.enc2 = nn.Sequential(_conv(c1, c2, 2), _conv(c2, c2))
+        self.enc3 = nn.Sequential(_conv(c2, c3, 2), _conv(c3, c3))
+        self.enc4 = nn.Sequential(
+            _conv(c3, c4, 2),
+            _conv(c4, c4, dilation=2),
+            *(_conv(c4, c4, dilation=4 * 2**k) for k in range(context)),
+        )
+        self.dec3 = _conv(c4 + c3, c3)
+        self.dec2 = _conv(c3 + c2, d2)
+        self.dec1 = _conv(d2 + c1, d1)
+        self.head = nn.Conv2d(d1, embed_dim, 1)
         self.text_proj = nn.Linear(text_dim, embed_dim)
         self.log_scale = nn.Parameter(torch.tensor(math.log(10.0)))
         self.register_buffer("mean", torch.tensor(MEAN).view(1, 3, 1, 1) * 255.0)

@@ -67,6 +67,10 @@ class TrainSettings:
     """Frames taken in one random world (building a world costs more than a frame)."""
     embed_dim: int = 64
     """Width of the joint pixel/text embedding."""
+    width: float = 1.0
+    """Channel multiplier of the image encoder and decoder (1: the shipped network)."""
+    context: int = 0
+    """Extra dilated context blocks at 1/16 resolution (0: the shipped network)."""
     bf16: bool = True
     """Train under bfloat16 autocast (much faster on CPUs with AMX / AVX512-BF16)."""
     max_steps: int | None = None
@@ -209,7 +213,12 @@ def train(
     text_table = torch.from_numpy(encoder.encode(vocabulary).copy())
     index_of = {name: i for i, name in enumerate(vocabulary)}
 
-    net = LSegNet(settings.embed_dim)
+    if not 0.25 <= settings.width <= 4.0 or not 0 <= settings.context <= 4:
+        raise ConfigError(
+            f"--width must lie in [0.25, 4] and --context in 0..4; got {settings.width}, "
+            f"{settings.context}."
+        )
+    net = LSegNet(settings.embed_dim, width=settings.width, context=settings.context)
     net = net.to(memory_format=torch.channels_last)
     parameters = sum(p.numel() for p in net.parameters() if p.requires_grad)
     decay = [p for p in net.parameters() if p.ndim > 1]

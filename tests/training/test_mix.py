@@ -131,3 +131,20 @@ def test_bad_texture_and_augment_options(tmp_path) -> None:
         _run(["train-seg", "--out", str(tmp_path / "w.onnx"), "--textures", "dir:/nowhere"])
     with pytest.raises(ConfigError, match="Unknown augment"):
         train(tmp_path / "x.onnx", TrainSettings(augment="wild"), frames=[])
+
+
+def test_a_wider_network_with_context_trains_and_exports(tmp_path) -> None:
+    from adverbnav.training.network import LSegNet
+
+    shipped = sum(p.numel() for p in LSegNet(64).parameters())
+    wider = sum(p.numel() for p in LSegNet(64, width=1.5, context=2).parameters())
+    assert shipped == 887913 and wider > 3 * shipped
+    frames = SimFrames(frames_per_world=4).frames(4, seed=1)
+    settings = TrainSettings(n_images=4, epochs=1, batch_size=4, max_steps=1, width=1.5, context=2)
+    result = train(tmp_path / "wide.onnx", settings, frames=frames, log=lambda message: None)
+    assert result.parameters == wider
+    seg = LSegMini(LSegMiniSettings(weights=tmp_path / "wide.onnx"))
+    scores = seg.segment(frames.images[0], ["road", "other"])
+    assert scores.shape == (2, 120, 160)
+    with pytest.raises(ConfigError, match="--width"):
+        train(tmp_path / "x.onnx", TrainSettings(width=9.0), frames=frames)
