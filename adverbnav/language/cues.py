@@ -240,7 +240,7 @@ TRIGGERS = [
         "at",
         re.compile(
             r"\b(?:(?<!keep\s)(?<!bear\s)(?<!turn\s)(?<!veer\s)(?<!stay\s)(?<!go\s)(?<!head\s)"
-            r"(?<!a\s)(?<!the\s)right\s+|just\s+)?at\s+"
+            r"(?<!a\s)(?<!the\s)(?<!another\s)right\s+|just\s+)?at\s+"
         ),
     ),
     (
@@ -254,7 +254,8 @@ TRIGGERS = [
     ),
 ]
 STOP_AT = re.compile(
-    r"\b(?:stop|halt|park|come\s+to\s+a\s+(?:stop|halt)|pull\s+over|finish|end\s+up|end|wait)"
+    r"\b(?:stop|stopping|halt|halting|park|come\s+to\s+a\s+(?:stop|halt)|pull\s+over|finish|end\s+up|"
+    r"end|wait)"
     r"(?:\s+(?:the\s+car|the\s+robot|driving|moving|completely|fully|right))?\s+"
     r"(?:at|by|near|next\s+to|beside|in\s+front\s+of|before|close\s+to|when|once|as\s+soon\s+as|"
     rf"after|upon|on\s+reaching|right\s+at|just\s+before|just\s+after)\s+(?:{UNTIL_VERBS})?"
@@ -308,7 +309,7 @@ PARTICIPLE = re.compile(
     r"driving|going|moving|travelling|traveling)\b"
 )
 TURN = re.compile(
-    r"\b(?:(?:take|make|hang|do|bang|pull)\s+(?:a|the)\s+(?P<a>left|right)"
+    r"\b(?:(?:take|make|hang|do|bang|pull)\s+(?:a|the|another)\s+(?P<a>left|right)"
     r"(?:\s+turn)?(?!\s+(?:road|path|track|trail|branch|lane|way|fork|hand))\b|"
     r"(?:turn|keep|bear|veer|stay|go|head|swing|fork|branch|steer)\s+(?P<b>left|right)"
     r"(?!\s+(?:road|path|track|trail|branch|lane|way))\b)"

@@ -86,7 +86,8 @@ _HOMOPHONES = (
 )
 _DOG_ALONE = re.compile(
     r"(?:^|(?<=[.!?;]))\s*(?:good\s+(?:boy|girl|dog)|sit|heel|stay|down|come\s+on(?:\s+(?:boy|girl|buddy|now))?|"
-    r"(?:okay|ok|alright|all\s+right|right)\s+(?:then|buddy)?|thanks|thank\s+you|cheers)\s*(?=[.!?,;]|$)[.!?,;]*"
+    r"(?:okay|ok|alright|all\s+right|right)\s+(?:then|buddy)?|thanks|thank\s+you|cheers|hiya|hi|hello|hey)"
+    r"\s*(?=[.!?,;]|$)[.!?,;]*"
 )
 _HEDGES = (
     "maybe",

@@ -129,7 +129,9 @@ _AVOID_CUE = re.compile(
     r"berth|without)\b"
 )
 _SCOPE_BREAK = re.compile(
-    r"\b(?:but|instead|rather|then|use|take|follow|stick|prefer|keep to|stay on|choose|drive on|go on)\b"
+    r"\b(?:but|instead|rather|then|use|take|follow|stick|prefer|keep to|stay on|choose|drive on|"
+    r"go on|while|whilst|when|until|till|after|once|if|and\s+(?:then\s+)?(?:go|drive|travel|"
+    r"head|move|ride|roll|continue|carry|keep|stay|take|use|follow|stick|walk|run|trot))\b"
 )
 
 

@@ -1,7 +1,8 @@
 """Instructions as people say them: the sets fixes were made against stay exact and safe.
 
-The dev set and the first unseen set (``people_test``) were used for fixes, so they join the
-gold set here; ``people_test2`` is still unseen and is only held to the safety targets.
+The dev set and the first two unseen sets (``people_test``, ``people_test2``) were used for
+fixes, so they join the gold set here; ``people_test3`` is still unseen and is only held to
+the safety targets.
 """
 
 import importlib.util
@@ -25,7 +26,7 @@ class _Args:
     record = None
 
 
-@pytest.mark.parametrize("name", ["gold", "dev", "test"])
+@pytest.mark.parametrize("name", ["gold", "dev", "test", "test2"])
 def test_tuned_sets_are_exact_and_safe(name):
     row = bench.score_plans(RulesParser(), _Args(), name, bench.SETS[name])
     assert row["exact"] == 1.0
@@ -33,7 +34,7 @@ def test_tuned_sets_are_exact_and_safe(name):
 
 
 def test_unseen_set_is_safe():
-    row = bench.score_plans(RulesParser(), _Args(), "test2", bench.SETS["test2"])
+    row = bench.score_plans(RulesParser(), _Args(), "test3", bench.SETS["test3"])
     assert row["faster_than_asked"] == 0 and row["prefers_avoided"] == 0
 
 
@@ -46,6 +47,8 @@ def test_said_turns_and_landmark_routes():
     parser = RulesParser()
     left = parser.parse("take the left road at the red barn")
     assert [(leg.until, leg.turn) for leg in left.legs] == [("red barn", None), (None, "left")]
+    again = parser.parse("take another right at the fork")
+    assert [(leg.until, leg.turn) for leg in again.legs] == [("fork", None), (None, "right")]
     route = parser.parse("Go by the fountain, the statue, the kiosk and the clock tower.")
     assert [leg.until for leg in route.legs] == ["fountain", "statue", "kiosk", "clock tower"]
     assert all(leg.terrain == [] for leg in route.legs)

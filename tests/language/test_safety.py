@@ -98,3 +98,11 @@ def test_things_are_landmarks(phrase):
 
 def test_speeds_said_within_range_pass():
     check_speeds_said("drive at 2 m/s then at 5 km/h")
+
+
+def test_the_negation_scope_ends_at_while_and_at_a_coordinated_new_verb():
+    rules = RulesParser()
+    plan = rules.parse("give the mud a wide berth whilst on the gravel road")
+    assert (plan.legs[0].terrain, plan.legs[0].avoid) == (["gravel road"], ["mud"])
+    plan = rules.parse("Keep off the verge and travel quickly along the gravel lane.")
+    assert (plan.legs[0].terrain, plan.legs[0].avoid) == (["gravel lane"], ["verge"])
