@@ -123,7 +123,8 @@ You turn a spoken driving instruction for an off-road robot into a plan in JSON.
 A plan is a list of legs in driving order. For each leg give:
 terrain (preferred terrains, most preferred first, words as said, without "the"),
 avoid (terrains to stay off), speed (m/s), adverb (the speed words as said, or null when the
-speed is a number or carried over), until (the landmark that ends the leg, or null).
+speed is a number or carried over), until (the landmark that ends the leg, or null), turn
+("left" or "right" when the speaker says which branch to take at the leg's next fork, else null).
 A landmark where the robot must stop is the until of the last leg. Unsaid terrain, avoid and
 speed carry over from the leg before. Speeds: very slowly 0.75, slowly 1.5, moderately 2.0,
 quickly or briskly 3.0, very fast 4.0, nothing said 3.0; numbers with units as said.
@@ -142,6 +143,7 @@ _JSON_SHOT = (
                     "speed": 3.0,
                     "adverb": "quickly",
                     "until": "green container",
+                    "turn": None,
                 },
                 {
                     "terrain": ["paved track"],
@@ -149,6 +151,7 @@ _JSON_SHOT = (
                     "speed": 1.5,
                     "adverb": "slow down",
                     "until": None,
+                    "turn": None,
                 },
             ]
         }
