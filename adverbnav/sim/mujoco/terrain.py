@@ -1,0 +1,114 @@
+"""The ground of a MuJoCo world: a heightfield, its photographic texture and the material map.
+
+All three come from the scenario's ``World`` (the same roads, areas and patches as the raster
+simulator) and its ``elevation``. The texture and the material map share one grid, so the
+terrain label under any ground point is the material the texture shows there; the heightfield
+is coarser: 0.25 m per sample, or 1/320 of the world's side on worlds over 80 m (the
+software GL draws every triangle of it), and just its corners on flat ground.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from adverbnav.sim.classes import CLASSES
+from adverbnav.sim.elevation import height_grid
+from adverbnav.sim.textures import TEXTURE_SIZE
+from adverbnav.sim.world import RESOLUTION, World
+
+__all__ = ["Ground", "build_ground"]
+
+MAX_TEXTURE = 4096
+"""Largest side of the ground texture (px)."""
+MAX_HFIELD = 320
+"""Largest side of the heightfield (samples): llvmpipe draws every triangle of it."""
+HFIELD_RES = 0.25
+"""Finest heightfield spacing (m)."""
+
+
+@dataclass(frozen=True)
+class Ground:
+    """Heights, texture and materials of a world, on grids anchored at the world's bounds."""
+
+    x0: float
+    y0: float
+    size_x: float
+    size_y: float
+    heights: np.ndarray
+    """(ny, nx) heights (m) at grid points spaced ``size / (n - 1)``; row 0 at y0."""
+    materials: np.ndarray
+    """(my, mx) material class ids; cell (r, c) covers x0 + c res .. , y0 + r res .. ."""
+    res: float
+    """Cell size of ``materials`` and ``rgb`` (m)."""
+    rgb: np.ndarray
+    """(my, mx, 3) uint8 ground colours, rows along +y."""
+
+    @property
+    def h_min(self) -> float:
+        return float(self.heights.min())
+
+    @property
+    def h_range(self) -> float:
+        return max(float(self.heights.max() - self.heights.min()), 1e-3)
+
+    def height_at(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """Bilinear height (m) of the heightfield at world points (what the physics sees)."""
+        ny, nx = self.heights.shape
+        fx = np.clip((np.asarray(x, float) - self.x0) / self.size_x * (nx - 1), 0, nx - 1.001)
+        fy = np.clip((np.asarray(y, float) - self.y0) / self.size_y * (ny - 1), 0, ny - 1.001)
+        c, r = np.floor(fx).astype(int), np.floor(fy).astype(int)
+        ax, ay = fx - c, fy - r
+        h = self.heights
+        return (
+            h[r, c] * (1 - ax) * (1 - ay)
+            + h[r, c + 1] * ax * (1 - ay)
+            + h[r + 1, c] * (1 - ax) * ay
+            + h[r + 1, c + 1] * ax * ay
+        )
+
+    def material_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Material class ids at world points (nearest cell; outside: the nearest edge cell)."""
+        my, mx = self.materials.shape
+        c = np.clip(np.floor((np.asarray(x) - self.x0) / self.res).astype(int), 0, mx - 1)
+        r = np.clip(np.floor((np.asarray(y) - self.y0) / self.res).astype(int), 0, my - 1)
+        return self.materials[r, c]
+
+
+def build_ground(world: World) -> Ground:
+    """Rasterise the world's terrain and elevation for MuJoCo."""
+    x0, y0, x1, y1 = world.bounds
+    sx, sy = x1 - x0, y1 - y0
+    res = max(RESOLUTION, max(sx, sy) / MAX_TEXTURE)
+    mx, my = int(math.ceil(sx / res)), int(math.ceil(sy / res))
+    materials = world.rasterize(x0, y0, res, mx, my)
+    rgb = _texture(world, materials, x0, y0, res)
+    if world.scenario.elevation.flat:
+        nx = ny = 2
+    else:
+        hres = max(HFIELD_RES, max(sx, sy) / MAX_HFIELD)
+        nx, ny = int(math.ceil(sx / hres)) + 1, int(math.ceil(sy / hres)) + 1
+    heights = height_grid(world, np.linspace(x0, x1, nx), np.linspace(y0, y1, ny))
+    return Ground(x0, y0, sx, sy, heights.astype(np.float64), materials, res, rgb)
+
+
+def _texture(world: World, mat: np.ndarray, x0: float, y0: float, res: float) -> np.ndarray:
+    """Each material's photograph tiled at its true scale, then the world's brightness shading."""
+    my, mx = mat.shape
+    scale = RESOLUTION / res
+    rgb = np.zeros((my, mx, 3), np.uint8)
+    for cid in np.flatnonzero(np.bincount(mat.ravel(), minlength=256)):
+        tex = world.textures[CLASSES[int(cid)]]
+        side = max(8, int(round(TEXTURE_SIZE * scale)))
+        tile = (
+            cv2.resize(tex, (side, side), interpolation=cv2.INTER_AREA)
+            if side != TEXTURE_SIZE
+            else tex
+        )
+        reps = (int(math.ceil(my / side)), int(math.ceil(mx / side)), 1)
+        full = np.tile(tile, reps)[:my, :mx]
+        cv2.copyTo(full, (mat == cid).view(np.uint8), rgb)
+    return world._shade(rgb, x0, y0, res)
