@@ -45,6 +45,7 @@ from adverbnav.sim.classes import (
     TERRAIN_MATERIALS,
     Material,
 )
+from adverbnav.sim.elevation import Elevation
 from adverbnav.sim.textures import TEXTURE_SIZE, world_textures
 
 __all__ = [
@@ -246,6 +247,8 @@ class Scenario(_Spec):
     stuck_time_s: Pos = 10.0
     """Failure 'stuck' when the car moved less than ``stuck_distance_m`` in this long (s)."""
     stuck_distance_m: Pos = 0.3
+    elevation: Elevation = Elevation()
+    """Hills, slopes, bumps, ramps and road profiles (``sim/elevation.py``); flat when absent."""
 
     @field_validator("bounds")
     @classmethod
@@ -270,6 +273,8 @@ class Scenario(_Spec):
             known.add(r.id)
         places = [o.along for o in self.objects] + [self.start.along]
         places += [self.goal.along] if self.goal else []
+        places += [b.along for b in (*self.elevation.bumps, *self.elevation.ramps)]
+        places += [p for p in self.elevation.roads]
         for p in places:
             if p is not None and p.road not in known:
                 raise ValueError(f"'along' names road '{p.road}', which is not defined")
