@@ -24,6 +24,8 @@ from adverbnav.geometry.camera import CameraConfig
 __all__ = ["WHEELS", "CarConfig", "Driver", "actuators_xml", "car_xml"]
 
 WHEELS = ("fl", "fr", "rl", "rr")
+_FREE_DAMPING = 1e-4
+"""Damping of a wheel's spin joint with the brake off (N m s / rad)."""
 
 
 @dataclass(frozen=True)
@@ -45,8 +47,8 @@ class CarConfig:
     """Suspension travel each way from the rest position (m)."""
     steer_kp: float = 8.0
     """Steering servo gain (N m / rad)."""
-    brake_gain: float = 0.05
-    """Brake torque per wheel per unit of wheel speed when holding still (N m s / rad)."""
+    brake_gain: float = 0.5
+    """Largest brake damping per wheel, used to hold the car still (N m s / rad)."""
     rolling_torque_scale: float = 1.0
     """Scale of the per-material rolling resistance applied at the wheels."""
     delay_s: float = 0.04
@@ -72,8 +74,8 @@ def car_xml(
         wx = L if name[0] == "f" else 0.0
         wy = half_t if name[1] == "l" else -half_t
         spin = (
-            f'<body name="wheel_{name}"><joint name="spin_{name}" type="hinge" axis="0 1 0" damping="0.0005"/>'
-            f'<geom name="tyre_{name}" type="cylinder" size="{r} {w / 2}" quat="0.70711 0.70711 0 0" '
+            f'<body name="wheel_{name}"><joint name="spin_{name}" type="hinge" axis="0 1 0" damping="{_FREE_DAMPING}"/>'
+            f'<geom name="tyre_{name}" type="ellipsoid" size="{r} {w / 2} {r}" '
             f'mass="{cfg.wheel_mass_kg}" friction="0.9 0.01 0.001" condim="3" contype="2" conaffinity="1" rgba="0.08 0.08 0.08 1"/>'
             f'<geom name="hub_{name}" type="cylinder" size="{0.5 * r} {w / 2 + 0.002}" quat="0.70711 0.70711 0 0" '
             f'contype="0" conaffinity="0" mass="0.001" rgba="0.7 0.7 0.7 1"/></body>'
@@ -143,11 +145,12 @@ class Driver:
 
     def controls(
         self, command: np.ndarray, v: float, spin: np.ndarray, rolling: np.ndarray
-    ) -> np.ndarray:
-        """Actuator controls [steer_fl, steer_fr, torque x 4] for one substep.
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Actuator controls [steer_fl, steer_fr, torque x 4] and wheel damping (x 4) for one substep.
 
         ``v``: forward speed (m/s); ``spin``: wheel angular speeds (rad/s); ``rolling``: rolling
-        resistance of the ground under each wheel (m/s^2 of deceleration).
+        resistance of the ground under each wheel (m/s^2 of deceleration). Brakes act as wheel
+        damping, which MuJoCo integrates implicitly, so holding still does not chatter.
         """
         p, cfg = self.params, self.cfg
         self._queue.append(np.asarray(command, float))
@@ -158,16 +161,17 @@ class Driver:
         left, right = _ackermann(self.steer, p.wheelbase, cfg.track_m)
         r = cfg.wheel_radius_m
         tq = np.zeros(4)
-        if a >= 0.0:
-            if v < p.max_speed:
-                tq[2:] = self.total_mass * a * r / 2
-        else:
-            tq[:] = -self.total_mass * -a * r / 4 * np.tanh(spin / 1.0)
+        damping = np.full(4, _FREE_DAMPING)
+        if a >= 0.0 and v < p.max_speed:
+            tq[2:] = self.total_mass * a * r / 2
+        if a < 0.0:
+            brake = self.total_mass * -a * r / 4
+            damping[:] = np.minimum(cfg.brake_gain, brake / np.maximum(np.abs(spin), 1e-3))
         if v < 0.05 and a <= 0.0:
-            tq -= cfg.brake_gain * spin
+            damping[:] = cfg.brake_gain
         roll = self.cfg.rolling_torque_scale * self.total_mass / 4 * rolling * r
         tq -= np.tanh(spin / 2.0) * roll
-        return np.concatenate([[left, right], tq])
+        return np.concatenate([[left, right], tq]), damping
 
 
 def _ackermann(steer: float, wheelbase: float, track: float) -> tuple[float, float]:

@@ -240,9 +240,9 @@ class MujocoSim(Sim):
             rolling = self._set_friction()
             x = self.plant.x
             spin = d.qvel[ids["spin_v"]]
-            d.ctrl[ids["act_steer"] + ids["act_torque"]] = self.driver.controls(
-                a, x[3], spin, rolling
-            )
+            ctrl, damping = self.driver.controls(a, x[3], spin, rolling)
+            d.ctrl[ids["act_steer"] + ids["act_torque"]] = ctrl
+            m.dof_damping[ids["spin_v"]] = damping
             for _ in range(self._per_substep):
                 mj.mj_step(m, d)
             self.plant.k += 1
