@@ -37,7 +37,7 @@ MESHES = {
 }
 """Unit convex meshes (MuJoCo takes the hull of the vertices), scaled per use."""
 
-_CAR_COLOURS = [(0.15, 0.3, 0.75), (0.7, 0.1, 0.1), (0.85, 0.85, 0.85), (0.1, 0.1, 0.12)]
+_CAR_COLOURS = [(0.12, 0.3, 0.85), (0.7, 0.1, 0.1), (0.85, 0.85, 0.85), (0.1, 0.1, 0.12)]
 
 
 def _rgba(c: tuple[float, float, float]) -> str:
@@ -97,7 +97,8 @@ def object_body(index: int, obj: WorldObject, ground_z: float, assets: list[str]
         r = 0.2 * h
         g.add("box", (a / 2, b / 2, 0.22 * h), (0, 0, r + 0.2 * h), col)
         g.add("box", (0.27 * a, 0.46 * b, 0.17 * h), (-0.05 * a, 0, 0.78 * h), col)
-        g.add("box", (0.2 * a, 0.47 * b, 0.12 * h), (-0.05 * a, 0, 0.8 * h), (0.2, 0.25, 0.3))
+        g.add("box", (0.2 * a, 0.47 * b, 0.12 * h), (-0.05 * a, 0, 0.8 * h), (0.55, 0.65, 0.75))
+        g.add("box", (0.51 * a, 0.51 * b, 0.03 * h), (0, 0, 0.5 * h), (0.85, 0.85, 0.9))
         for sx in (0.32 * a, -0.32 * a):
             for sy in (b / 2, -b / 2):
                 g.add("cylinder", (r, 0.08 * b), (sx, sy, r), (0.05, 0.05, 0.05), _qx(math.pi / 2))

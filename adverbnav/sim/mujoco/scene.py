@@ -84,7 +84,7 @@ def build_scene(
 <option timestep="{timestep_s}" integrator="implicitfast" cone="elliptic"/>
 <visual><global offwidth="{camera.width}" offheight="{camera.height}"/>
 <quality shadowsize="{shadow}" offsamples="{render.multisample}"/>
-<headlight ambient="0.35 0.35 0.35" diffuse="0.25 0.25 0.25" specular="0 0 0"/>
+<headlight ambient="0.45 0.45 0.45" diffuse="0.3 0.3 0.3" specular="0 0 0"/>
 </visual>
 <asset>
 <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.7 0.9" rgb2="0.85 0.88 0.92" width="64" height="64"/>

@@ -111,4 +111,19 @@ def _texture(world: World, mat: np.ndarray, x0: float, y0: float, res: float) ->
         reps = (int(math.ceil(my / side)), int(math.ceil(mx / side)), 1)
         full = np.tile(tile, reps)[:my, :mx]
         cv2.copyTo(full, (mat == cid).view(np.uint8), rgb)
-    return world._shade(rgb, x0, y0, res)
+    rgb = world._shade(rgb, x0, y0, res)
+    _markings(world, rgb, x0, y0, res)
+    return rgb
+
+
+def _markings(world: World, rgb: np.ndarray, x0: float, y0: float, res: float) -> None:
+    """Dashed centre lines (3 m paint, 3 m gap, 12 cm wide) on the roads that have them."""
+    k = 1 << 3
+    for road in world.roads.values():
+        if not road.markings:
+            continue
+        q = np.round(((road.xy - (x0, y0)) / res - 0.5) * k).astype(np.int32)
+        dash = (road.s % 6.0) < 3.0
+        lines = [q[i : i + 2] for i in np.flatnonzero(dash[:-1])]
+        width = max(1, int(round(0.12 / res)))
+        cv2.polylines(rgb, lines, False, (205, 200, 170), width, cv2.LINE_AA, 3)
