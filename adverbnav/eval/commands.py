@@ -11,7 +11,7 @@ from adverbnav.errors import ConfigError
 __all__ = ["register"]
 
 _EPILOG = """\
-datasets: sim:N | folder:DIR | rugd:DIR | rellis:DIR | goose:DIR
+datasets: sim:N | mujoco:N | folder:DIR | rugd:DIR | rellis:DIR | goose:DIR
 segmenters: a registered name (oracle, lseg-mini, clipseg:DIR, ...) or file:DIR, a folder of
   prediction PNGs named like the images whose pixel values index --queries (0 = first)
 With --out the per-image results are appended as they finish and a rerun resumes from them.
@@ -39,7 +39,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--segmenters", required=True, metavar="NAME[,NAME...]", help="segmenters to score"
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of sim:N frames (default 0)")
+    p.add_argument(
+        "--seed", type=int, default=0, help="seed of sim:N and mujoco:N frames (default 0)"
+    )
     p.add_argument("--size", default="320x240", help="WxH of sim:N frames (default 320x240)")
     p.add_argument(
         "--workers",

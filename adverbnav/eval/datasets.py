@@ -3,6 +3,7 @@
 A data set is named by a spec:
 
     sim:N          N frames rendered on the fly by ``adverbnav.sim.dataset`` (seeded)
+    mujoco:N       N frames rendered on the fly in the MuJoCo world (``adverbnav.sim.mujoco.dataset``)
     folder:DIR     images/<stem>.png|.jpg, masks/<stem>.png (class ids), classes.json or
                    classes.txt; the simulator's export has this layout
     rugd:DIR       RUGD: RUGD_frames-with-annotations/<seq>/*.png, colour-coded
@@ -39,7 +40,7 @@ __all__ = [
     "read_label_png",
 ]
 
-DATASET_KINDS = ("sim", "folder", "rugd", "rellis", "goose")
+DATASET_KINDS = ("sim", "mujoco", "folder", "rugd", "rellis", "goose")
 """The dataset spec prefixes ``open_dataset`` understands."""
 
 _IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")
@@ -188,6 +189,8 @@ class Dataset:
     """Number of samples."""
     _samples: tuple[Sample, ...] = field(default=(), repr=False)
     _sim: tuple[int, int, tuple[int, int]] | None = field(default=None, repr=False)
+    _world: str = field(default="raster", repr=False)
+    """Which simulator renders ``sim`` frames: raster or mujoco."""
 
     def __len__(self) -> int:
         return self.size
@@ -197,7 +200,10 @@ class Dataset:
         if self._sim is None:
             yield from self._samples
             return
-        from adverbnav.sim.dataset import generate_frames
+        if self._world == "mujoco":
+            from adverbnav.sim.mujoco.dataset import generate_frames
+        else:
+            from adverbnav.sim.dataset import generate_frames
 
         n, seed, size = self._sim
         for index, frame in enumerate(generate_frames(n, seed=seed, size=size)):
@@ -211,12 +217,12 @@ def open_dataset(spec: str, seed: int = 0, size: tuple[int, int] = (320, 240)) -
     kind = kind.strip().lower()
     if not sep or kind not in DATASET_KINDS or not argument.strip():
         raise DatasetError(
-            f"Unknown dataset '{spec}'; use one of sim:N, folder:DIR, rugd:DIR, rellis:DIR, "
+            f"Unknown dataset '{spec}'; use one of sim:N, mujoco:N, folder:DIR, rugd:DIR, rellis:DIR, "
             "goose:DIR."
         )
     argument = argument.strip()
-    if kind == "sim":
-        return _open_sim(spec, argument, seed, size)
+    if kind in ("sim", "mujoco"):
+        return _open_sim(spec, argument, seed, size, kind)
     root = Path(argument).expanduser()
     if not root.is_dir():
         raise DatasetError(f"The dataset folder {root} does not exist; check the path in '{spec}'.")
@@ -228,13 +234,15 @@ def open_dataset(spec: str, seed: int = 0, size: tuple[int, int] = (320, 240)) -
     return dataset
 
 
-def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dataset:
+def _open_sim(
+    spec: str, argument: str, seed: int, size: tuple[int, int], kind: str = "sim"
+) -> Dataset:
     try:
         n = int(argument)
     except ValueError:
         n = -1
     if n <= 0:
-        raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. sim:200.")
+        raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. {kind}:200.")
     try:
         from adverbnav.sim import dataset as simdata
     except ModuleNotFoundError as exc:
@@ -244,7 +252,10 @@ def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dat
         ) from exc
     classes = _class_table(simdata.CLASSES, spec)
     groups = {str(k): tuple(str(v) for v in vals) for k, vals in dict(simdata.GROUPS).items()}
-    return Dataset(spec, "sim", classes, groups, n, _sim=(n, seed, (int(size[0]), int(size[1]))))
+    world = "mujoco" if kind == "mujoco" else "raster"
+    return Dataset(
+        spec, kind, classes, groups, n, _sim=(n, seed, (int(size[0]), int(size[1]))), _world=world
+    )
 
 
 def _class_table(classes: object, where: str) -> dict[int, str]:

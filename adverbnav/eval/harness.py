@@ -434,7 +434,7 @@ def _fingerprint(settings: EvalSettings, mapping: LabelMapping) -> dict:
         "queries": [[q.text, q.cls] for q in mapping.queries],
         "mapping": lut,
     }
-    if settings.dataset.strip().lower().startswith("sim:"):
+    if settings.dataset.strip().lower().startswith(("sim:", "mujoco:")):
         print_["seed"] = settings.seed
         print_["size"] = list(settings.size)
     return print_
