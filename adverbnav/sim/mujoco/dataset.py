@@ -133,7 +133,7 @@ def _drop(mj, sim, x: float, y: float, yaw: float, settle_s: float) -> None:
     mj.mj_resetData(m, d)
     q = ids["free_q"]
     d.qpos[q : q + 3] = x, y, float(sim.scene.ground.height_at(x, y)) + 0.03
-    d.qpos[q + 3 : q + 7] = math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)
+    d.qpos[q + 3 : q + 7] = sim.scene.ground.resting_quat(x, y, yaw)
     m.dof_damping[ids["spin_v"]] = sim.settings.car.brake_gain
     for _ in range(int(round(settle_s / m.opt.timestep))):
         mj.mj_step(m, d)

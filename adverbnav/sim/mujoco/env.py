@@ -193,7 +193,7 @@ class MujocoSim(Sim):
         yaw += math.radians(r_start.normal(0.0, cfg.start_yaw_deg))
         q, v = ids["free_q"], ids["free_v"]
         d.qpos[q : q + 3] = x, y, float(self.scene.ground.height_at(x, y)) + 0.005
-        d.qpos[q + 3 : q + 7] = math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)
+        d.qpos[q + 3 : q + 7] = self.scene.ground.resting_quat(x, y, yaw)
         speed = self.scenario.start.speed
         d.qvel[v : v + 3] = speed * math.cos(yaw), speed * math.sin(yaw), 0.0
         r = self.settings.car.wheel_radius_m

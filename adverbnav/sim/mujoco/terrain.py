@@ -70,6 +70,36 @@ class Ground:
             + h[r + 1, c + 1] * ax * ay
         )
 
+    def resting_quat(self, x: float, y: float, yaw: float, base: float = 0.3) -> np.ndarray:
+        """Quaternion (w, x, y, z) of a body heading ``yaw`` whose up axis is the ground normal
+        at (x, y), from heights ``base`` metres apart."""
+        c, s = math.cos(yaw), math.sin(yaw)
+        fwd = np.array([c, s, 0.0]) * base
+        left = np.array([-s, c, 0.0]) * base
+        fwd[2] = (
+            float(self.height_at(x + fwd[0], y + fwd[1]) - self.height_at(x - fwd[0], y - fwd[1]))
+            / 2
+        )
+        left[2] = (
+            float(
+                self.height_at(x + left[0], y + left[1]) - self.height_at(x - left[0], y - left[1])
+            )
+            / 2
+        )
+        bx = fwd / np.linalg.norm(fwd)
+        bz = np.cross(bx, left)
+        bz /= np.linalg.norm(bz)
+        R = np.column_stack([bx, np.cross(bz, bx), bz])
+        w = math.sqrt(max(1.0 + R[0, 0] + R[1, 1] + R[2, 2], 1e-12)) / 2
+        return np.array(
+            [
+                w,
+                (R[2, 1] - R[1, 2]) / (4 * w),
+                (R[0, 2] - R[2, 0]) / (4 * w),
+                (R[1, 0] - R[0, 1]) / (4 * w),
+            ]
+        )
+
     def material_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Material class ids at world points (nearest cell; outside: the nearest edge cell)."""
         my, mx = self.materials.shape

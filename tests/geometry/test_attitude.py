@@ -1,0 +1,68 @@
+"""Attitude-aware projection: it reduces to the flat one when the body sits on the plane,
+and undoes a body pitch that the flat projection mistakes for distance."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from adverbnav.geometry.attitude import AttitudeProjector, GroundPlane, level_from_body
+from adverbnav.geometry.camera import Camera
+
+
+def _pixels(cam: Camera) -> tuple[np.ndarray, np.ndarray]:
+    u, v = np.meshgrid(np.arange(0, cam.width, 20.0), np.arange(cam.height * 0.6, cam.height, 10.0))
+    return u.ravel(), v.ravel()
+
+
+def test_level_body_on_level_ground_is_the_flat_projection() -> None:
+    cam = Camera()
+    u, v = _pixels(cam)
+    np.testing.assert_allclose(
+        AttitudeProjector(cam).pixel_to_ground(u, v, 0.0, 0.0), cam.pixel_to_ground(u, v), atol=1e-9
+    )
+
+
+def test_body_on_a_slope_with_the_slope_as_plane_is_the_flat_projection_levelled() -> None:
+    cam = Camera()
+    u, v = _pixels(cam)
+    roll, pitch = 0.08, -0.12
+    R = level_from_body(roll, pitch)
+    got = AttitudeProjector(cam).pixel_to_ground(u, v, roll, pitch, R[:, 2])
+    flat = cam.pixel_to_ground(u, v)
+    want = (np.column_stack([flat, np.zeros(len(flat))]) @ R.T)[:, :2]
+    np.testing.assert_allclose(got, want, atol=1e-9)
+
+
+def test_body_pitch_on_level_ground_is_undone() -> None:
+    cam = Camera()
+    point = np.array([[5.0, 0.5]])
+    pitch = math.radians(2.0)  # nose down, as when braking
+    R = level_from_body(0.0, pitch)
+    # Where the point appears to a camera on a body pitched down by 2 degrees.
+    c = R @ cam.position
+    p_body = R.T @ (np.array([5.0, 0.5, 0.0]) - c) + cam.position
+    u, v = (cam.K @ (cam.R_cv @ (p_body - cam.position)))[:2] / (
+        cam.R_cv @ (p_body - cam.position)
+    )[2]
+    flat = cam.pixel_to_ground(u, v)
+    fixed = AttitudeProjector(cam).pixel_to_ground(u, v, 0.0, pitch)
+    assert np.hypot(*(flat - point)[0]) > 0.5
+    np.testing.assert_allclose(fixed, point, atol=1e-6)
+
+
+def test_ground_plane_low_pass_keeps_the_slope_across_a_turn() -> None:
+    plane = GroundPlane("under", tau_s=1.0)
+    slope = level_from_body(0.1, 0.0)[:, 2]  # rising to the right of heading 0
+    for k in range(200):
+        yaw = 0.02 * k
+        # The same world slope seen from the turning car: rotate the world normal into its frame.
+        c, s = math.cos(yaw), math.sin(yaw)
+        n_h = np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]]) @ slope
+        roll, pitch = math.atan2(-n_h[1], n_h[2]), math.atan2(n_h[0], n_h[2])
+        plane.update(0.02 * k, roll, pitch, yaw)
+    n = plane.normal(yaw)
+    assert n == pytest.approx(n_h, abs=1e-3)
+    assert GroundPlane("level").normal(1.0) == pytest.approx([0.0, 0.0, 1.0])
