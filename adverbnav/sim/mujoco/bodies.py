@@ -103,14 +103,15 @@ def object_body(index: int, obj: WorldObject, ground_z: float, assets: list[str]
             for sy in (b / 2, -b / 2):
                 g.add("cylinder", (r, 0.08 * b), (sx, sy, r), (0.05, 0.05, 0.05), _qx(math.pi / 2))
     elif kind == "animal sculpture":
-        bronze = (0.55, 0.4, 0.22)
-        g.add("ellipsoid", (0.33 * a, 0.32 * b, 0.16 * h), (0, 0, 0.55 * h), bronze)
+        tan, base = (0.68, 0.5, 0.3), 0.1 * h
+        g.add("box", (0.48 * a, 0.5 * b, base / 2), (0, 0, base / 2), (0.55, 0.55, 0.53))
+        g.add("ellipsoid", (0.33 * a, 0.3 * b, 0.13 * h), (0, 0, base + 0.42 * h), tan)
         for sx in (0.22 * a, -0.22 * a):
-            for sy in (0.2 * b, -0.2 * b):
-                g.add("capsule", (0.05 * a, 0.2 * h), (sx, sy, 0.25 * h), bronze)
-        g.add("capsule", (0.06 * a, 0.12 * h), (0.36 * a, 0, 0.75 * h), bronze, _qy(0.6))
-        g.add("ellipsoid", (0.12 * a, 0.1 * b * 1.5, 0.07 * h), (0.45 * a, 0, 0.9 * h), bronze)
-        g.add("box", (0.45 * a, 0.45 * b, 0.03 * h), (0, 0, 0.02 * h), (0.5, 0.5, 0.48))
+            for sy in (0.18 * b, -0.18 * b):
+                g.add("capsule", (0.05 * a, 0.15 * h), (sx, sy, base + 0.17 * h), tan)
+        g.add("capsule", (0.06 * a, 0.13 * h), (0.3 * a, 0, base + 0.63 * h), tan, _qy(0.35))
+        g.add("ellipsoid", (0.12 * a, 0.12 * b, 0.06 * h), (0.38 * a, 0, base + 0.8 * h), tan)
+        g.add("capsule", (0.03 * a, 0.1 * h), (-0.36 * a, 0, base + 0.4 * h), tan, _qy(-0.5))
     elif kind == "red barn":
         red = (0.62, 0.1, 0.08)
         wall = 0.62 * h
