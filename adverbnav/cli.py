@@ -55,7 +55,7 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
     print(f'Instruction: "{text}"')
     print(plan.readback(), flush=True)
     config = RunConfig(
-        scenario=args.scenario, seed=args.seed, segmenter=args.segmenter,
+        scenario=args.scenario, seed=args.seed, segmenter=args.segmenter, world=args.world,
         max_time_s=args.max_time, video=not args.no_video, progress=sys.stderr.isatty(),
     )  # fmt: skip
     try:
@@ -123,7 +123,7 @@ def _study(args: argparse.Namespace) -> int:
             )
 
         table = study.paper2(plan, args.seeds, args.seed_start, args.workers, args.executor,
-                             args.segmenter, variants, on_done=report)  # fmt: skip
+                             args.segmenter, variants, on_done=report, world=args.world)  # fmt: skip
         print(f"\n{'variant':<12}{'success':>9}  failures")
         for variant, row in table.items():
             causes = ", ".join(f"{k}: {v}" for k, v in row["failures"].items()) or "-"
@@ -133,7 +133,7 @@ def _study(args: argparse.Namespace) -> int:
     else:
         plan = parser.parse(args.instruction or study.PAPER1_INSTRUCTION)
         print(plan.readback(), flush=True)
-        table = study.paper1(plan, args.hours, args.seed_start, args.segmenter)
+        table = study.paper1(plan, args.hours, args.seed_start, args.segmenter, world=args.world)
         print(json.dumps(table, indent=2))
     if args.json:
         study.write_json(Path(args.json), table)
@@ -147,9 +147,19 @@ def _plan_schema(args: argparse.Namespace) -> int:
     return 0
 
 
+def _world_option(cmd: argparse.ArgumentParser) -> None:
+    from adverbnav.sim.worlds import WORLDS
+
+    cmd.add_argument(
+        "--world", choices=WORLDS, default="raster",
+        help="simulator: raster (fast 2.5-D, default) or mujoco (3-D physics)",
+    )  # fmt: skip
+
+
 def _drive_options(cmd: argparse.ArgumentParser, scenario: str | None) -> None:
     cmd.add_argument("--segmenter", default="lseg-mini", help="segmenter (default: lseg-mini)")
     cmd.add_argument("--seed", type=int, default=0, help="simulator seed")
+    _world_option(cmd)
     cmd.add_argument("--out", default="runs", help="folder for run folders (default: runs)")
     cmd.add_argument(
         "--max-time", type=float, default=None, help="stop after this many simulated seconds"
@@ -193,6 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
     study_cmd.add_argument("--workers", type=int, default=1, help="local worker processes")
     study_cmd.add_argument("--executor", choices=("local", "ray"), default="local")
     study_cmd.add_argument("--segmenter", default="lseg-mini")
+    _world_option(study_cmd)
     study_cmd.add_argument(
         "--variants",
         default="full,no_adverbs,no_terrain",

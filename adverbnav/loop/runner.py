@@ -47,6 +47,8 @@ class RunConfig:
 
     scenario: str = "paper_study2"
     """Shipped scenario name or a path to a scenario YAML."""
+    world: str = "raster"
+    """Simulator: ``raster`` or ``mujoco`` (``adverbnav.sim.worlds``)."""
     seed: int = 0
     """Seed of the simulator (noise, lighting, start offset)."""
     segmenter: str = "lseg-mini"
@@ -84,9 +86,10 @@ def run_closed_loop(
     segmenter: Segmenter | None = None,
 ) -> RunResult:
     """Drive ``plan`` in ``config.scenario``; write a run folder under ``out_dir`` if given."""
-    from adverbnav.sim import CLASSES, GROUPS, Sim
+    from adverbnav.sim import CLASSES, GROUPS
+    from adverbnav.sim.worlds import make_sim
 
-    sim = Sim(config.scenario, seed=config.seed)
+    sim = make_sim(config.world, config.scenario, seed=config.seed)
     seg = segmenter or create(config.segmenter)
     names = {int(k): v for k, v in CLASSES.items()}
     oracle = isinstance(seg, TruthAware)
@@ -125,6 +128,7 @@ def run_closed_loop(
     folder = None
     if out_dir is not None:
         folder = recorder.write(Path(out_dir), plan, sim, summary)
+    getattr(sim, "close", lambda: None)()
     if interrupted:
         raise _Interrupted(RunResult(summary, folder))
     return RunResult(summary, folder)
@@ -232,6 +236,7 @@ class _Recorder:
         }  # fmt: skip
         return {
             "scenario": self.config.scenario,
+            "world": self.config.world,
             "seed": self.config.seed,
             "segmenter": self.config.segmenter,
             "success": cause is None,

@@ -59,6 +59,7 @@ def _run_one(job: dict[str, Any]) -> dict[str, Any]:
     plan = Plan.from_dict(job["plan"])
     config = RunConfig(
         scenario=job["scenario"], seed=job["seed"], segmenter=job["segmenter"],
+        world=job.get("world", "raster"),
         max_time_s=job.get("max_time_s"), video=False, plots=False, progress=False,
     )  # fmt: skip
     summary = run_closed_loop(plan, config).summary
@@ -76,13 +77,14 @@ def paper2(
     variants: tuple[str, ...] = VARIANTS,
     scenario: str = "paper_study2",
     on_done: Callable[[dict], None] = lambda _: None,
+    world: str = "raster",
 ) -> dict[str, Any]:
-    """Success rate and failure causes of each variant over ``seeds`` seeds."""
+    """Success rate and failure causes of each variant over ``seeds`` seeds in ``world``."""
     if seeds < 1:
         raise ConfigError(f"--seeds must be at least 1, not {seeds}.")
     jobs = [
         {"plan": ablate(plan, v).to_dict(), "variant": v, "seed": seed_start + k,
-         "scenario": scenario, "segmenter": segmenter}
+         "scenario": scenario, "segmenter": segmenter, "world": world}
         for v in variants for k in range(seeds)
     ]  # fmt: skip
     results = parallel.run(
@@ -110,6 +112,7 @@ def paper1(
     segmenter: str = "lseg-mini",
     scenario: str = "paper_study1",
     on_done: Callable[[dict], None] = lambda _: None,
+    world: str = "raster",
 ) -> dict[str, Any]:
     """Drive the long loop for ``hours`` of simulated time; one run, restarted after a failure."""
     from adverbnav.loop.runner import RunConfig, run_closed_loop
@@ -121,7 +124,7 @@ def paper1(
     summaries = []
     while remaining > 1.0:
         config = RunConfig(scenario=scenario, seed=seed, segmenter=segmenter, max_time_s=remaining,
-                           video=False, plots=False, progress=True)  # fmt: skip
+                           world=world, video=False, plots=False, progress=True)  # fmt: skip
         summary = run_closed_loop(plan, config).summary
         summaries.append(summary)
         on_done(summary)

@@ -66,10 +66,22 @@ def _view(args: argparse.Namespace) -> int:
         pose = (x, y, math.radians(yaw_deg))
     else:
         pose = world.start_pose
-    cam = Camera(CameraConfig().resized(*parse_size(args.size)))
-    frame = Renderer(world, cam).render(*pose, Lighting(), rng=np.random.default_rng(0))
+    cam_config = CameraConfig().resized(*parse_size(args.size))
+    if args.world == "mujoco":
+        from adverbnav.sim.env import SimConfig
+        from adverbnav.sim.mujoco import MujocoSim
+
+        sim = MujocoSim(scenario, config=SimConfig(camera=cam_config))
+        image, labels = sim.view(*pose)
+        sim.close()
+        stem += "_mujoco"
+    else:
+        frame = Renderer(world, Camera(cam_config)).render(
+            *pose, Lighting(), rng=np.random.default_rng(0)
+        )
+        image, labels = frame.image, frame.labels
     paths = [out / f"{stem}_top.png", out / f"{stem}_camera.png", out / f"{stem}_labels.png"]
-    for p, img in zip(paths, (top, frame.image, colorize(frame.labels)), strict=True):
+    for p, img in zip(paths, (top, image, colorize(labels)), strict=True):
         _write_png(p, img)
     for p in paths:
         print(p)
@@ -108,6 +120,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     view.add_argument("--out", help="output folder (default: sim_view_NAME)")
     view.add_argument("--pose", help="camera pose X,Y,YAW_DEG (default: the scenario's start)")
     view.add_argument("--size", default="320x240", help="camera frame size WIDTHxHEIGHT")
+    view.add_argument(
+        "--world", choices=("raster", "mujoco"), default="raster",
+        help="renderer: raster (default) or mujoco (3-D)",
+    )  # fmt: skip
     view.add_argument(
         "--top-res", type=float, default=0.2, help="top view resolution (m per pixel)"
     )

@@ -62,12 +62,10 @@ def generate_frames(
     config: MujocoDatasetConfig | None = None,
 ) -> Iterator[Frame]:
     """Yield ``n`` labelled MuJoCo frames (image RGB uint8 HxWx3, labels uint8 HxW, meta)."""
-    from adverbnav.sim.mujoco import load_mujoco
     from adverbnav.sim.mujoco.env import MujocoSim, _photometric
 
     if n < 0:
         raise DatasetError(f"The number of frames must be >= 0, got {n}.")
-    mj = load_mujoco()
     cfg = config or MujocoDatasetConfig()
     base = cfg.base
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), 4711]))
@@ -97,10 +95,9 @@ def generate_frames(
                 m.cam_quat[cam] = _camera_quat(pitch)
                 m.cam_fovy[cam] = math.degrees(2 * math.atan((camera.height / 2) / f))
                 sim._fovy = float(m.cam_fovy[cam])
-                _drop(mj, sim, x, y, h, cfg.settle_s)
+                rgb, labels = sim.view(x, y, h, cfg.settle_s)
                 light = Lighting.sample(rng, 1.0, base.noise_std)
-                image = _photometric(sim._render("rgb"), light, rng)
-                labels = sim._labels()
+                image = _photometric(rgb, light, rng)
                 roll, pitch_g = sim._attitude()
                 meta = {
                     "index": made, "world_seed": world_seed, "pose_kind": kind, "world": "mujoco",
@@ -125,15 +122,3 @@ def _camera_quat(pitch: float) -> np.ndarray:
 
     q = Rotation.from_matrix(R).as_quat()
     return np.array([q[3], q[0], q[1], q[2]])
-
-
-def _drop(mj, sim, x: float, y: float, yaw: float, settle_s: float) -> None:
-    """Put the car at rest at (x, y, yaw) on the ground and let it settle."""
-    m, d, ids = sim.model, sim.data, sim.scene.ids
-    mj.mj_resetData(m, d)
-    q = ids["free_q"]
-    d.qpos[q : q + 3] = x, y, float(sim.scene.ground.height_at(x, y)) + 0.03
-    d.qpos[q + 3 : q + 7] = sim.scene.ground.resting_quat(x, y, yaw)
-    m.dof_damping[ids["spin_v"]] = sim.settings.car.brake_gain
-    for _ in range(int(round(settle_s / m.opt.timestep))):
-        mj.mj_step(m, d)

@@ -34,8 +34,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from adverbnav.control.vehicle import NX, Measurement, Vehicle
+from adverbnav.control.vehicle import NX, Vehicle
 from adverbnav.geometry.camera import Camera
+from adverbnav.messages import Measurement
 from adverbnav.sim.env import Observation, Sim, SimConfig, Truth, _Tracker
 from adverbnav.sim.mujoco import RendererUnavailable, load_mujoco
 from adverbnav.sim.mujoco.car import CarConfig, Driver, _fovy
@@ -176,6 +177,19 @@ class MujocoSim(Sim):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+    def view(self, x: float, y: float, yaw: float, settle_s: float = 0.3):
+        """Stand the car at rest at (x, y, yaw), let it settle ``settle_s`` seconds on the
+        ground, and return (RGB frame, labels) without lighting effects (for ``sim view``)."""
+        mj, m, d, ids = self.mj, self.model, self.data, self.scene.ids
+        mj.mj_resetData(m, d)
+        q = ids["free_q"]
+        d.qpos[q : q + 3] = x, y, float(self.scene.ground.height_at(x, y)) + 0.03
+        d.qpos[q + 3 : q + 7] = self.scene.ground.resting_quat(x, y, yaw)
+        m.dof_damping[ids["spin_v"]] = self.settings.car.brake_gain
+        for _ in range(int(round(settle_s / m.opt.timestep))):
+            mj.mj_step(m, d)
+        return self._render("rgb"), self._labels()
 
     # -- the API
     def reset(self) -> MujocoObservation:
