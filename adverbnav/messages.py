@@ -32,6 +32,10 @@ class Measurement:
     """Measured heading (rad, counter-clockwise from +x)."""
     speed: float | None = None
     """Measured forward speed (m/s)."""
+    roll: float | None = None
+    """IMU attitude against gravity: right side down positive (rad)."""
+    pitch: float | None = None
+    """IMU attitude against gravity: nose down positive (rad)."""
 
 
 @dataclass

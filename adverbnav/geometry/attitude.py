@@ -106,3 +106,19 @@ class AttitudeProjector:
         idx = np.flatnonzero(hits)[ok]
         out[idx] = c[:2] + t[ok, None] * d[idx, :2]
         return out
+
+    def ground_to_pixel(
+        self, points: np.ndarray, roll: float, pitch: float, normal: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Pixels (N, 2) of horizontal heading-frame points (N, 2) lying on the ground plane
+        (the inverse of ``pixel_to_ground``); NaN behind the camera."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        n = np.array([0.0, 0.0, 1.0]) if normal is None else np.asarray(normal, float)
+        z = -(pts @ n[:2]) / n[2]
+        body = np.column_stack([pts, z]) @ level_from_body(roll, pitch)
+        cam = (body - self.camera.position) @ self.camera.R_cv.T
+        out = np.full((len(pts), 2), np.nan)
+        front = cam[:, 2] > 1e-9
+        proj = cam[front] @ self.camera.K.T
+        out[front] = proj[:, :2] / proj[:, 2:3]
+        return out

@@ -206,16 +206,27 @@ class BirdsEyeGrid:
         gx, gy = np.meshgrid(self.xs, self.ys)
         self.centres = np.stack([gx, gy], axis=-1)
         """Cell centres (ny, nx, 2) in the vehicle frame (m)."""
-        pix = camera.ground_to_pixel(self.centres.reshape(-1, 2))
-        w, h = camera.width, camera.height
+        self.shape = (ny, nx)
+        self._maps(camera.ground_to_pixel(self.centres.reshape(-1, 2)))
+
+    def _maps(self, pix: np.ndarray) -> None:
+        w, h = self.camera.width, self.camera.height
         u, v = pix[:, 0], pix[:, 1]
         ok = np.isfinite(u) & (u >= 0) & (u <= w - 1) & (v >= 0) & (v <= h - 1)
-        self._mapx = np.where(ok, u, 0.0).astype(np.float32).reshape(ny, nx)
-        self._mapy = np.where(ok, v, 0.0).astype(np.float32).reshape(ny, nx)
-        self._hidden = ~ok.reshape(ny, nx)
-        self.visible = ok.reshape(ny, nx)
+        self._mapx = np.where(ok, u, 0.0).astype(np.float32).reshape(self.shape)
+        self._mapy = np.where(ok, v, 0.0).astype(np.float32).reshape(self.shape)
+        self._hidden = ~ok.reshape(self.shape)
+        self.visible = ok.reshape(self.shape)
         """Bool (ny, nx): cells that fall inside the image."""
-        self.shape = (ny, nx)
+
+    def set_attitude(self, roll: float, pitch: float, normal: np.ndarray | None = None) -> None:
+        """Re-aim the cells for a body at ``roll``/``pitch`` (IMU, rad) over a ground plane with
+        ``normal`` (heading frame; None: level): cell centres become horizontal positions in
+        the heading frame (``geometry.attitude``). ``set_attitude(0, 0)`` restores the flat map."""
+        from adverbnav.geometry.attitude import AttitudeProjector
+
+        flat = self.centres.reshape(-1, 2)
+        self._maps(AttitudeProjector(self.camera).ground_to_pixel(flat, roll, pitch, normal))
 
     def project(self, scores: np.ndarray) -> np.ndarray:
         """Per-cell scores ``[Q, ny, nx]`` (float32) from per-pixel scores ``[Q, H, W]``."""

@@ -27,6 +27,7 @@ import numpy as np
 from adverbnav.control.mhe import Mhe, MheSettings
 from adverbnav.control.mpc import Mpc, MpcSettings
 from adverbnav.control.vehicle import NU, Vehicle
+from adverbnav.geometry.attitude import GroundPlane
 from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.messages import Command, EventKind, Measurement, NavEvent, NavStep, Status
 from adverbnav.navigator import goal, speed
@@ -58,6 +59,10 @@ class NavigatorSettings:
     """The speed cap."""
     landmarks: TrackSettings = field(default_factory=TrackSettings)
     """Sighting and placing the landmark that ends a leg."""
+    attitude_projection: bool = True
+    """Where the measurements carry an IMU attitude (roll, pitch), aim the bird's-eye grid
+    with it over the ground plane low-passed from it (``geometry.attitude``); without an
+    attitude the flat projection stays."""
     terrain_confirm_frames: int = 5
     """Frames in a row a new leg's terrain must be seen before the old one is left."""
     control_failures_to_stop: int = 5
@@ -121,6 +126,8 @@ class Navigator:
         self._fallback: list[str] = []
         self._passed: str | None = None
         self._terrain_frames = 0
+        self._ground = GroundPlane("under")
+        self._attitude_seen = False
         self.landmarks.reset()
         self.mpc.reset()
         self.mhe.reset()
@@ -150,6 +157,7 @@ class Navigator:
         events: list[NavEvent] = []
         clock = time.perf_counter()
         self._estimate(measurements, t, events)
+        self._aim_grid(measurements)
         timings["mhe"] = _ms(clock)
         self._odometer += abs(float(self._state[3])) * self.settings.dt
         queries = self.queries()
@@ -280,6 +288,22 @@ class Navigator:
         else:
             events.append(NavEvent(t, EventKind.ESTIMATOR_FAILURE, estimate.status, self.leg_index))
             self._state = self.vehicle.step(self._state, self._u, self._theta, self.settings.dt)
+
+    def _aim_grid(self, measurements: list[Measurement]) -> None:
+        """Feed the IMU attitudes to the ground-plane estimate and re-aim the grid with the
+        newest one (the body pitches on its springs; the flat projection takes that for
+        distance)."""
+        if not self.settings.attitude_projection:
+            return
+        yaw = float(self._state[2])
+        latest = None
+        for m in measurements:
+            if m.roll is not None and m.pitch is not None:
+                self._ground.update(m.t, m.roll, m.pitch, yaw)
+                latest = m
+        if latest is not None:
+            self.grid.set_attitude(latest.roll, latest.pitch, self._ground.normal(yaw))
+            self._attitude_seen = True
 
     # ------------------------------------------------------------------ legs
     def _check_landmark(

@@ -66,3 +66,23 @@ def test_ground_plane_low_pass_keeps_the_slope_across_a_turn() -> None:
     n = plane.normal(yaw)
     assert n == pytest.approx(n_h, abs=1e-3)
     assert GroundPlane("level").normal(1.0) == pytest.approx([0.0, 0.0, 1.0])
+
+
+def test_ground_to_pixel_inverts_pixel_to_ground_and_the_grid_can_be_re_aimed() -> None:
+    from adverbnav.geometry.camera import BirdsEyeGrid
+
+    cam = Camera()
+    u, v = _pixels(cam)
+    proj = AttitudeProjector(cam)
+    normal = level_from_body(0.05, -0.08)[:, 2]
+    pts = proj.pixel_to_ground(u, v, 0.03, 0.02, normal)
+    back = proj.ground_to_pixel(pts, 0.03, 0.02, normal)
+    np.testing.assert_allclose(back, np.column_stack([u, v]), atol=1e-6)
+    grid = BirdsEyeGrid(cam)
+    flat = (grid._mapx.copy(), grid._mapy.copy(), grid.visible.copy())
+    grid.set_attitude(0.0, math.radians(2.0))
+    assert np.abs(grid._mapy[grid.visible & flat[2]] - flat[1][grid.visible & flat[2]]).max() > 3
+    grid.set_attitude(0.0, 0.0)
+    np.testing.assert_allclose(grid._mapx, flat[0], atol=1e-3)
+    np.testing.assert_allclose(grid._mapy, flat[1], atol=1e-3)
+    np.testing.assert_array_equal(grid.visible, flat[2])

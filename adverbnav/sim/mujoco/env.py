@@ -13,7 +13,8 @@ Action: as ``Sim`` ([accel m/s^2, steer_rate rad/s], clipped to ``VehicleParams`
 turns it into servo targets and wheel torques after the same command delay.
 
 Observation (``MujocoObservation``): ``image`` (RGB uint8), ``measurements`` (``Measurement``:
-GNSS position, heading and wheel-odometry speed, each at its ``PlantConfig`` rate and noise),
+GNSS position, heading, wheel-odometry speed and the IMU's roll and pitch, each at its
+rate and noise),
 ``imu`` (``ImuSample``: roll, pitch, yaw rate, body accelerations at ``imu_rate_hz``), ``t``.
 
 Truth: as ``Sim`` (state [x, y, yaw, v, steer] at the rear axle, material, mu, traction, skid,
@@ -318,8 +319,8 @@ class MujocoSim(Sim):
         meas: list[Measurement] = []
         imu: list[ImuSample] = []
         ps, r, x, t = self.config.plant, self._r_sensor, self.plant.x, round(self.plant.t, 9)
-        if any(due[:3]):
-            mx = my = myaw = ms = None
+        if any(due):
+            mx = my = myaw = ms = mroll = mpitch = None
             if due[0]:
                 mx = float(x[0] + r.normal(0.0, ps.gnss_std_m))
                 my = float(x[1] + r.normal(0.0, ps.gnss_std_m))
@@ -329,17 +330,20 @@ class MujocoSim(Sim):
                 spin = self.data.qvel[self.scene.ids["spin_v"][2:]]
                 wheel = float(np.mean(spin)) * self.settings.car.wheel_radius_m
                 ms = float(max(0.0, wheel + r.normal(0.0, ps.speed_std)))
-            meas.append(Measurement(t=t, x=mx, y=my, yaw=myaw, speed=ms))
+            if due[3]:
+                roll, pitch = self._attitude()
+                mroll = roll + float(r.normal(0.0, self.settings.imu_attitude_std_rad))
+                mpitch = pitch + float(r.normal(0.0, self.settings.imu_attitude_std_rad))
+            meas.append(Measurement(t, mx, my, myaw, ms, mroll, mpitch))
         if due[3]:
             s = self.settings
-            roll, pitch = self._attitude()
             sd = self.data.sensordata
             acc = sd[0:3] + r.normal(0.0, s.imu_accel_std, 3)
             imu.append(
                 ImuSample(
                     t,
-                    roll + float(r.normal(0.0, s.imu_attitude_std_rad)),
-                    pitch + float(r.normal(0.0, s.imu_attitude_std_rad)),
+                    float(meas[-1].roll),
+                    float(meas[-1].pitch),
                     float(sd[5] + r.normal(0.0, s.imu_gyro_std)),
                     (float(acc[0]), float(acc[1]), float(acc[2])),
                 )
