@@ -179,7 +179,9 @@ class MujocoSim(Sim):
             self._renderer.close()
             self._renderer = None
 
-    def view(self, x: float, y: float, yaw: float, settle_s: float = 0.3):
+    def view(
+        self, x: float, y: float, yaw: float, settle_s: float = 0.3
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Stand the car at rest at (x, y, yaw), let it settle ``settle_s`` seconds on the
         ground, and return (RGB frame, labels) without lighting effects (for ``sim view``)."""
         mj, m, d, ids = self.mj, self.model, self.data, self.scene.ids
