@@ -17,7 +17,7 @@ from adverbnav.inputs import (
 __all__ = ["register"]
 
 _EPILOG = """\
-datasets: sim:N | folder:DIR | rugd:DIR | rellis:DIR | goose:DIR
+datasets: sim:N | mujoco:N | folder:DIR | rugd:DIR | rellis:DIR | goose:DIR
   sim:N,textures=heldout renders with ground textures training never used (or dir:PATH)
 segmenters: a registered name (oracle, lseg-mini, clipseg:DIR, ...) or file:DIR, a folder of
   prediction PNGs named like the images whose pixel values index --queries (0 = first)
@@ -48,7 +48,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--segmenters", required=True, metavar="NAME[,NAME...]", help="segmenters to score"
     )
-    p.add_argument("--seed", type=seed, default=0, help="seed of sim:N frames (default 0)")
+    p.add_argument(
+        "--seed", type=seed, default=0, help="seed of sim:N and mujoco:N frames (default 0)"
+    )
     p.add_argument("--size", default="320x240", help="WxH of sim:N frames (default 320x240)")
     p.add_argument(
         "--workers",

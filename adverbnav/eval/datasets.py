@@ -6,6 +6,7 @@ A data set is named by a spec:
     sim:N,textures=FAMILY
                    the same with another ground texture family (``adverbnav.sim.textures``:
                    ``heldout``, never used in training, or ``dir:PATH``); ``+`` joins several
+    mujoco:N       N frames rendered on the fly in the MuJoCo world (``adverbnav.sim.mujoco.dataset``)
     folder:DIR     images/<stem>.png|.jpg, masks/<stem>.png (class ids), classes.json or
                    classes.txt; the simulator's export has this layout
     rugd:DIR       RUGD: RUGD_frames-with-annotations/<seq>/*.png, colour-coded
@@ -42,7 +43,7 @@ __all__ = [
     "read_label_png",
 ]
 
-DATASET_KINDS = ("sim", "folder", "rugd", "rellis", "goose")
+DATASET_KINDS = ("sim", "mujoco", "folder", "rugd", "rellis", "goose")
 """The dataset spec prefixes ``open_dataset`` understands."""
 
 _IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")
@@ -224,6 +225,8 @@ class Dataset:
     """Number of samples."""
     _samples: tuple[Sample, ...] = field(default=(), repr=False)
     _sim: tuple[int, int, tuple[int, int], tuple[str, ...]] | None = field(default=None, repr=False)
+    _world: str = field(default="raster", repr=False)
+    """Which simulator renders ``sim`` frames: raster or mujoco."""
 
     def __len__(self) -> int:
         return self.size
@@ -233,11 +236,16 @@ class Dataset:
         if self._sim is None:
             yield from self._samples
             return
-        from adverbnav.sim.dataset import DatasetConfig, generate_frames
-
         n, seed, size, textures = self._sim
-        config = DatasetConfig(textures=textures)
-        for index, frame in enumerate(generate_frames(n, seed=seed, size=size, config=config)):
+        if self._world == "mujoco":
+            from adverbnav.sim.mujoco.dataset import generate_frames as mujoco_frames
+
+            frames = mujoco_frames(n, seed=seed, size=size)
+        else:
+            from adverbnav.sim.dataset import DatasetConfig, generate_frames
+
+            frames = generate_frames(n, seed=seed, size=size, config=DatasetConfig(textures=textures))
+        for index, frame in enumerate(frames):
             yield Sample(key=f"{index:06d}", image=frame.image, labels=frame.labels)
 
 
@@ -248,12 +256,12 @@ def open_dataset(spec: str, seed: int = 0, size: tuple[int, int] = (320, 240)) -
     kind = kind.strip().lower()
     if not sep or kind not in DATASET_KINDS or not argument.strip():
         raise DatasetError(
-            f"Unknown dataset '{spec}'; use one of sim:N, folder:DIR, rugd:DIR, rellis:DIR, "
+            f"Unknown dataset '{spec}'; use one of sim:N, mujoco:N, folder:DIR, rugd:DIR, rellis:DIR, "
             "goose:DIR."
         )
     argument = argument.strip()
-    if kind == "sim":
-        return _open_sim(spec, argument, seed, size)
+    if kind in ("sim", "mujoco"):
+        return _open_sim(spec, argument, seed, size, kind)
     root = Path(argument).expanduser()
     if not root.is_dir():
         raise DatasetError(f"The dataset folder {root} does not exist; check the path in '{spec}'.")
@@ -265,14 +273,16 @@ def open_dataset(spec: str, seed: int = 0, size: tuple[int, int] = (320, 240)) -
     return dataset
 
 
-def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dataset:
+def _open_sim(
+    spec: str, argument: str, seed: int, size: tuple[int, int], kind: str = "sim"
+) -> Dataset:
     count, _, options = argument.partition(",")
     try:
         n = int(count)
     except ValueError:
         n = -1
     if n <= 0:
-        raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. sim:200.")
+        raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. {kind}:200.")
     textures: tuple[str, ...] = ("train",)
     if options:
         key, sep, value = options.partition("=")
@@ -288,6 +298,8 @@ def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dat
             textures = tuple(check_family(f.strip()) for f in value.split("+"))
         except ConfigError as exc:
             raise DatasetError(f"In '{spec}': {exc}") from exc
+    if options and kind == "mujoco":
+        raise DatasetError(f"'{spec}' takes no options; textures=FAMILY is for sim:N.")
     try:
         from adverbnav.sim import dataset as simdata
     except ModuleNotFoundError as exc:
@@ -297,9 +309,11 @@ def _open_sim(spec: str, argument: str, seed: int, size: tuple[int, int]) -> Dat
         ) from exc
     classes = _class_table(simdata.CLASSES, spec)
     groups = {str(k): tuple(str(v) for v in vals) for k, vals in dict(simdata.GROUPS).items()}
+    world = "mujoco" if kind == "mujoco" else "raster"
     return Dataset(
-        spec, "sim", classes, groups, n, _sim=(n, seed, (int(size[0]), int(size[1])), textures)
-    )
+        spec, kind, classes, groups, n,
+        _sim=(n, seed, (int(size[0]), int(size[1])), textures), _world=world,
+    )  # fmt: skip
 
 
 MAX_CLASS_ID = 65535

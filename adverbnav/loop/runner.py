@@ -48,6 +48,8 @@ class RunConfig:
 
     scenario: str = "paper_study2"
     """Shipped scenario name or a path to a scenario YAML."""
+    world: str = "raster"
+    """Simulator: ``raster`` or ``mujoco`` (``adverbnav.sim.worlds``)."""
     seed: int = 0
     """Seed of the simulator (noise, lighting, start offset)."""
     segmenter: str = "lseg-mini"
@@ -91,9 +93,10 @@ def run_closed_loop(
 
     Each of ``observers`` (a live view) gets ``observe(observation, step, navigator)`` after
     every step; with ``out_dir`` and ``config.bag`` a ``RunBag`` writes ``run.mcap``."""
-    from adverbnav.sim import CLASSES, GROUPS, Sim
+    from adverbnav.sim import CLASSES, GROUPS
+    from adverbnav.sim.worlds import make_sim
 
-    sim = Sim(config.scenario, seed=config.seed)
+    sim = make_sim(config.world, config.scenario, seed=config.seed)
     seg = segmenter or create(config.segmenter)
     names = {int(k): v for k, v in CLASSES.items()}
     oracle = isinstance(seg, TruthAware)
@@ -148,6 +151,7 @@ def run_closed_loop(
     finally:
         if bag is not None and folder is None:
             bag.discard()
+        getattr(sim, "close", lambda: None)()
     if interrupted:
         raise _Interrupted(RunResult(summary, folder))
     return RunResult(summary, folder)
@@ -255,6 +259,7 @@ class _Recorder:
         }  # fmt: skip
         return {
             "scenario": self.config.scenario,
+            "world": self.config.world,
             "seed": self.config.seed,
             "segmenter": self.config.segmenter,
             "success": cause is None,

@@ -71,10 +71,22 @@ def _view(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     stem = scenario.name.replace(":", "_")
     top, _ = world.top_view(args.top_res)
-    cam = Camera(CameraConfig().resized(*size))
-    frame = Renderer(world, cam).render(*pose, Lighting(), rng=np.random.default_rng(0))
+    cam_config = CameraConfig().resized(*size)
+    if args.world == "mujoco":
+        from adverbnav.sim.env import SimConfig
+        from adverbnav.sim.mujoco import MujocoSim
+
+        sim = MujocoSim(scenario, config=SimConfig(camera=cam_config))
+        image, labels = sim.view(*pose)
+        sim.close()
+        stem += "_mujoco"
+    else:
+        frame = Renderer(world, Camera(cam_config)).render(
+            *pose, Lighting(), rng=np.random.default_rng(0)
+        )
+        image, labels = frame.image, frame.labels
     paths = [out / f"{stem}_top.png", out / f"{stem}_camera.png", out / f"{stem}_labels.png"]
-    for p, img in zip(paths, (top, frame.image, colorize(frame.labels)), strict=True):
+    for p, img in zip(paths, (top, image, colorize(labels)), strict=True):
         _write_png(p, img)
     for p in paths:
         print(p)
@@ -133,6 +145,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     view.add_argument(
         "--size", default="320x240", help="camera frame size WIDTHxHEIGHT (8 to 4096 a side)"
     )
+    view.add_argument(
+        "--world", choices=("raster", "mujoco"), default="raster",
+        help="renderer: raster (default) or mujoco (3-D)",
+    )  # fmt: skip
     view.add_argument(
         "--top-res",
         type=bounded_float(0.01, 100.0),

@@ -46,6 +46,7 @@ from adverbnav.sim.classes import (
     TERRAIN_MATERIALS,
     Material,
 )
+from adverbnav.sim.elevation import Elevation
 from adverbnav.sim.textures import TEXTURE_SIZE, world_textures
 
 __all__ = [
@@ -279,6 +280,8 @@ class Scenario(_Spec):
     stuck_time_s: float = Field(default=10.0, gt=0, le=86400.0)
     """Failure 'stuck' when the car moved less than ``stuck_distance_m`` in this long (s)."""
     stuck_distance_m: float = Field(default=0.3, gt=0, le=1000.0)
+    elevation: Elevation = Elevation()
+    """Hills, slopes, bumps, ramps and road profiles (``sim/elevation.py``); flat when absent."""
 
     @field_validator("bounds")
     @classmethod
@@ -312,6 +315,8 @@ class Scenario(_Spec):
                 )
         places = [o.along for o in self.objects] + [self.start.along]
         places += [self.goal.along] if self.goal else []
+        places += [b.along for b in (*self.elevation.bumps, *self.elevation.ramps)]
+        places += [p for p in self.elevation.roads]
         for p in places:
             if p is not None and p.road not in known:
                 raise ValueError(f"'along' names road '{p.road}', which is not defined")
