@@ -244,7 +244,9 @@ class Dataset:
         else:
             from adverbnav.sim.dataset import DatasetConfig, generate_frames
 
-            frames = generate_frames(n, seed=seed, size=size, config=DatasetConfig(textures=textures))
+            frames = generate_frames(
+                n, seed=seed, size=size, config=DatasetConfig(textures=textures)
+            )
         for index, frame in enumerate(frames):
             yield Sample(key=f"{index:06d}", image=frame.image, labels=frame.labels)
 
