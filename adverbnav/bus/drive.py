@@ -119,8 +119,13 @@ class DriveNode:
         return take
 
     def _on_text(self, msg: Any) -> None:
+        self.instruct(msg.data)
+
+    def instruct(self, text: str) -> None:
+        """Queue a new instruction in words (thread-safe): what arrives on the instruction
+        topic, or what a listener hosted beside the node heard."""
         with self._cond:
-            self._texts.append(msg.data)
+            self._texts.append(text)
             self._cond.notify_all()
 
     # -- main thread

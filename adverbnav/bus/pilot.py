@@ -86,6 +86,8 @@ class Pilot:
         self.datum = self.settings.datum
         self.dropped: dict[str, int] = {}
         self.held: str | None = None
+        self.last_state: np.ndarray | None = None
+        """The estimate of the last step (a new plan starts from it)."""
         """Why the last frame was not acted on although fresh (then the command is zero)."""
 
     # -- inputs
@@ -105,9 +107,8 @@ class Pilot:
             if self.camera is not None:
                 self._build()
             return
-        state = self.navigator._state
         self.navigator.plan = plan
-        self.navigator.reset(initial_state=state)
+        self.navigator.reset(initial_state=self.last_state)
 
     def _build(self) -> None:
         nav = self._make(self.plan, self.camera, self.segmenter, self.settings.navigator,
@@ -162,6 +163,7 @@ class Pilot:
         started = time.perf_counter()
         step = self.navigator.step(image, now, t)
         nav_ms = (time.perf_counter() - started) * 1e3
+        self.last_state = step.state
         twist = command_twist(step, self.settings.navigator.dt, self.settings.vehicle)
         return PilotStep(t, step, twist, image, nav_ms)
 

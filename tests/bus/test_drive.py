@@ -107,7 +107,11 @@ info.publish(convert.camera_info(CameraConfig(), 0.0))
 datum = convert.Datum()
 moves = 0
 t0 = time.monotonic()
-while moves < 30 and time.monotonic() - t0 < 120:
+while pubs["cam"].matched == 0 and time.monotonic() - t0 < 120:  # until drive listens
+    time.sleep(0.05)
+heard = []
+node.subscribe("/cmd_vel", "geometry_msgs/msg/Twist", lambda m: heard.append(m.linear.x))
+while (moves < 30 or len(heard) < 8) and time.monotonic() - t0 < 240:
     x, y, yaw, v = sim.truth.state[:4]
     pubs["fix"].publish(convert.navsat(x, y, obs.t, datum, 0.03))
     pubs["imu"].publish(convert.imu(yaw, obs.t, 0.01))
@@ -124,6 +128,7 @@ time.sleep(3)  # stay on the graph, publishing nothing
 @pytest.mark.slow
 def test_silent_sensors_bring_a_zero_command(tmp_path: Path, ros_domain: int) -> None:
     from adverbnav.bus.dds import Node
+    from adverbnav.bus.types import message
 
     plan = tmp_path / "plan.json"
     plan.write_text('{"legs": [{"terrain": ["asphalt road"], "speed": 1.0}]}')
@@ -137,13 +142,33 @@ def test_silent_sensors_bring_a_zero_command(tmp_path: Path, ros_domain: int) ->
         drive = _adverbnav("drive", "--plan", str(plan), "--out", str(tmp_path),
                            "--exit-on-silence", "2", log=tmp_path / "drive.log")  # fmt: skip
         env = {**os.environ, "PYTHONPATH": str(ROOT)}
-        robot = subprocess.run([sys.executable, "-c", WATCHED_ROBOT], env=env, timeout=300,
-                               capture_output=True, text=True)  # fmt: skip
-        silent_at = time.monotonic() - 3.0
-        assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
-    assert "silent now" in robot.stdout, robot.stderr
+        robot = subprocess.Popen([sys.executable, "-c", WATCHED_ROBOT], env=env,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+        try:
+            say = node.publisher("/adverbnav/instruction", "std_msgs/msg/String")
+            deadline = time.monotonic() + 240
+            while not any("sandy road" in e.get("detail", "") for e in events):
+                assert time.monotonic() < deadline, "the instruction on the bus was not taken"
+                if commands:  # the node is driving: tell it something new
+                    say.publish(message("std_msgs/msg/String", data="Slowly take the sandy road."))
+                time.sleep(0.5)
+            line = robot.stdout.readline()  # blocks until the robot stops publishing
+            silent_at = time.monotonic()
+            out, err = robot.communicate(timeout=300)
+            out = line + out
+            assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
+        finally:
+            for proc in (robot, drive):
+                if proc.poll() is None:
+                    proc.kill()
+                    proc.wait()
+    assert "silent now" in out, err
     moving = [v for t, v in commands if t < silent_at]
     after = [v for t, v in commands if t > silent_at + 0.6]
     assert moving and max(moving) > 0.0
     assert after and all(v == 0.0 for v in after)
     assert any(e["kind"] == "watchdog" and "silent" in e["detail"] for e in events)
+    replanned = [
+        e for e in events if e["kind"] == "plan" and "sandy road at 1.5 m/s" in e["detail"]
+    ]
+    assert replanned, events
