@@ -250,8 +250,7 @@ class DriveNode:
                     return "sensors silent"
                 continue
             msg, arrived = frame
-            with self._cond:
-                out = self.pilot.frame(msg)
+            out = self.pilot.frame(msg)  # listeners keep receiving while it steps
             if out is None:
                 if driving and self.pilot.held:
                     self.pub["cmd"].publish(zero_twist())

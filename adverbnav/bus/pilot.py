@@ -11,6 +11,7 @@ the mount (height, pitch, offsets) from the settings.
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -85,6 +86,7 @@ class Pilot:
         self._have_position = self._have_heading = False
         self.datum = self.settings.datum
         self.dropped: dict[str, int] = {}
+        self._lock = threading.Lock()
         self.held: str | None = None
         self.last_state: np.ndarray | None = None
         """The estimate of the last step (a new plan starts from it)."""
@@ -120,7 +122,12 @@ class Pilot:
         return self.navigator is not None
 
     def measurement(self, msg: Any, stream: str) -> bool:
-        """Queue one sensor message; False when it was dropped (stale, out of order, bad)."""
+        """Queue one sensor message; False when it was dropped (stale, out of order, bad).
+        Safe to call from a listener thread while ``frame`` steps."""
+        with self._lock:
+            return self._measurement(msg, stream)
+
+    def _measurement(self, msg: Any, stream: str) -> bool:
         try:
             t = stamp_seconds(msg.header.stamp)
             if not self.gate.accept(stream, t):
@@ -141,14 +148,17 @@ class Pilot:
     def frame(self, msg: Any) -> PilotStep | None:
         """Step on one camera frame; None when it was dropped or the pilot cannot step yet."""
         t = stamp_seconds(msg.header.stamp)
-        if not self.ready or not (self._have_position and self._have_heading):
-            return None
-        if not self.gate.accept("camera", t):
-            return None
-        self.held = None
-        if self.gate.last("odom") < t - self.settings.max_age_s:
-            self.held = "odometry silent"  # not acted on: the caller commands zero
-            return None
+        with self._lock:
+            if not self.ready or not (self._have_position and self._have_heading):
+                return None
+            if not self.gate.accept("camera", t):
+                return None
+            self.held = None
+            if self.gate.last("odom") < t - self.settings.max_age_s:
+                self.held = "odometry silent"  # not acted on: the caller commands zero
+                return None
+            now = sorted((m for m in self._pending if m.t <= t + 1e-9), key=lambda m: m.t)
+            self._pending = [m for m in self._pending if m.t > t + 1e-9]
         try:
             image = convert.image_from_msg(msg)
         except ValueError:
@@ -157,9 +167,6 @@ class Pilot:
         if image.shape[:2] != (self.camera.height, self.camera.width):
             self.dropped["camera"] = self.dropped.get("camera", 0) + 1
             return None
-        now = [m for m in self._pending if m.t <= t + 1e-9]
-        self._pending = [m for m in self._pending if m.t > t + 1e-9]
-        now.sort(key=lambda m: m.t)
         started = time.perf_counter()
         step = self.navigator.step(image, now, t)
         nav_ms = (time.perf_counter() - started) * 1e3
