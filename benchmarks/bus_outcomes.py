@@ -26,7 +26,7 @@ INSTRUCTIONS = {
 
 
 def _instruction(scenario: str) -> str:
-    from adverbnav.study import PAPER2_INSTRUCTION
+    from adverbnav.loop.study import PAPER2_INSTRUCTION
 
     return INSTRUCTIONS.get(scenario, PAPER2_INSTRUCTION)
 
@@ -88,12 +88,14 @@ def main(argv: list[str] | None = None) -> int:
             return f"{outcome} {r['time_s']:.1f} s {r['distance_m']:.0f} m"
 
         print(f"{seed:>6}  {text(a):<22}{text(b):<22}{b['frame_to_cmd_ms']:>16.1f}", flush=True)
+        if args.json:  # after every seed: a long sweep cut short keeps what it measured
+            args.json.write_text(
+                json.dumps({"scenario": args.scenario, "rows": rows}, indent=2) + "\n"
+            )
     same = sum(r["in_process"]["success"] == r["bus"]["success"] for r in rows)
     print(f"\nsame outcome: {same}/{len(rows)}; goals in-process "
           f"{sum(r['in_process']['success'] for r in rows)}, over the bus "
           f"{sum(r['bus']['success'] for r in rows)}")  # fmt: skip
-    if args.json:
-        args.json.write_text(json.dumps({"scenario": args.scenario, "rows": rows}, indent=2) + "\n")
     return 0
 
 
