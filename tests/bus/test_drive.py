@@ -172,3 +172,35 @@ def test_silent_sensors_bring_a_zero_command(tmp_path: Path, ros_domain: int) ->
         e for e in events if e["kind"] == "plan" and "sandy road at 1.5 m/s" in e["detail"]
     ]
     assert replanned, events
+
+
+@pytest.mark.slow
+def test_ctrl_c_brings_a_zero_command_and_a_run_folder(tmp_path: Path, ros_domain: int) -> None:
+    import signal
+
+    from adverbnav.bus.dds import Node
+
+    plan = tmp_path / "plan.json"
+    plan.write_text('{"legs": [{"terrain": ["asphalt road"], "speed": 1.0}]}')
+    commands: list[float] = []
+    with Node("observer") as node:
+        reader = node.subscribe("/cmd_vel", "geometry_msgs/msg/Twist",
+                                lambda m: commands.append(m.linear.x))  # fmt: skip
+        drive = _adverbnav("drive", "--plan", str(plan), "--out", str(tmp_path),
+                           "--segmenter", "oracle", log=tmp_path / "drive.log")  # fmt: skip
+        try:
+            deadline = time.monotonic() + 120
+            while not reader.get_matched_publications() and time.monotonic() < deadline:
+                time.sleep(0.1)
+            time.sleep(1.0)
+            drive.send_signal(signal.SIGINT)
+            code = drive.wait(timeout=60)
+            time.sleep(0.5)
+        finally:
+            if drive.poll() is None:
+                drive.kill()
+                drive.wait()
+    log = (tmp_path / "drive.log").read_text()
+    assert code == 1 and "Ended: interrupted" in log, log
+    assert commands and all(v == 0.0 for v in commands)
+    assert [p for p in tmp_path.iterdir() if p.name.startswith("drive-") and p.is_dir()]
