@@ -74,7 +74,7 @@ def _drive(args: argparse.Namespace) -> int:
     settings = DriveSettings(
         topics=_topics(args), camera_type=args.camera_type, pilot=_pilot_settings(args),
         ackermann=args.ackermann, max_time_s=args.max_time, exit_on_silence_s=args.exit_on_silence,
-        camera_info_timeout_s=args.camera_info_timeout,
+        camera_info_timeout_s=args.camera_info_timeout, watchdog_s=args.watchdog,
     )  # fmt: skip
     plan = _plan(args)
     if plan is not None:
@@ -197,6 +197,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     drive.add_argument("--ackermann", action="store_true", help="also publish Ackermann commands")
     drive.add_argument("--max-time", type=float, default=None,
                        help="end after this much robot time (s)")  # fmt: skip
+    drive.add_argument("--watchdog", type=float, default=0.5, metavar="S",
+                       help="zero command after this much sensor silence (s, default 0.5)")  # fmt: skip
     drive.add_argument("--camera-info-timeout", type=float, default=60.0, metavar="S",
                        help="longest wait for the first CameraInfo (s)")  # fmt: skip
     drive.add_argument("--exit-on-silence", type=float, default=None, metavar="S",

@@ -46,7 +46,8 @@ def test_short_road_over_the_bus_reaches_its_goal_and_replays(
     serve = _adverbnav("sim", "serve", "--bus", "ros2", "--scenario", "short_road", "--seed", "0",
                        "--out", str(tmp_path), log=tmp_path / "serve.log")  # fmt: skip
     drive = _adverbnav("drive", "--bus", "ros2", "--instruction", SHORT_ROAD, "--out", str(tmp_path),
-                       "--exit-on-silence", "3", "--foxglove", str(port), log=tmp_path / "drive.log")  # fmt: skip
+                       "--exit-on-silence", "3", "--foxglove", str(port), "--watchdog", "5",
+                       log=tmp_path / "drive.log")  # fmt: skip
     try:
         client = FoxgloveClient(port, timeout_s=120)
         client.subscribe(["/camera", "/cmd"], timeout_s=120)
