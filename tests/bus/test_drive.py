@@ -46,7 +46,8 @@ def test_short_road_over_the_bus_reaches_its_goal_and_replays(
     serve = _adverbnav("sim", "serve", "--bus", "ros2", "--scenario", "short_road", "--seed", "0",
                        "--out", str(tmp_path), log=tmp_path / "serve.log")  # fmt: skip
     drive = _adverbnav("drive", "--bus", "ros2", "--instruction", SHORT_ROAD, "--out", str(tmp_path),
-                       "--exit-on-silence", "3", "--foxglove", str(port), log=tmp_path / "drive.log")  # fmt: skip
+                       "--exit-on-silence", "3", "--foxglove", str(port), "--watchdog", "5",
+                       log=tmp_path / "drive.log")  # fmt: skip
     try:
         client = FoxgloveClient(port, timeout_s=120)
         client.subscribe(["/camera", "/cmd"], timeout_s=120)
@@ -107,7 +108,11 @@ info.publish(convert.camera_info(CameraConfig(), 0.0))
 datum = convert.Datum()
 moves = 0
 t0 = time.monotonic()
-while moves < 30 and time.monotonic() - t0 < 120:
+while pubs["cam"].matched == 0 and time.monotonic() - t0 < 120:  # until drive listens
+    time.sleep(0.05)
+heard = []
+node.subscribe("/cmd_vel", "geometry_msgs/msg/Twist", lambda m: heard.append(m.linear.x))
+while (moves < 30 or len(heard) < 8) and time.monotonic() - t0 < 240:
     x, y, yaw, v = sim.truth.state[:4]
     pubs["fix"].publish(convert.navsat(x, y, obs.t, datum, 0.03))
     pubs["imu"].publish(convert.imu(yaw, obs.t, 0.01))
@@ -124,6 +129,7 @@ time.sleep(3)  # stay on the graph, publishing nothing
 @pytest.mark.slow
 def test_silent_sensors_bring_a_zero_command(tmp_path: Path, ros_domain: int) -> None:
     from adverbnav.bus.dds import Node
+    from adverbnav.bus.types import message
 
     plan = tmp_path / "plan.json"
     plan.write_text('{"legs": [{"terrain": ["asphalt road"], "speed": 1.0}]}')
@@ -137,13 +143,65 @@ def test_silent_sensors_bring_a_zero_command(tmp_path: Path, ros_domain: int) ->
         drive = _adverbnav("drive", "--plan", str(plan), "--out", str(tmp_path),
                            "--exit-on-silence", "2", log=tmp_path / "drive.log")  # fmt: skip
         env = {**os.environ, "PYTHONPATH": str(ROOT)}
-        robot = subprocess.run([sys.executable, "-c", WATCHED_ROBOT], env=env, timeout=300,
-                               capture_output=True, text=True)  # fmt: skip
-        silent_at = time.monotonic() - 3.0
-        assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
-    assert "silent now" in robot.stdout, robot.stderr
+        robot = subprocess.Popen([sys.executable, "-c", WATCHED_ROBOT], env=env,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+        try:
+            say = node.publisher("/adverbnav/instruction", "std_msgs/msg/String")
+            deadline = time.monotonic() + 240
+            while not any("sandy road" in e.get("detail", "") for e in events):
+                assert time.monotonic() < deadline, "the instruction on the bus was not taken"
+                if commands:  # the node is driving: tell it something new
+                    say.publish(message("std_msgs/msg/String", data="Slowly take the sandy road."))
+                time.sleep(0.5)
+            line = robot.stdout.readline()  # blocks until the robot stops publishing
+            silent_at = time.monotonic()
+            out, err = robot.communicate(timeout=300)
+            out = line + out
+            assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
+        finally:
+            for proc in (robot, drive):
+                if proc.poll() is None:
+                    proc.kill()
+                    proc.wait()
+    assert "silent now" in out, err
     moving = [v for t, v in commands if t < silent_at]
     after = [v for t, v in commands if t > silent_at + 0.6]
     assert moving and max(moving) > 0.0
     assert after and all(v == 0.0 for v in after)
     assert any(e["kind"] == "watchdog" and "silent" in e["detail"] for e in events)
+    replanned = [
+        e for e in events if e["kind"] == "plan" and "sandy road at 1.5 m/s" in e["detail"]
+    ]
+    assert replanned, events
+
+
+@pytest.mark.slow
+def test_ctrl_c_brings_a_zero_command_and_a_run_folder(tmp_path: Path, ros_domain: int) -> None:
+    import signal
+
+    from adverbnav.bus.dds import Node
+
+    plan = tmp_path / "plan.json"
+    plan.write_text('{"legs": [{"terrain": ["asphalt road"], "speed": 1.0}]}')
+    commands: list[float] = []
+    with Node("observer") as node:
+        reader = node.subscribe("/cmd_vel", "geometry_msgs/msg/Twist",
+                                lambda m: commands.append(m.linear.x))  # fmt: skip
+        drive = _adverbnav("drive", "--plan", str(plan), "--out", str(tmp_path),
+                           "--segmenter", "oracle", log=tmp_path / "drive.log")  # fmt: skip
+        try:
+            deadline = time.monotonic() + 120
+            while not reader.get_matched_publications() and time.monotonic() < deadline:
+                time.sleep(0.1)
+            time.sleep(1.0)
+            drive.send_signal(signal.SIGINT)
+            code = drive.wait(timeout=60)
+            time.sleep(0.5)
+        finally:
+            if drive.poll() is None:
+                drive.kill()
+                drive.wait()
+    log = (tmp_path / "drive.log").read_text()
+    assert code == 1 and "Ended: interrupted" in log, log
+    assert commands and all(v == 0.0 for v in commands)
+    assert [p for p in tmp_path.iterdir() if p.name.startswith("drive-") and p.is_dir()]
