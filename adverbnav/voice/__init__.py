@@ -1,0 +1,10 @@
+"""Voice while driving: a keyword channel that brakes at once, a Whisper channel for the rest.
+
+    microphone / --say clips --chunks--> Listener --VAD--> speech runs
+        --> KeywordSpotter (pocketsphinx, first part of a run) --> stop (brake now, plan kept)
+        --> Whisper (worker thread, whole run) --> PlanEditor.amend --> new plan / resume / none
+
+Modules: ``noise`` (engine, wind and pink noise), ``vad`` (streaming Silero VAD), ``keywords``
+(safety-word spotting), ``amend`` (text heard while driving -> plan edits, with the safety
+check), ``listener`` (the two channels and their events), ``feed`` (clips at simulated times).
+"""

@@ -1,0 +1,274 @@
+"""Spoken changes of plan while driving: text heard on the move -> a new Plan, or a reason.
+
+    text --classify--> speed | terrain | landmark/turn | instruction | cancel | stop | resume
+         --edit the plan from the current leg on--> check_amendment --> Amendment
+
+What each kind changes (the legs already driven are never touched):
+
+- **speed** ("slower", "a bit faster", "half speed", "go slowly", "2 m/s"): the current leg gets
+  the new cap. A slower request scales the later legs by the same factor; a faster one leaves
+  them as the instruction asked (so nothing later becomes faster than what was said).
+- **terrain** ("take the gravel road", "get off the grass"): the current leg's preferred or
+  avoided terrains. A terrain asked for again is taken off the avoid list.
+- **landmark / turn** ("stop at the blue tent", "take the left road at the fork"): a stop ends
+  the plan at that landmark (later legs dropped); a turn ends the current leg at the landmark
+  and inserts a leg on the new terrain before the rest of the plan.
+- **instruction** (terrain plus a landmark or a speed, or "new plan ..."): replaces what is
+  left of the plan.
+- **cancel** ("cancel that", "never mind"): back to the plan before the last amendment.
+
+Anything else, or a request that contradicts itself ("faster, no, slower"), is not applied and
+the Amendment says why. Every applied edit passes ``check_amendment`` (one place, so the
+parser's plan checks can be called from it once they exist).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from adverbnav.errors import InstructionError
+from adverbnav.language.adverbs import SpeedLexicon
+from adverbnav.language.rules import RulesParser
+from adverbnav.plan import Leg, Plan
+
+__all__ = ["Amendment", "PlanEditor", "check_amendment"]
+
+STOP_WORDS = ("stop", "halt", "wait", "whoa")
+RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
+_FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
+_CANCEL = re.compile(
+    r"^(?:no,?\s+)?(?:cancel(?:\s+that)?|undo(?:\s+that)?|never\s*mind|scratch\s+that|forget\s+(?:it|that))$"
+)
+_SLOWER = re.compile(r"\b(slower|slow down|slowly|half speed|less fast|ease off)\b")
+_FASTER = re.compile(r"\b(faster|speed up|quicker|more quickly|hurry)\b")
+_HALF = re.compile(r"\bhalf\s+(?:the\s+)?speed\b")
+_NEW_PLAN = re.compile(r"^(?:new plan|change of plan|instead)\b")
+_STOP_AT = re.compile(r"\b(?:stop|halt|park)\s+(?:at|when|by|near|once|after|before|in front of)\b")
+
+
+def _words(text: str) -> str:
+    """Lower case, punctuation to spaces, whitespace squeezed."""
+    return " ".join(re.sub(r"[^\w'/ ]+", " ", text.lower()).split())
+
+
+def _only(text: str, phrases: tuple[str, ...]) -> bool:
+    """True when ``text`` is one of ``phrases`` (repeated or with filler words around it)."""
+    alternatives = "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
+    return re.fullmatch(rf"(?:(?:{_FILLER}|{alternatives})\s*)+", text) is not None and any(
+        re.search(rf"\b{re.escape(p)}\b", text) for p in phrases
+    )
+
+
+@dataclass(frozen=True)
+class Amendment:
+    """What one utterance heard while driving did to the plan."""
+
+    text: str
+    """What was heard."""
+    kind: str
+    """speed, terrain, landmark, instruction, cancel, stop, resume, or none."""
+    applied: bool
+    """True when the plan (or the stop/resume state) changed."""
+    plan: Plan
+    """The plan from now on (the old one when nothing was applied)."""
+    leg_index: int
+    """Index in ``plan`` of the leg being driven after the change."""
+    readback: str
+    """One sentence for the person: what changed, or why nothing did."""
+    reason: str | None = None
+    """Why it was not applied; None when it was."""
+
+
+def check_amendment(before: Plan, after: Plan, leg_index: int, direction: str | None) -> str | None:
+    """The safety rules every amended plan must pass; a reason when it breaks one, else None.
+
+    A slower request may not make any leg from ``leg_index`` on faster than it was; no leg may
+    prefer a terrain it is told to avoid. The parser's own plan checks belong here too.
+    """
+    for i, leg in enumerate(after.legs):
+        clash = set(leg.terrain) & set(leg.avoid)
+        if clash:
+            return f"leg {i + 1} would both prefer and avoid {', '.join(sorted(clash))}"
+    if direction == "slower":
+        old = before.legs[leg_index:]
+        new = after.legs[leg_index:]
+        for i, (a, b) in enumerate(zip(old, new, strict=False)):
+            if b.speed > a.speed + 1e-9:
+                return (
+                    f"leg {leg_index + i + 1} would get faster ({b.speed:.2f} > {a.speed:.2f} m/s)"
+                )
+    return None
+
+
+@dataclass
+class PlanEditor:
+    """Holds the plan being driven and applies spoken amendments to it, with an undo history."""
+
+    plan: Plan
+    leg_index: int = 0
+    parser: RulesParser = field(default_factory=RulesParser)
+    history: list[tuple[Plan, int]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.lexicon: SpeedLexicon = self.parser.lexicon
+
+    @property
+    def leg(self) -> Leg:
+        return self.plan.legs[self.leg_index]
+
+    def amend(self, text: str) -> Amendment:
+        """Interpret ``text`` against the current leg; apply it when it is clear and safe."""
+        said = _words(text)
+        if not said:
+            return self._reject(text, "none", "nothing was heard")
+        if _CANCEL.fullmatch(said):
+            return self._cancel(text)
+        if _only(said, STOP_WORDS):
+            return Amendment(text, "stop", True, self.plan, self.leg_index, "Stopping.")
+        if _only(said, RESUME_PHRASES):
+            return Amendment(text, "resume", True, self.plan, self.leg_index, "Carrying on.")
+        slower, faster = bool(_SLOWER.search(said)), bool(_FASTER.search(said))
+        if slower and faster:
+            return self._reject(text, "speed", "it asks both for slower and for faster")
+        try:
+            heard = self.parser.parse(said)
+        except InstructionError:
+            heard = None
+        half = _HALF.search(said) is not None
+        if heard is None and not half:
+            return self._reject(text, "none", "it names no speed, terrain or landmark")
+        first = heard.legs[0] if heard else None
+        has_until = heard is not None and any(leg.until for leg in heard.legs)
+        has_terrain = heard is not None and any(leg.terrain or leg.avoid for leg in heard.legs)
+        speed_said = half or self.lexicon.find(said, current=self.leg.speed) is not None
+        if heard is not None and (
+            _NEW_PLAN.match(said) or (first.terrain and (first.until or (speed_said and has_until)))
+        ):
+            return self._instruction(text, heard)
+        if has_until:
+            return self._landmark(text, said, heard)
+        if has_terrain:
+            return self._terrain(text, said, heard)
+        return self._speed(text, said, half)
+
+    # -- kinds -------------------------------------------------------------------------------
+    def _speed(self, text: str, said: str, half: bool) -> Amendment:
+        now = self.leg.speed
+        if half:
+            new = now * 0.5
+        else:
+            mention = self.lexicon.find(said, current=now)
+            if mention is None:
+                return self._reject(text, "speed", "no speed was heard in it")
+            new = mention.speed
+        direction = "slower" if new < now - 1e-9 else "faster" if new > now + 1e-9 else None
+        if direction is None:
+            return self._reject(text, "speed", f"the speed is already {now:.1f} m/s")
+        factor = new / now
+        legs = list(self.plan.legs)
+        adverb = "half speed" if half else _words(text)
+        legs[self.leg_index] = self.leg.model_copy(update={"speed": new, "adverb": adverb})
+        if direction == "slower":
+            for i in range(self.leg_index + 1, len(legs)):
+                legs[i] = legs[i].model_copy(update={"speed": legs[i].speed * factor})
+        return self._apply(
+            text,
+            "speed",
+            Plan(legs=legs),
+            self.leg_index,
+            direction,
+            f"Speed {now:.1f} -> {new:.1f} m/s"
+            + (" from now on." if direction == "slower" else " on this leg."),
+        )
+
+    def _terrain(self, text: str, said: str, heard: Plan) -> Amendment:
+        said_leg = heard.legs[0]
+        terrain = said_leg.terrain or [t for t in self.leg.terrain if t not in said_leg.avoid]
+        avoid = [a for a in self.leg.avoid if a not in said_leg.terrain] + [
+            a for a in said_leg.avoid if a not in self.leg.avoid
+        ]
+        update: dict[str, object] = {"terrain": terrain, "avoid": avoid}
+        direction = None
+        if self.lexicon.find(said, current=self.leg.speed) is not None:
+            update["speed"] = (
+                min(said_leg.speed, self.leg.speed) if _SLOWER.search(said) else said_leg.speed
+            )
+            update["adverb"] = said_leg.adverb
+            direction = "slower" if update["speed"] < self.leg.speed else None
+        legs = list(self.plan.legs)
+        legs[self.leg_index] = self.leg.model_copy(update=update)
+        where = " or ".join(terrain) if terrain else "any terrain"
+        avoiding = f", avoiding {' and '.join(avoid)}" if avoid else ""
+        return self._apply(
+            text,
+            "terrain",
+            Plan(legs=legs),
+            self.leg_index,
+            direction,
+            f"Now on {where}{avoiding}.",
+        )
+
+    def _landmark(self, text: str, said: str, heard: Plan) -> Amendment:
+        legs = list(self.plan.legs)
+        leg = self.leg
+        if _STOP_AT.search(said) and len(heard.legs) == 1:
+            mark = heard.legs[0].until
+            legs = legs[: self.leg_index] + [leg.model_copy(update={"until": mark})]
+            readback = f"Stopping at '{mark}'."
+        elif len(heard.legs) == 2 and heard.legs[0].until and heard.legs[1].terrain:
+            mark, then = heard.legs[0].until, heard.legs[1]
+            turn = leg.model_copy(
+                update={
+                    "terrain": then.terrain,
+                    "avoid": [a for a in leg.avoid if a not in then.terrain] + list(then.avoid),
+                    "until": leg.until,
+                }
+            )
+            legs = (
+                legs[: self.leg_index]
+                + [leg.model_copy(update={"until": mark}), turn]
+                + legs[self.leg_index + 1 :]
+            )
+            readback = f"At '{mark}' take {' or '.join(then.terrain)}."
+        else:
+            return self._reject(text, "landmark", "it is not clear what to do at the landmark")
+        return self._apply(text, "landmark", Plan(legs=legs), self.leg_index, None, readback)
+
+    def _instruction(self, text: str, heard: Plan) -> Amendment:
+        legs = list(self.plan.legs[: self.leg_index]) + list(heard.legs)
+        readback = (
+            "New plan: " + "; ".join(leg.readback(i + 1) for i, leg in enumerate(heard.legs)) + "."
+        )
+        return self._apply(text, "instruction", Plan(legs=legs), self.leg_index, None, readback)
+
+    def _cancel(self, text: str) -> Amendment:
+        if not self.history:
+            return self._reject(text, "cancel", "there is no amendment to cancel")
+        plan, index = self.history.pop()
+        self.plan, self.leg_index = plan, min(index, len(plan.legs) - 1)
+        return Amendment(
+            text, "cancel", True, self.plan, self.leg_index, "Cancelled the last change."
+        )
+
+    # -- helpers -----------------------------------------------------------------------------
+    def _apply(
+        self, text: str, kind: str, plan: Plan, index: int, direction: str | None, readback: str
+    ) -> Amendment:
+        problem = check_amendment(self.plan, plan, index, direction)
+        if problem is not None:
+            return self._reject(text, kind, problem)
+        self.history.append((self.plan, self.leg_index))
+        self.plan, self.leg_index = plan, index
+        return Amendment(text, kind, True, plan, index, readback)
+
+    def _reject(self, text: str, kind: str, reason: str) -> Amendment:
+        return Amendment(
+            text,
+            kind,
+            False,
+            self.plan,
+            self.leg_index,
+            f"Not changed: '{text.strip()}' - {reason}.",
+            reason,
+        )

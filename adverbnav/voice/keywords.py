@@ -1,0 +1,99 @@
+"""The keyword channel: pocketsphinx keyphrase spotting of the safety words, in 20 ms chunks.
+
+A stop word has to brake the car within a few hundred milliseconds, so this channel never
+waits for Whisper. pocketsphinx (the en-us acoustic model and dictionary inside its wheel)
+searches for each word with its own detection threshold, from the start of a speech run (the
+listener hands over a short pre-roll) for ``search_s``. A spotted word only brakes when it was
+said as a command: alone, the speech run short (``max_command_s``) and followed by a short
+pause (``pause_s``). Keyphrase spotting on its own fires on the first word of much ordinary
+talk; the pause rule keeps sentences ("the shop on the way home") from stopping the car and
+costs about ``pause_s`` of latency.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from adverbnav.errors import DependencyNotInstalled
+
+__all__ = ["DEFAULT_KEYWORDS", "KeywordSettings", "KeywordSpotter"]
+
+DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-20, "whoa": 1e-10}
+"""Safety words and their keyphrase thresholds (lower fires more readily)."""
+
+
+@dataclass(frozen=True)
+class KeywordSettings:
+    """Which words stop the car and how eagerly each is spotted."""
+
+    keywords: dict[str, float] = field(default_factory=lambda: dict(DEFAULT_KEYWORDS))
+    """Word -> pocketsphinx keyphrase threshold."""
+    search_s: float = 1.2
+    """How long after a speech run starts the words are searched for (s)."""
+    max_command_s: float = 0.9
+    """A speech run longer than this is talk, not a command (s)."""
+    pause_s: float = 0.1
+    """Silence after the word that confirms it was said alone (s)."""
+
+
+def _decoder(keywords: dict[str, float]) -> Any:
+    try:
+        from pocketsphinx import Decoder
+    except ImportError:
+        raise DependencyNotInstalled("pocketsphinx", "voice") from None
+    with tempfile.NamedTemporaryFile("w", suffix=".kws", delete=False) as f:
+        for word, threshold in keywords.items():
+            f.write(f"{word} /{threshold:g}/\n")
+        path = f.name
+    try:
+        return Decoder(kws=path, lm=None, loglevel="FATAL")
+    finally:
+        os.unlink(path)
+
+
+class KeywordSpotter:
+    """``start(preroll)`` at a speech start, then ``feed(chunk) -> word or None`` per chunk."""
+
+    def __init__(self, settings: KeywordSettings | None = None) -> None:
+        self.settings = settings or KeywordSettings()
+        self._decoder = _decoder(self.settings.keywords)
+        self._active = False
+        self._fed_s = 0.0
+
+    @property
+    def active(self) -> bool:
+        return self._active
+
+    def start(self, preroll: np.ndarray | None = None) -> str | None:
+        """Begin a search (ending any running one); the pre-roll is searched at once."""
+        self.stop()
+        self._decoder.start_utt()
+        self._active, self._fed_s = True, 0.0
+        return self.feed(preroll) if preroll is not None and preroll.size else None
+
+    def feed(self, chunk: np.ndarray) -> str | None:
+        """Search 16 kHz float32 samples; the word spotted, or None. Ends after ``search_s``."""
+        if not self._active:
+            return None
+        pcm = (np.clip(chunk, -1.0, 1.0) * 32767.0).astype(np.int16)
+        for i in range(0, pcm.size, 320):
+            self._decoder.process_raw(pcm[i : i + 320].tobytes(), False, False)
+            self._fed_s += min(320, pcm.size - i) / 16_000
+            hyp = self._decoder.hyp()
+            if hyp is not None and hyp.hypstr.strip():
+                self.stop()
+                return hyp.hypstr.split()[0]
+            if self._fed_s >= self.settings.search_s:
+                self.stop()
+                return None
+        return None
+
+    def stop(self) -> None:
+        if self._active:
+            self._decoder.end_utt()
+            self._active = False

@@ -1,0 +1,293 @@
+"""The always-on listener: a keyword channel that brakes at once, a Whisper channel for the rest.
+
+    audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
+                                      --(whole run, on its end)----> Whisper worker thread
+                                                                     --> PlanEditor --> result
+
+``feed(chunk, t_end)`` takes audio as it arrives (``t_end``: stream time of the chunk's last
+sample, in simulated or wall seconds) and returns at once with the keyword hits; it never waits
+for Whisper. The worker transcribes each speech run in its own thread and interprets it
+against the plan. ``due(t)`` hands over the results whose processing is over by stream time
+``t``: in a simulation the stream clock is simulated time, so a result is applied only once
+as much simulated time has passed as the transcription took on the wall clock (``due`` waits
+for the worker when the simulation runs ahead of it). Every utterance is also a ``VoiceEvent``.
+"""
+
+from __future__ import annotations
+
+import queue
+import re
+import threading
+import time
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from adverbnav.errors import AdverbnavError
+from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
+from adverbnav.voice.amend import STOP_WORDS, Amendment, PlanEditor
+from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
+from adverbnav.voice.vad import StreamingVad, VadSettings
+
+__all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceEvent"]
+
+_CONDITIONAL_STOP = re.compile(
+    rf"^(?:{'|'.join(STOP_WORDS)})\s+(?:at|when|by|near|once|after|before|in front of)\b"
+)
+
+
+@dataclass(frozen=True)
+class ListenerSettings:
+    """How the listener splits the stream between its two channels."""
+
+    keywords: KeywordSettings = field(default_factory=KeywordSettings)
+    vad: VadSettings = field(default_factory=VadSettings)
+    asr: AsrSettings = field(default_factory=lambda: AsrSettings(beam_size=1))
+    """Whisper settings of the plan channel (greedy decoding: a change of plan is short)."""
+    preroll_s: float = 0.3
+    """Audio before the detected speech start handed to both channels (s)."""
+    max_utterance_s: float = 8.0
+    """A speech run longer than this is cut and sent to Whisper (s)."""
+
+
+@dataclass(frozen=True)
+class KeywordHit:
+    """A safety word spotted: the stream time of the chunk it ended in, and processing (s)."""
+
+    word: str
+    t: float
+    processing_s: float
+
+
+@dataclass(frozen=True)
+class Utterance:
+    """One speech run understood by the Whisper channel and what it did to the plan."""
+
+    start: float
+    end: float
+    text: str
+    amendment: Amendment | None
+    action: str
+    """amend, stop, resume, release (a conditional stop word: brake released), none."""
+    processing_s: float
+    keyword: str | None
+
+
+@dataclass(frozen=True)
+class VoiceEvent:
+    """A line of the run's voice log: what was heard, by which channel, and what it did."""
+
+    kind: str
+    """speech_start, speech_end, keyword, utterance."""
+    t: float
+    channel: str
+    text: str = ""
+    action: str = ""
+    readback: str = ""
+    speech_end: float | None = None
+    processing_s: float | None = None
+
+
+@dataclass
+class _Job:
+    samples: np.ndarray
+    start: float
+    end: float
+    keyword: str | None
+    submitted: float = field(default_factory=time.perf_counter)
+    result: Utterance | None = None
+    done: threading.Event = field(default_factory=threading.Event)
+
+
+class Listener:
+    """Always-on listener over one stream; ``feed`` audio, ``due`` results, ``close`` at the end."""
+
+    def __init__(self, editor: PlanEditor, settings: ListenerSettings | None = None) -> None:
+        self.settings = settings or ListenerSettings()
+        self.editor = editor
+        self.events: list[VoiceEvent] = []
+        self._spotter = KeywordSpotter(self.settings.keywords)
+        self._vad = StreamingVad(self.settings.vad)
+        keep = int((self.settings.preroll_s + self.settings.max_utterance_s + 1.0) * SAMPLE_RATE)
+        self._recent: deque[np.ndarray] = deque()
+        self._recent_n = 0
+        self._keep = keep
+        self._t = 0.0
+        self._vad_zero: float | None = None
+        """Stream time of the VAD's first sample (it counts samples from there)."""
+        self._speech_start: float | None = None
+        self._keyword: str | None = None
+        self._candidate: str | None = None
+        self._jobs: list[_Job] = []
+        self._queue: queue.Queue[_Job | None] = queue.Queue()
+        self._lock = threading.Lock()
+        self._transcriber = shared_transcriber(self.settings.asr)
+        self._worker = threading.Thread(target=self._work, daemon=True)
+        self._worker.start()
+
+    # -- audio thread ------------------------------------------------------------------------
+    def feed(self, chunk: np.ndarray, t_end: float) -> list[KeywordHit]:
+        """Take one chunk of 16 kHz float32 audio ending at stream time ``t_end`` (s)."""
+        began = time.perf_counter()
+        chunk = np.asarray(chunk, np.float32).reshape(-1)
+        self._remember(chunk)
+        self._t = t_end
+        offset = t_end - chunk.size / SAMPLE_RATE
+        if self._vad_zero is None:
+            self._vad_zero = offset
+        vad_t0 = self._vad_zero
+        hits: list[KeywordHit] = []
+        for edge in self._vad.feed(chunk):
+            t = edge.t + vad_t0
+            if edge.kind == "start":
+                self._speech_start, self._keyword = t, None
+                self.events.append(VoiceEvent("speech_start", t, "vad"))
+                self._candidate = self._spotter.start(self._since(t - self.settings.preroll_s))
+            elif self._speech_start is not None:
+                self._confirm(hits, began)
+                self._end_run(t, submit=edge.kind == "end")
+        if self._spotter.active and self._speech_start is not None:
+            self._candidate = self._spotter.feed(chunk) or self._candidate
+        if self._speech_start is not None:
+            self._confirm(hits, began)
+        if (
+            self._speech_start is not None
+            and t_end - self._speech_start > self.settings.max_utterance_s
+        ):
+            self._end_run(t_end, submit=True)
+            self._speech_start = t_end
+        return hits
+
+    def _confirm(self, hits: list[KeywordHit], began: float) -> None:
+        """Brake on a spotted word once it proves to be said alone: a pause, a short run."""
+        word, ks = self._candidate, self.settings.keywords
+        if word is None or self._speech_start is None:
+            return
+        silence = self._vad.silence_s if self._vad.in_speech else ks.pause_s
+        spoken = self._t - silence - self._speech_start
+        if spoken > ks.max_command_s:
+            self._candidate = None
+        elif silence >= ks.pause_s:
+            self._candidate = None
+            hits.append(self._hit(word, began))
+
+    def _hit(self, word: str, began: float) -> KeywordHit:
+        hit = KeywordHit(word, self._t, time.perf_counter() - began)
+        self._keyword = word
+        self.events.append(
+            VoiceEvent("keyword", self._t, "keyword", word, "stop", processing_s=hit.processing_s)
+        )
+        return hit
+
+    def _end_run(self, t: float, submit: bool) -> None:
+        start = self._speech_start
+        self._speech_start = None
+        self._spotter.stop()
+        self.events.append(VoiceEvent("speech_end", t, "vad", speech_end=t))
+        if submit and start is not None:
+            samples = self._since(start - self.settings.preroll_s, t + 0.1)
+            job = _Job(samples, start, t, self._keyword)
+            with self._lock:
+                self._jobs.append(job)
+            self._queue.put(job)
+
+    def _remember(self, chunk: np.ndarray) -> None:
+        self._recent.append(chunk)
+        self._recent_n += chunk.size
+        while self._recent and self._recent_n - self._recent[0].size >= self._keep:
+            self._recent_n -= self._recent.popleft().size
+
+    def _since(self, t0: float, t1: float | None = None) -> np.ndarray:
+        audio = np.concatenate(list(self._recent)) if self._recent else np.zeros(0, np.float32)
+        first_t = self._t - audio.size / SAMPLE_RATE
+        i0 = max(int(round((t0 - first_t) * SAMPLE_RATE)), 0)
+        i1 = audio.size if t1 is None else min(int(round((t1 - first_t) * SAMPLE_RATE)), audio.size)
+        return audio[i0:i1]
+
+    # -- Whisper channel ---------------------------------------------------------------------
+    def _work(self) -> None:
+        while True:
+            job = self._queue.get()
+            if job is None:
+                return
+            job.result = self._understand(job)
+            job.done.set()
+
+    def _understand(self, job: _Job) -> Utterance:
+        try:
+            text = self._transcriber.transcribe(job.samples, "heard while driving").text
+        except AdverbnavError:
+            text = ""
+        said = " ".join(re.sub(r"[^\w' ]+", " ", text.lower()).split())
+        processing = time.perf_counter() - job.submitted
+        if not said:
+            return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
+        with self._lock:
+            amendment = self.editor.amend(text)
+        if amendment.kind == "stop":
+            action = "stop"
+        elif amendment.kind == "resume":
+            action = "resume"
+        elif amendment.applied:
+            action = "release" if job.keyword and _CONDITIONAL_STOP.match(said) else "amend"
+        else:
+            action = "none"
+        processing = time.perf_counter() - job.submitted
+        return Utterance(job.start, job.end, text, amendment, action, processing, job.keyword)
+
+    def due(self, t: float, wait: bool = True) -> list[Utterance]:
+        """Results whose processing ended by stream time ``t``, in the order spoken.
+
+        With ``wait``, a job whose end of speech plus the wall time spent on it so far has passed
+        ``t`` is waited for, so the stream clock never runs ahead of the transcription.
+        """
+        ready: list[Utterance] = []
+        with self._lock:
+            jobs = list(self._jobs)
+        for job in jobs:
+            if not job.done.is_set():
+                if not wait or job.end + (time.perf_counter() - job.submitted) >= t:
+                    break
+                job.done.wait()
+            result = job.result
+            if result is None or job.end + result.processing_s > t:
+                break
+            ready.append(result)
+            with self._lock:
+                self._jobs.remove(job)
+            amendment = result.amendment
+            self.events.append(
+                VoiceEvent(
+                    "utterance",
+                    job.end + result.processing_s,
+                    "whisper",
+                    result.text,
+                    result.action,
+                    amendment.readback if amendment else "",
+                    speech_end=job.end,
+                    processing_s=result.processing_s,
+                )
+            )
+        return ready
+
+    def flush(self, t: float) -> None:
+        """End a speech run still open at the end of the stream (it goes to Whisper)."""
+        if self._speech_start is not None:
+            self._end_run(t, submit=True)
+
+    def pending(self) -> int:
+        with self._lock:
+            return len(self._jobs)
+
+    def close(self) -> None:
+        """Stop the worker thread (results not yet taken are dropped)."""
+        self._queue.put(None)
+        self._worker.join(timeout=30.0)
+        self._spotter.stop()
+
+
+def event_dict(event: VoiceEvent) -> dict[str, Any]:
+    """A VoiceEvent as a plain dict for events.json."""
+    return {"source": "voice", **{k: v for k, v in event.__dict__.items() if v not in (None, "")}}
