@@ -132,7 +132,7 @@ class PlanEditor:
         if slower and faster:
             return self._reject(text, "speed", "it asks both for slower and for faster")
         try:
-            heard = self.parser.parse(said)
+            heard = self.parser.parse(text)
         except InstructionError:
             heard = None
         half = _HALF.search(said) is not None
