@@ -13,7 +13,7 @@ import json
 import sys
 from collections.abc import Sequence
 
-from adverbnav.errors import AdverbnavError
+from adverbnav.errors import AdverbnavError, ConfigError
 
 __all__ = ["main"]
 
@@ -57,6 +57,7 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
     config = RunConfig(
         scenario=args.scenario, seed=args.seed, segmenter=args.segmenter,
         max_time_s=args.max_time, video=not args.no_video, progress=sys.stderr.isatty(),
+        voice=_voice_config(args),
     )  # fmt: skip
     try:
         result = run_closed_loop(plan, config, Path(args.out))
@@ -77,11 +78,37 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
             f"  leg {leg['leg']}: cap {leg['speed_cap']:.2f} m/s, top true speed {top} m/s "
             f"(from {SETTLE_S:.0f} s into the leg), {leg['time_s']:.1f} s"
         )
+    for line in _voice_lines(summary.get("voice")):
+        print(line)
     step = summary["timings"].get("navigator", {})
     if step:
         print(f"  navigator step: median {step['median_ms']:.1f} ms")
     print(f"Run folder: {result.folder}")
     return 0 if summary["success"] else 1
+
+
+def _voice_config(args: argparse.Namespace):
+    say, listen = getattr(args, "say", []), getattr(args, "listen", False)
+    if not say and not listen:
+        return None
+    if say and listen:
+        raise ConfigError("Give either --say clips or --listen, not both.")
+    from adverbnav.voice.drive import VoiceConfig
+    from adverbnav.voice.feed import parse_say
+
+    return VoiceConfig(say=tuple(parse_say(spec) for spec in say), listen=listen)
+
+
+def _voice_lines(voice: dict | None) -> list[str]:
+    if not voice:
+        return []
+    lines = []
+    for stop in voice["stops"]:
+        late = "" if stop["latency_s"] is None else f", {stop['latency_s']:.2f} s after the word"
+        lines.append(f"  voice stop ('{stop['word']}') at {stop['command_t']:.1f} s{late}")
+    for heard in voice["amendments"]:
+        lines.append(f'  heard at {heard["t"]:.1f} s: "{heard["text"]}" -> {heard["readback"]}')
+    return lines
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -156,6 +183,11 @@ def _drive_options(cmd: argparse.ArgumentParser, scenario: str | None) -> None:
     )
     cmd.add_argument("--no-video", action="store_true", help="skip the camera video")
     cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
+    cmd.add_argument(
+        "--say", action="append", default=[], metavar="T:FILE",
+        help="feed an audio clip to the listener at simulated time T (repeatable)",
+    )  # fmt: skip
+    cmd.add_argument("--listen", action="store_true", help="listen to the microphone while driving")
     from adverbnav.language.commands import add_asr_options, add_llm_options
 
     add_llm_options(cmd)

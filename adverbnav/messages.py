@@ -66,6 +66,8 @@ class Status(StrEnum):
     DRIVING = "driving"
     STOPPING = "stopping"
     STOPPED = "stopped"
+    HELD = "held"
+    """Braking or standing on a spoken stop, the plan kept; ``release`` drives on."""
     FAILED = "failed"
 
 

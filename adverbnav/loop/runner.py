@@ -67,6 +67,8 @@ class RunConfig:
     """Show a progress bar."""
     navigator: NavigatorSettings = field(default_factory=NavigatorSettings)
     """Navigator settings."""
+    voice: Any = None
+    """A ``voice.drive.VoiceConfig`` to listen while driving (``--say``, ``--listen``); None: deaf."""
 
 
 @dataclass
@@ -101,17 +103,23 @@ def run_closed_loop(
     bar = progress_bar(config.progress)
     task = bar.add_task(Path(config.scenario).stem, total=steps)
     bar.start()
+    voice = _voice(config, plan)
     try:
         for _ in range(steps):
             if oracle:
                 seg.provide_truth(sim.truth.labels, names, GROUPS)
+            if voice is not None:
+                voice.before_step(nav, obs.t, float(recorder.rows[-1][4]) if recorder.rows else 0.0)
             started = time.perf_counter()
             step = nav.step(obs.image, obs.measurements, obs.t)
             nav_ms = (time.perf_counter() - started) * 1e3
             obs, sim_events = sim.step(step.command.array(), config.dt)
-            recorder.record(obs, sim, step, sim_events, nav_ms, plan.legs[step.leg].speed)
+            recorder.record(obs, sim, step, sim_events, nav_ms, nav.plan.legs[step.leg].speed)
             bar.advance(task)
             if sim.done or nav.finished:
+                break
+            if _voice_done(voice, nav, obs.t):
+                stop_reason = "held by voice"
                 break
         else:
             stop_reason = "time limit"
@@ -121,13 +129,36 @@ def run_closed_loop(
         bar.stop()
         if segmenter is None:
             seg.close()
-    summary = recorder.summary(plan, sim, nav, interrupted, stop_reason)
+        if voice is not None:
+            voice.finish(nav, obs.t)
+            voice.close()
+    summary = recorder.summary(nav.plan, sim, nav, interrupted, stop_reason)
+    if voice is not None:
+        recorder.events.extend(voice.events())
+        summary["voice"] = voice.summary(nav)
     folder = None
     if out_dir is not None:
         folder = recorder.write(Path(out_dir), plan, sim, summary)
     if interrupted:
         raise _Interrupted(RunResult(summary, folder))
     return RunResult(summary, folder)
+
+
+def _voice(config: RunConfig, plan: Plan) -> Any:
+    if config.voice is None:
+        return None
+    from adverbnav.voice.drive import VoiceLoop
+
+    return VoiceLoop(config.voice, plan, config.seed)
+
+
+def _voice_done(voice: Any, nav: Navigator, t: float) -> bool:
+    """A run held by voice ends once the car stands and nothing more is to be said."""
+    from adverbnav.messages import Status
+
+    if voice is None or nav.status is not Status.HELD or voice.config.listen:
+        return False
+    return t > voice.schedule.end_s() + 3.0 and voice.listener.pending() == 0
 
 
 class _Interrupted(KeyboardInterrupt):

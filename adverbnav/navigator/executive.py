@@ -217,6 +217,37 @@ class Navigator:
         self._u = np.asarray(solution.u, dtype=float)
         return self._result(cap, path_world[-1].copy(), pooled.class_map, queries, events, timings)
 
+    # ------------------------------------------------------------------ voice
+    def hold(self) -> bool:
+        """Brake at once and stand, the plan kept (a spoken stop); False when not driving."""
+        if self.status is not Status.DRIVING:
+            return False
+        self.status = Status.HELD
+        self._u = np.array([-self.vehicle.params.max_brake, 0.0])
+        return True
+
+    def release(self) -> bool:
+        """Drive on after ``hold``; False when the navigator was not held."""
+        if self.status is not Status.HELD:
+            return False
+        self.status = Status.DRIVING
+        self._lost_since = None
+        return True
+
+    def brake_command(self) -> Command:
+        """The command a hold sends (full brake, steering held), before the next frame."""
+        return Command(-self.vehicle.params.max_brake, 0.0)
+
+    def amend(self, plan: Plan, leg_index: int) -> None:
+        """Drive ``plan`` from leg ``leg_index`` on (a spoken change of plan); a new landmark
+        for the current leg starts its sighting afresh."""
+        before = self.leg
+        self.plan = plan
+        self.leg_index = min(max(leg_index, 0), len(plan.legs) - 1)
+        if self.leg.until != before.until:
+            self.landmarks.reset()
+        self._fallback = []
+
     # ------------------------------------------------------------------ perception
     def _segment(self, image: np.ndarray, queries: list[str]) -> tuple[np.ndarray, str | None]:
         """(scores, None), or (empty, the reason) when the segmenter fails or answers badly."""

@@ -18,7 +18,7 @@ from adverbnav.errors import AudioError
 from adverbnav.language.speech import SAMPLE_RATE, load_audio
 from adverbnav.voice.noise import car_noise
 
-__all__ = ["AudioSchedule", "SaidClip", "parse_say"]
+__all__ = ["CHUNK_S", "AudioSchedule", "SaidClip", "parse_say", "speech_end"]
 
 CHUNK_S = 0.02
 """Length of one chunk handed to the listener (s): what a microphone driver delivers."""
@@ -31,6 +31,15 @@ class SaidClip:
     t: float
     path: Path
     samples: np.ndarray
+    speech_end_s: float | None = None
+    """Where the speech ends in the clip (s), for latencies measured from the end of a word."""
+
+
+def speech_end(samples: np.ndarray) -> float:
+    """Time of the last sample louder than 2 % of the clip's 10 ms envelope peak (s)."""
+    env = np.convolve(np.abs(samples), np.ones(160) / 160, mode="same")
+    loud = np.flatnonzero(env > 0.02 * float(env.max())) if env.size else np.zeros(0, int)
+    return float(loud[-1]) / SAMPLE_RATE if loud.size else 0.0
 
 
 def parse_say(spec: str) -> SaidClip:
@@ -45,7 +54,8 @@ def parse_say(spec: str) -> SaidClip:
             f"--say '{spec}' is not TIME:FILE; give the simulated time in seconds and an audio "
             "file, e.g. --say 12.5:stop.wav."
         )
-    return SaidClip(t, Path(tail), load_audio(tail))
+    samples = load_audio(tail)
+    return SaidClip(t, Path(tail), samples, speech_end(samples))
 
 
 class AudioSchedule:

@@ -1,0 +1,157 @@
+"""The listener inside a closed-loop run: audio in as simulated time passes, actions out.
+
+Before each control step at simulated time ``t`` the run loop calls ``before_step``: the audio
+of the last control period goes to the listener in 20 ms chunks (from the ``--say`` schedule,
+or from the microphone with ``--listen``); a spotted stop word holds the navigator at once
+(a safe stop, the plan kept); the Whisper channel's results that are due change the plan,
+release a hold ("carry on", or a conditional "stop at the tent") or hold it (a stop heard only
+by Whisper). Each stop gets its latency: from the end of the word (known for ``--say`` clips)
+to the control step that sent the brake, processing included.
+"""
+
+from __future__ import annotations
+
+import queue
+from dataclasses import dataclass, field
+from itertools import pairwise
+from typing import Any
+
+import numpy as np
+
+from adverbnav.language.speech import SAMPLE_RATE
+from adverbnav.messages import Status
+from adverbnav.voice.amend import PlanEditor
+from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
+from adverbnav.voice.listener import Listener, ListenerSettings, event_dict
+
+__all__ = ["MicrophoneFeed", "VoiceConfig", "VoiceLoop"]
+
+
+@dataclass(frozen=True)
+class VoiceConfig:
+    """Where the run's audio comes from."""
+
+    say: tuple[SaidClip, ...] = ()
+    """Clips put into the stream at their simulated times (``--say T:FILE``)."""
+    listen: bool = False
+    """Take the audio from the microphone instead (``--listen``)."""
+    noise_rms: float | None = 0.01
+    """RMS of the car's own noise under ``say`` clips; None for silence."""
+    settings: ListenerSettings = field(default_factory=ListenerSettings)
+
+
+class MicrophoneFeed:
+    """The default input device as a queue of 20 ms blocks (sounddevice)."""
+
+    def __init__(self) -> None:
+        from adverbnav.language.speech import _sounddevice
+
+        sd = _sounddevice()
+        self._blocks: queue.Queue[np.ndarray] = queue.Queue()
+        self._stream = sd.InputStream(
+            samplerate=SAMPLE_RATE, channels=1, dtype="float32",
+            blocksize=int(CHUNK_S * SAMPLE_RATE),
+            callback=lambda data, *_: self._blocks.put(data[:, 0].copy()),
+        )  # fmt: skip
+        self._stream.start()
+
+    def take(self) -> np.ndarray:
+        """Everything recorded since the last call."""
+        blocks = []
+        while not self._blocks.empty():
+            blocks.append(self._blocks.get_nowait())
+        return np.concatenate(blocks) if blocks else np.zeros(0, np.float32)
+
+    def close(self) -> None:
+        self._stream.stop()
+        self._stream.close()
+
+
+class VoiceLoop:
+    """Feeds the listener during a run and applies what it hears to the navigator."""
+
+    def __init__(self, config: VoiceConfig, plan: Any, seed: int = 0) -> None:
+        self.config = config
+        self.editor = PlanEditor(plan)
+        self.listener = Listener(self.editor, config.settings)
+        self.schedule = AudioSchedule(list(config.say), seed=seed, noise_rms=config.noise_rms)
+        self.mic = MicrophoneFeed() if config.listen else None
+        self.stops: list[dict[str, Any]] = []
+        self.amendments: list[dict[str, Any]] = []
+        self._t = 0.0
+        self._ends = [c.t + c.speech_end_s for c in config.say if c.speech_end_s is not None]
+
+    def before_step(self, nav: Any, t: float, speed_mps: float) -> None:
+        """Feed audio up to ``t`` and act on what was heard, before the step at ``t``."""
+        self.editor.leg_index = nav.leg_index
+        if self.mic is not None:
+            audio = self.mic.take()
+            chunks = [audio] if audio.size else []
+            ends = [t]
+        else:
+            n = max(int(round((t - self._t) / CHUNK_S)), 0)
+            edges = [self._t + i * CHUNK_S for i in range(n + 1)]
+            chunks = [self.schedule.chunk(a, b, speed_mps) for a, b in pairwise(edges)]
+            ends = edges[1:]
+        for chunk, end in zip(chunks, ends, strict=False):
+            for hit in self.listener.feed(chunk, end):
+                if nav.hold():
+                    self.stops.append(
+                        self._stop_record(hit.word, hit.t, hit.processing_s, t, speed_mps)
+                    )
+        self._t = max(self._t, t)
+        for result in self.listener.due(t):
+            self._act(nav, result, t)
+
+    def _act(self, nav: Any, result: Any, t: float) -> None:
+        amendment = result.amendment
+        if result.action == "stop" and nav.hold():
+            self.stops.append(
+                self._stop_record("whisper", result.end, result.processing_s, t, None)
+            )
+        elif result.action in ("resume", "release"):
+            nav.release()
+        if amendment is not None and amendment.applied and result.action in ("amend", "release"):
+            nav.amend(amendment.plan, amendment.leg_index)
+        self.amendments.append(
+            {
+                "t": t, "text": result.text, "action": result.action,
+                "kind": amendment.kind if amendment else None,
+                "applied": bool(amendment and amendment.applied),
+                "readback": amendment.readback if amendment else "",
+                "speech_end": result.end, "latency_s": t - result.end,
+            }
+        )  # fmt: skip
+
+    def _stop_record(
+        self, word: str, heard_t: float, processing_s: float, t: float, speed: float | None
+    ) -> dict[str, Any]:
+        ends = [e for e in self._ends if e <= heard_t + 1e-9]
+        word_end = ends[-1] if ends else None
+        command_t = max(t, heard_t + processing_s)
+        return {
+            "word": word, "heard_t": heard_t, "command_t": command_t, "speed_mps": speed,
+            "word_end": word_end, "latency_s": None if word_end is None else command_t - word_end,
+        }  # fmt: skip
+
+    def finish(self, nav: Any, t: float) -> None:
+        """Hand the last speech run to Whisper and apply what is due by ``t``."""
+        self.listener.flush(t)
+        for result in self.listener.due(t, wait=False):
+            self._act(nav, result, t)
+
+    def events(self) -> list[dict[str, Any]]:
+        return [event_dict(e) for e in self.listener.events]
+
+    def summary(self, nav: Any) -> dict[str, Any]:
+        return {
+            "stops": self.stops,
+            "amendments": self.amendments,
+            "held_at_end": nav.status is Status.HELD,
+            "final_plan": self.editor.plan.to_dict(),
+        }
+
+    def close(self) -> None:
+        self.listener.close()
+        if self.mic is not None:
+            self.mic.close()
