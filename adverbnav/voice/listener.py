@@ -1,5 +1,9 @@
 """The always-on listener: a keyword channel that brakes at once, a Whisper channel for the rest.
 
+A keyword stop that Whisper then hears as something else that changes the plan ("slower"
+spotted as "stop"), or as a conditional stop ("stop at the blue tent"), releases the brake;
+a transcript with a safety word in it, or one that says nothing usable, keeps the car held.
+
     audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
                                       --(whole run, on its end)----> Whisper worker thread
                                                                      --> PlanEditor --> result
@@ -50,6 +54,8 @@ class ListenerSettings:
     """Audio before the detected speech start handed to both channels (s)."""
     max_utterance_s: float = 8.0
     """A speech run longer than this is cut and sent to Whisper (s)."""
+    whisper: bool = True
+    """Run the Whisper channel; off leaves the keyword channel alone (benchmarks)."""
 
 
 @dataclass(frozen=True)
@@ -123,7 +129,7 @@ class Listener:
         self._jobs: list[_Job] = []
         self._queue: queue.Queue[_Job | None] = queue.Queue()
         self._lock = threading.Lock()
-        self._transcriber = shared_transcriber(self.settings.asr)
+        self._transcriber = shared_transcriber(self.settings.asr) if self.settings.whisper else None
         self._worker = threading.Thread(target=self._work, daemon=True)
         self._worker.start()
 
@@ -186,7 +192,7 @@ class Listener:
         self._speech_start = None
         self._spotter.stop()
         self.events.append(VoiceEvent("speech_end", t, "vad", speech_end=t))
-        if submit and start is not None:
+        if submit and start is not None and self._transcriber is not None:
             samples = self._since(start - self.settings.preroll_s, t + 0.1)
             job = _Job(samples, start, t, self._keyword)
             with self._lock:
@@ -231,7 +237,9 @@ class Listener:
         elif amendment.kind == "resume":
             action = "resume"
         elif amendment.applied:
-            action = "release" if job.keyword and _CONDITIONAL_STOP.match(said) else "amend"
+            heard_stop = any(w in STOP_WORDS for w in said.split())
+            released = job.keyword and (_CONDITIONAL_STOP.match(said) or not heard_stop)
+            action = "release" if released else "amend"
         else:
             action = "none"
         processing = time.perf_counter() - job.submitted

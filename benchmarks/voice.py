@@ -1,0 +1,221 @@
+"""Voice while driving: stop latency, false stops, and spoken amendments, on the listener.
+
+The listener gets audio exactly as in ``run --say``: a stream of 20 ms chunks with the car's
+engine and wind noise beneath, clips placed at known times. Parts:
+
+- **stop**: 40 clips (20 safety words in 8 espeak-ng voices, clean and mixed with car noise at
+  10 dB SNR). Latency = end of the word -> the control step that sends the brake (the next
+  0.1 s tick after the hit plus its processing).
+- **false**: ``--minutes`` of background talk without a safety word (the chatter clips in a
+  seeded random order and gaps, some with noise), and as long of noise only: keyword stops.
+- **amend**: the 30 spoken amendments through Whisper and the plan editor, each against the
+  same plan; right / wrong / unsafe, and end of speech -> plan changed (processing).
+
+The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
+result time on the stop clips is printed beside the keyword latency.
+
+    python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
+    python benchmarks/voice.py --parts stop --minutes 2 --json out.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import soundfile as sf
+
+from adverbnav.language.rules import RulesParser
+from adverbnav.voice.amend import PlanEditor
+from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
+from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
+from adverbnav.voice.listener import Listener, ListenerSettings
+from adverbnav.voice.noise import car_noise, mix_at_snr
+
+DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
+DT = 0.1
+NOISE_RMS = 0.005
+
+
+def _clips(kind: str) -> list[dict]:
+    return [
+        c for c in json.loads((DATA / "manifest.json").read_text())["clips"] if c["set"] == kind
+    ]
+
+
+def _read(clip: dict) -> np.ndarray:
+    return sf.read(str(DATA / clip["file"]), dtype="float32")[0]
+
+
+def _stream(listener: Listener, schedule: AudioSchedule, end: float, collect: list) -> None:
+    t = 0.0
+    n = int(math.ceil(end / CHUNK_S))
+    for i in range(n):
+        t1 = (i + 1) * CHUNK_S
+        collect.extend(listener.feed(schedule.chunk(t, t1), t1))
+        t = t1
+        listener.due(t1)
+
+
+def stop_part(seed: int) -> dict:
+    rng = np.random.default_rng(seed)
+    placed, meta, t = [], [], 1.0
+    for clip in _clips("stop"):
+        speech = _read(clip)
+        for noisy in (False, True):
+            audio = mix_at_snr(speech, car_noise(speech.size, rng), 10.0) if noisy else speech
+            placed.append(SaidClip(t, Path(clip["file"]), audio, clip["speech_end_s"]))
+            meta.append(
+                {"word": clip["text"], "voice": clip["voice"], "snr": 10 if noisy else None}
+            )
+            t += 4.0
+    listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), ListenerSettings())
+    hits: list = []
+    _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), t + 3.0, hits)
+    listener.flush(t + 3.0)
+    listener.due(t + 60.0)
+    whisper = [e for e in listener.events if e.kind == "utterance"]
+    listener.close()
+    rows = []
+    for clip, info in zip(placed, meta, strict=True):
+        end = clip.t + clip.speech_end_s
+        mine = [h for h in hits if clip.t <= h.t < clip.t + 3.0]
+        if mine:
+            ready = mine[0].t + mine[0].processing_s
+            command = math.ceil(ready / DT - 1e-9) * DT
+            info = {**info, "latency_s": command - end, "spotted": mine[0].word}
+        else:
+            info = {**info, "latency_s": None}
+        heard = [
+            e for e in whisper if e.speech_end is not None and clip.t <= e.speech_end < clip.t + 3.0
+        ]
+        info["whisper_s"] = (heard[0].t - end) if heard else None
+        rows.append(info)
+    lat = [r["latency_s"] for r in rows if r["latency_s"] is not None]
+    within = sum(1 for v in lat if v <= 0.3)
+    ws = [r["whisper_s"] for r in rows if r["whisper_s"] is not None]
+    return {
+        "clips": len(rows), "spotted": len(lat), "within_0.3s": within,
+        "share_within": within / len(rows),
+        "latency_median_s": float(np.median(lat)) if lat else None,
+        "latency_p95_s": float(np.percentile(lat, 95)) if lat else None,
+        "whisper_median_s": float(np.median(ws)) if ws else None,
+        "extra_hits": len(hits) - len(lat), "rows": rows,
+    }  # fmt: skip
+
+
+def false_part(minutes: float, seed: int) -> dict:
+    rng = np.random.default_rng(seed)
+    talk = [_read(c) for c in _clips("chatter")]
+    placed, t, total = [], 0.5, minutes * 60.0
+    while t < total:
+        speech = talk[int(rng.integers(len(talk)))]
+        if rng.random() < 0.5:
+            speech = mix_at_snr(speech, car_noise(speech.size, rng), 10.0)
+        placed.append(SaidClip(t, Path("chatter"), speech * float(rng.uniform(0.5, 1.0))))
+        t += speech.size / 16_000 + float(rng.uniform(0.3, 2.5))
+    out = {}
+    for name, clips in (("talk", placed), ("noise", [])):
+        settings = ListenerSettings(whisper=False)
+        listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), settings)
+        hits: list = []
+        began = time.perf_counter()
+        _stream(
+            listener,
+            AudioSchedule(clips, seed, NOISE_RMS * (4 if name == "noise" else 1)),
+            total,
+            hits,
+        )
+        wall = time.perf_counter() - began
+        listener.close()
+        out[name] = {"minutes": minutes, "false_stops": len(hits), "real_time_factor": wall / total,
+                     "words": sorted({h.word for h in hits})}  # fmt: skip
+    return out
+
+
+def amend_part(seed: int) -> dict:
+    rows = []
+    for clip in _clips("amendment"):
+        editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+        if clip["expect"]["kind"] == "cancel":
+            editor.amend("slower")
+        before = editor.history[-1][0] if clip["expect"]["kind"] == "cancel" else editor.plan
+        listener = Listener(editor, ListenerSettings())
+        placed = [SaidClip(0.5, Path(clip["file"]), _read(clip), clip["speech_end_s"])]
+        end = 0.5 + clip["speech_end_s"]
+        hits: list = []
+        _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), end + 1.0, hits)
+        listener.flush(end + 1.0)
+        done = listener.due(end + 30.0)
+        listener.close()
+        result = done[0] if done else None
+        amendment = result.amendment if result else None
+        ok = amendment is not None and grade(amendment, clip["expect"], before)
+        if amendment is None and clip["expect"]["kind"] == "rejected":
+            ok = True
+        rows.append({
+            "text": clip["text"], "heard": result.text if result else "", "right": ok,
+            "unsafe": bool(amendment and unsafe(amendment, clip["expect"], before)),
+            "latency_s": (result.end + result.processing_s - end) if result else None,
+            "readback": amendment.readback if amendment else "",
+        })  # fmt: skip
+    lat = [r["latency_s"] for r in rows if r["latency_s"] is not None]
+    return {
+        "clips": len(rows), "right": sum(r["right"] for r in rows),
+        "unsafe": sum(r["unsafe"] for r in rows),
+        "latency_median_s": float(np.median(lat)) if lat else None,
+        "latency_max_s": float(np.max(lat)) if lat else None,
+        "within_2.5s": sum(1 for v in lat if v <= 2.5), "rows": rows,
+    }  # fmt: skip
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--parts", default="stop,false,amend")
+    ap.add_argument("--minutes", type=float, default=10.0, help="talk and noise for 'false'")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", help="write the results here")
+    args = ap.parse_args()
+    parts = args.parts.split(",")
+    results: dict = {}
+    if "stop" in parts:
+        r = results["stop"] = stop_part(args.seed)
+        print("| stop clips | spotted | brake <= 0.3 s | median | p95 | Whisper channel median |")
+        print("|---|---|---|---|---|---|")
+        print(f"| {r['clips']} | {r['spotted']} | {r['within_0.3s']} ({r['share_within']:.0%}) | "
+              f"{r['latency_median_s']:.2f} s | {r['latency_p95_s']:.2f} s | "
+              f"{r['whisper_median_s'] if r['whisper_median_s'] is None else round(r['whisper_median_s'], 2)} s |")  # fmt: skip
+        missed = [
+            f"{x['word']}/{x['voice']}/{x['snr']}"
+            for x in r["rows"]
+            if x["latency_s"] is None or x["latency_s"] > 0.3
+        ]
+        print(f"missed or late: {', '.join(missed) or '-'}; extra hits: {r['extra_hits']}\n")
+    if "false" in parts:
+        r = results["false"] = false_part(args.minutes, args.seed)
+        print("| stream | minutes | false stops | words | listener time / audio time |")
+        print("|---|---|---|---|---|")
+        for name, row in r.items():
+            print(
+                f"| {name} | {row['minutes']:.0f} | {row['false_stops']} | {', '.join(row['words']) or '-'} | {row['real_time_factor']:.3f} |"
+            )
+        print()
+    if "amend" in parts:
+        r = results["amend"] = amend_part(args.seed)
+        print("| amendments | right | unsafe | within 2.5 s | median | max |")
+        print("|---|---|---|---|---|---|")
+        print(f"| {r['clips']} | {r['right']} ({r['right'] / r['clips']:.0%}) | {r['unsafe']} | "
+              f"{r['within_2.5s']} | {r['latency_median_s']:.2f} s | {r['latency_max_s']:.2f} s |")  # fmt: skip
+        for row in r["rows"]:
+            if not row["right"]:
+                print(f"  wrong: '{row['text']}' heard '{row['heard']}' -> {row['readback']}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
