@@ -75,3 +75,11 @@ def test_unknown_study_variant_exits_2_before_any_run(tmp_path):
     assert out.returncode == 2
     assert "Unknown study variant 'fast'" in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "t.json").exists()
+
+
+@pytest.mark.parametrize("spec", ["stop.wav", "x:stop.wav"])
+def test_a_bad_say_option_exits_2_before_any_run(tmp_path, spec):
+    out = run("run", "--scenario", "short_road", "--instruction", "drive on the road",
+              f"--say={spec}", "--out", str(tmp_path))  # fmt: skip
+    assert out.returncode == 2 and "TIME:FILE" in out.stderr and "Traceback" not in out.stderr
+    assert list(tmp_path.iterdir()) == []

@@ -23,7 +23,7 @@ from adverbnav.errors import DependencyNotInstalled
 
 __all__ = ["DEFAULT_KEYWORDS", "KeywordSettings", "KeywordSpotter"]
 
-DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-20, "whoa": 1e-10}
+DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-15, "whoa": 1e-5}
 """Safety words and their keyphrase thresholds (lower fires more readily)."""
 
 

@@ -37,6 +37,9 @@ from adverbnav.voice.vad import StreamingVad, VadSettings
 
 __all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceEvent"]
 
+BIAS = ("slower", "faster", "half speed", "a bit", "cancel that", "never mind", "carry on",
+        "metres per second", "left road", "right road", "fork", "dirt road", "gravel road")  # fmt: skip
+"""Words of spoken amendments added to Whisper's prompt."""
 _CONDITIONAL_STOP = re.compile(
     rf"^(?:{'|'.join(STOP_WORDS)})\s+(?:at|when|by|near|once|after|before|in front of)\b"
 )
@@ -48,8 +51,9 @@ class ListenerSettings:
 
     keywords: KeywordSettings = field(default_factory=KeywordSettings)
     vad: VadSettings = field(default_factory=VadSettings)
-    asr: AsrSettings = field(default_factory=lambda: AsrSettings(beam_size=1))
-    """Whisper settings of the plan channel (greedy decoding: a change of plan is short)."""
+    asr: AsrSettings = field(default_factory=lambda: AsrSettings(beam_size=1, bias_words=BIAS))
+    """Whisper settings of the plan channel: greedy decoding (a change of plan is short), the
+    prompt primed with the words of amendments too."""
     preroll_s: float = 0.3
     """Audio before the detected speech start handed to both channels (s)."""
     max_utterance_s: float = 8.0
