@@ -23,7 +23,7 @@ from adverbnav.errors import DependencyNotInstalled
 
 __all__ = ["DEFAULT_KEYWORDS", "KeywordSettings", "KeywordSpotter"]
 
-DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-15, "whoa": 1e-5}
+DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-12, "whoa": 1e-3}
 """Safety words and their keyphrase thresholds (lower fires more readily)."""
 
 
@@ -35,7 +35,7 @@ class KeywordSettings:
     """Word -> pocketsphinx keyphrase threshold."""
     search_s: float = 1.2
     """How long after a speech run starts the words are searched for (s)."""
-    max_command_s: float = 0.9
+    max_command_s: float = 0.7
     """A speech run longer than this is talk, not a command (s)."""
     pause_s: float = 0.1
     """Silence after the word that confirms it was said alone (s)."""

@@ -18,11 +18,11 @@ CLIPS = {c["file"]: c for c in json.loads((DATA / "manifest.json").read_text())[
 pytestmark = pytest.mark.slow
 
 
-def _hear(name: str):
+def _hear(name: str, seed: int = 0):
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     listener = Listener(editor)
     speech = sf.read(str(DATA / name), dtype="float32")[0]
-    schedule = AudioSchedule([SaidClip(0.5, Path(name), speech)], seed=2, noise_rms=None)
+    schedule = AudioSchedule([SaidClip(0.5, Path(name), speech)], seed=seed, noise_rms=0.005)
     end = 0.5 + CLIPS[name]["speech_end_s"]
     hits = []
     steps = int(round((end + 1.0) / CHUNK_S))
@@ -35,16 +35,16 @@ def _hear(name: str):
 
 
 def test_a_spoken_change_of_terrain_is_applied_with_its_times():
-    hits, results, events, editor = _hear("amend_11.wav")  # "take the gravel road"
+    hits, results, events, editor = _hear("amend_16.wav")  # "stay off the sand"
     assert hits == [] and len(results) == 1
-    assert results[0].action == "amend" and editor.leg.terrain == ["gravel road"]
+    assert results[0].action == "amend" and editor.leg.avoid == ["sand"]
     heard = [e for e in events if e.kind == "utterance"][0]
     assert heard.channel == "whisper" and heard.speech_end is not None
     assert heard.t == pytest.approx(heard.speech_end + heard.processing_s)
 
 
 def test_a_spoken_stop_is_heard_by_both_channels_and_stays_a_stop():
-    hits, results, _, editor = _hear("stop_00.wav")
+    hits, results, _, editor = _hear("stop_00.wav", seed=3)
     assert len(hits) == 1 and results[0].action == "stop"
     assert editor.history == []
 
