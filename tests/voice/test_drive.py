@@ -5,8 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from adverbnav.language.rules import RulesParser
 from adverbnav.control.vehicle import Vehicle
+from adverbnav.language.rules import RulesParser
 from adverbnav.loop.runner import RunConfig, run_closed_loop
 from adverbnav.voice.drive import VoiceConfig
 from adverbnav.voice.feed import parse_say
