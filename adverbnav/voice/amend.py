@@ -43,6 +43,7 @@ _CANCEL = re.compile(
 _SLOWER = re.compile(r"\b(slower|slow down|slowly|half speed|less fast|ease off)\b")
 _FASTER = re.compile(r"\b(faster|speed up|quicker|more quickly|hurry)\b")
 _HALF = re.compile(r"\bhalf\s+(?:the\s+)?speed\b")
+_SLOW_IT = re.compile(r"\bslow\s+it(?:\s+down)?\b")
 _NEW_PLAN = re.compile(r"^(?:new plan|change of plan|instead)\b")
 _STOP_AT = re.compile(r"\b(?:stop|halt|park)\s+(?:at|when|by|near|once|after|before|in front of)\b")
 
@@ -119,7 +120,8 @@ class PlanEditor:
 
     def amend(self, text: str) -> Amendment:
         """Interpret ``text`` against the current leg; apply it when it is clear and safe."""
-        said = _words(text)
+        said = _SLOW_IT.sub("slow down", _words(text))
+        spoken = _SLOW_IT.sub("slow down", text.lower())
         if not said:
             return self._reject(text, "none", "nothing was heard")
         if _CANCEL.fullmatch(said):
@@ -132,7 +134,7 @@ class PlanEditor:
         if slower and faster:
             return self._reject(text, "speed", "it asks both for slower and for faster")
         try:
-            heard = self.parser.parse(text)
+            heard = self.parser.parse(spoken)
         except InstructionError:
             heard = None
         half = _HALF.search(said) is not None

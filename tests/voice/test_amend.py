@@ -64,3 +64,9 @@ def test_amending_on_a_later_leg_leaves_the_driven_legs_alone():
     result = editor.amend("drive slowly on the dirt road until you see the water tower")
     assert result.plan.legs[0] == editor.history[-1][0].legs[0]
     assert result.plan.legs[1].terrain == ["dirt road"] and result.leg_index == 1
+
+
+def test_slow_it_down_is_a_slower_request():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    result = editor.amend("Slow it.")
+    assert result.applied and result.kind == "speed" and result.plan.legs[0].speed < 3.0
