@@ -27,9 +27,9 @@ CONTEXT = 64
 class VadSettings:
     """When speech is taken to start and end."""
 
-    on: float = 0.5
+    on: float = 0.3
     """Speech probability at which a speech run starts."""
-    off: float = 0.35
+    off: float = 0.2
     """Probability below which a window counts as silence."""
     min_silence_s: float = 0.35
     """Silence this long ends a speech run (s)."""
