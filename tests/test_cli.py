@@ -112,3 +112,11 @@ def test_parse_auto_without_a_model_is_the_rules_parser():
     assert out.returncode == 0, out.stderr
     plan = json.loads(out.stdout)
     assert plan["legs"][0]["terrain"] == ["grass"] and plan["warnings"] == ["ignored 'maybe'"]
+
+
+@pytest.mark.parametrize("spec", ["stop.wav", "x:stop.wav"])
+def test_a_bad_say_option_exits_2_before_any_run(tmp_path, spec):
+    out = run("run", "--scenario", "short_road", "--instruction", "drive on the road",
+              f"--say={spec}", "--out", str(tmp_path))  # fmt: skip
+    assert out.returncode == 2 and "TIME:FILE" in out.stderr and "Traceback" not in out.stderr
+    assert list(tmp_path.iterdir()) == []
