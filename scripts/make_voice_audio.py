@@ -74,7 +74,7 @@ AMENDMENTS = [
     ("stop when you see the red barn", {"kind": "landmark", "stop_at": "red barn"}),
     (
         "take the left road at the fork",
-        {"kind": "landmark", "then_terrain": "left road", "at": "fork"},
+        {"kind": "landmark", "then_terrain": "road", "turn": "left", "at": "fork"},
     ),
     (
         "after the bridge take the sandy road",

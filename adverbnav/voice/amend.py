@@ -18,8 +18,8 @@ What each kind changes (the legs already driven are never touched):
 - **cancel** ("cancel that", "never mind"): back to the plan before the last amendment.
 
 Anything else, or a request that contradicts itself ("faster, no, slower"), is not applied and
-the Amendment says why. Every applied edit passes ``check_amendment`` (one place, so the
-parser's plan checks can be called from it once they exist).
+the Amendment says why. Every applied edit passes ``check_amendment``, which applies the
+plan rules of ``language.safety`` (maximum speed, visible landmarks, avoided terrain).
 """
 
 from __future__ import annotations
@@ -28,8 +28,9 @@ import re
 from dataclasses import dataclass, field
 
 from adverbnav.errors import InstructionError
-from adverbnav.language.adverbs import SpeedLexicon
+from adverbnav.language.adverbs import DEFAULT_MAX_SPEED, SpeedLexicon
 from adverbnav.language.rules import RulesParser
+from adverbnav.language.safety import is_landmark_phrase
 from adverbnav.plan import Leg, Plan
 
 __all__ = ["Amendment", "PlanEditor", "check_amendment"]
@@ -81,16 +82,30 @@ class Amendment:
     """Why it was not applied; None when it was."""
 
 
-def check_amendment(before: Plan, after: Plan, leg_index: int, direction: str | None) -> str | None:
+def check_amendment(
+    before: Plan,
+    after: Plan,
+    leg_index: int,
+    direction: str | None,
+    max_speed: float = DEFAULT_MAX_SPEED,
+) -> str | None:
     """The safety rules every amended plan must pass; a reason when it breaks one, else None.
 
-    A slower request may not make any leg from ``leg_index`` on faster than it was; no leg may
-    prefer a terrain it is told to avoid. The parser's own plan checks belong here too.
+    The plan rules of ``language.safety`` (no leg above the robot's ``max_speed``, every
+    landmark a thing the robot can see, nothing preferred that is avoided); and a slower
+    request may not make any leg from ``leg_index`` on faster than it was.
     """
     for i, leg in enumerate(after.legs):
         clash = set(leg.terrain) & set(leg.avoid)
         if clash:
             return f"leg {i + 1} would both prefer and avoid {', '.join(sorted(clash))}"
+        if leg.speed > max_speed + 1e-9:
+            return (
+                f"leg {i + 1} would go {leg.speed:.2f} m/s, above the robot's maximum of "
+                f"{max_speed:g} m/s"
+            )
+        if leg.until is not None and not is_landmark_phrase(leg.until):
+            return f"'{leg.until}' is not something the robot can see, so leg {i + 1} could not end"
     if direction == "slower":
         old = before.legs[leg_index:]
         new = after.legs[leg_index:]
@@ -222,6 +237,7 @@ class PlanEditor:
             mark, then = heard.legs[0].until, heard.legs[1]
             turn = leg.model_copy(
                 update={
+                    "turn": then.turn,
                     "terrain": then.terrain,
                     "avoid": [a for a in leg.avoid if a not in then.terrain] + list(then.avoid),
                     "until": leg.until,
@@ -257,7 +273,7 @@ class PlanEditor:
     def _apply(
         self, text: str, kind: str, plan: Plan, index: int, direction: str | None, readback: str
     ) -> Amendment:
-        problem = check_amendment(self.plan, plan, index, direction)
+        problem = check_amendment(self.plan, plan, index, direction, self.parser.config.max_speed)
         if problem is not None:
             return self._reject(text, kind, problem)
         self.history.append((self.plan, self.leg_index))

@@ -2,7 +2,7 @@
 
 An expectation (from ``tests/data/voice/manifest.json``) names the kind and what must hold
 after the change: ``speed`` (within 5 %), ``speed_min``/``speed_max``, ``terrain`` (preferred
-first), ``avoid``, ``stop_at`` (the last leg's landmark), ``then_terrain`` + ``at`` (a turn).
+first), ``avoid``, ``stop_at`` (the last leg's landmark), ``then_terrain`` + ``at`` (+ ``turn``: left/right) for a change at a landmark.
 ``rejected`` expects nothing applied, ``cancel`` the undo of the change before. ``unsafe``
 says whether an applied change made the robot faster than asked or prefer what it was told to
 avoid: the error that must never happen.
@@ -52,6 +52,7 @@ def grade(amendment: Amendment, expect: dict[str, Any], before: Plan) -> bool:
             leg.until == expect["at"]
             and bool(nxt)
             and nxt[0].terrain[:1] == [expect["then_terrain"]]
+            and nxt[0].turn == expect.get("turn")
         )
     return all(checks)
 

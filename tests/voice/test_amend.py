@@ -70,3 +70,18 @@ def test_slow_it_down_is_a_slower_request():
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     result = editor.amend("Slow it.")
     assert result.applied and result.kind == "speed" and result.plan.legs[0].speed < 3.0
+
+
+def test_an_amendment_above_the_robots_maximum_speed_is_not_applied():
+    plan = RulesParser().parse("drive fast on the asphalt road")
+    too_fast = plan.model_copy(update={"legs": [plan.legs[0].model_copy(update={"speed": 5.0})]})
+    assert "maximum of 4 m/s" in check_amendment(plan, too_fast, 0, None)
+    assert check_amendment(plan, too_fast, 0, None, max_speed=6.0) is None
+
+
+def test_the_amendment_check_refuses_a_landmark_that_cannot_be_seen():
+    plan = RulesParser().parse("drive slowly on the gravel road until the red barn")
+    unseeable = plan.model_copy(
+        update={"legs": [plan.legs[0].model_copy(update={"until": "nearby"})]}
+    )
+    assert "not something the robot can see" in check_amendment(plan, unseeable, 0, None)
