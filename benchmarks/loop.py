@@ -1,19 +1,27 @@
-"""Closed-loop step time, stage by stage, at 320x240.
+"""Closed-loop step time, stage by stage, at 320x240, beside the previous release.
 
-    python benchmarks/loop.py [--steps 300] [--segmenter lseg-mini] [--scenario paper_study2] [--json FILE]
+    python benchmarks/loop.py [--steps 300] [--segmenter lseg-mini] [--scenario paper_study2]
+                              [--previous DIR] [--rounds 2] [--json FILE]
 
 Drives the paper's instruction in the scenario and times each stage of every step: the
 simulator (render + plant), segmentation, post-processing, the landmark (with its look-alike
 check), the bird's-eye grid, the MHE and the NMPC; ``step_median_ms`` is the whole step
-(simulator + navigator). Target: <= 25 ms on 2 cores, so a 10 Hz loop runs at least four
-times faster than real time.
+(simulator + navigator). Target: <= 13 ms on 2 cores, half the previous release's.
+
+``--previous DIR``: a checkout of the previous release (``git worktree add DIR 2b8ba0a``).
+Its own ``benchmarks/loop.py`` and this one then run in turn, ``--rounds`` times each, as
+subprocesses with their own code on PYTHONPATH, so both see the same machine load; the table
+holds the median of each stage over the rounds and the ratio previous / this.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -32,7 +40,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenario", default="paper_study2")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--previous", type=Path, help="checkout of the previous release")
+    ap.add_argument("--rounds", type=int, default=2, help="runs of each release (--previous)")
     args = ap.parse_args(argv)
+    if args.previous is not None:
+        return _compare(args)
 
     from adverbnav.sim import CLASSES, GROUPS, Sim
 
@@ -82,9 +94,53 @@ def main(argv: list[str] | None = None) -> int:
         result[f"{name}_median_ms"] = med
         print(f"{name:<14}{med:>11.2f}{p95:>9.2f}")
     result["step_median_ms"] = result.pop("step_median_ms")
-    print(f"\nstep_median_ms = {result['step_median_ms']:.2f} (target <= 25)")
+    print(f"\nstep_median_ms = {result['step_median_ms']:.2f} (target <= 13)")
     print(f"real-time factor at 10 Hz = {100.0 / result['step_median_ms']:.1f}x")
     if args.json:
+        args.json.write_text(json.dumps(result, indent=2) + "\n")
+    return 0
+
+
+def _run_release(root: Path, args: argparse.Namespace) -> dict[str, float]:
+    """One run of ``root``'s own loop benchmark in a subprocess with ``root`` on PYTHONPATH."""
+    script = root / "benchmarks" / "loop.py"
+    if not script.is_file():
+        raise SystemExit(f"{root} holds no benchmarks/loop.py; give a checkout of a release.")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "result.json"
+        command = [sys.executable, str(script), "--steps", str(args.steps), "--segmenter",
+                   args.segmenter, "--scenario", args.scenario, "--seed", str(args.seed),
+                   "--json", str(out)]  # fmt: skip
+        env = {**os.environ, "PYTHONPATH": str(root)}
+        subprocess.run(command, check=True, env=env, cwd=root, stdout=subprocess.DEVNULL)
+        return json.loads(out.read_text())
+
+
+def _compare(args: argparse.Namespace) -> int:
+    here = Path(__file__).resolve().parents[1]
+    runs: dict[str, list[dict[str, float]]] = {"previous": [], "this": []}
+    for r in range(args.rounds):
+        for name, root in (("previous", args.previous.resolve()), ("this", here)):
+            runs[name].append(_run_release(root, args))
+            step = runs[name][-1]["step_median_ms"]
+            print(f"round {r + 1}: {name:<8} step median {step:.2f} ms", flush=True)
+    keys = [k for k in runs["this"][0] if k in runs["previous"][0]]
+    print(f"\nclosed-loop step, {args.scenario}, {args.segmenter}, {args.steps} steps x "
+          f"{args.rounds} rounds (median of the rounds' medians)")  # fmt: skip
+    print(f"{'stage':<14}{'previous ms':>13}{'this ms':>10}{'ratio':>8}")
+    table = {}
+    for key in keys:
+        before = float(np.median([run[key] for run in runs["previous"]]))
+        after = float(np.median([run[key] for run in runs["this"]]))
+        table[key] = {"previous_ms": before, "this_ms": after, "ratio": before / after}
+        print(f"{key.removesuffix('_median_ms'):<14}{before:>13.2f}{after:>10.2f}"
+              f"{before / after:>7.1f}x")  # fmt: skip
+    ratios = [
+        p["step_median_ms"] / t["step_median_ms"] for p, t in zip(*runs.values(), strict=True)
+    ]
+    print(f"\nstep ratio previous / this per round: {', '.join(f'{x:.2f}' for x in ratios)}")
+    if args.json:
+        result = {"stages": table, "round_ratios": ratios, "runs": runs}
         args.json.write_text(json.dumps(result, indent=2) + "\n")
     return 0
 

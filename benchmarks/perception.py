@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, LSegMini, LSegMiniSettings
-from adverbnav.perception.segmenter import register
+from adverbnav.perception.segmenter import frame_scores, register
 from adverbnav.perception.synonyms import HELD_OUT_NAMES
 from adverbnav.sim.classes import CLASS_IDS, GROUPS, LANDMARKS, TERRAIN_MATERIALS
 from adverbnav.sim.dataset import DatasetConfig, generate_frames
@@ -88,7 +88,7 @@ def terrain_miou(seg: LSegMini, frames: list) -> dict:
         truth = np.full(frame.labels.shape, len(queries) - 1)
         for q, class_id in enumerate(ids):
             truth[frame.labels == class_id] = q
-        pred = seg.segment(frame.image, queries).argmax(0)
+        pred = frame_scores(seg.segment(frame.image, queries), *frame.labels.shape).argmax(0)
         for q in range(len(queries)):
             t, p = truth == q, pred == q
             inter[q] += (t & p).sum()
@@ -133,7 +133,8 @@ def unseen_phrasings(weights: Path, frames: list, min_cover: float = 0.1) -> dic
                 dice = []
                 for f in chosen:
                     truth = np.isin(f.labels, ids)
-                    pred = seg.segment(f.image, [phrase, "other"]).argmax(0) == 0
+                    scores = seg.segment(f.image, [phrase, "other"])
+                    pred = frame_scores(scores, *f.labels.shape).argmax(0) == 0
                     dice.append(2 * (pred & truth).sum() / max(pred.sum() + truth.sum(), 1))
                 row[f"{phrase}|{label}"] = float(np.mean(dice))
         table[concept] = row
@@ -349,7 +350,7 @@ def landmarks(
                     if truth
                     else seg.segment(frame.image, queries)
                 )
-                pooled = pool(scores)
+                pooled = pool(scores, frame_shape=frame.image.shape[:2])
                 checks = _frame_checks(lookalikes, frame.image, variants)
                 for g, detector in enumerate(detectors):
                     event = detector.update(
@@ -391,7 +392,7 @@ def landmarks(
             scores = (
                 _truth_scores(frame.labels, queries) if truth else seg.segment(frame.image, queries)
             )
-            pooled = pool(scores)
+            pooled = pool(scores, frame_shape=frame.image.shape[:2])
             checks = _frame_checks(lookalikes, frame.image, variants)
             for g, detector in enumerate(detectors):
                 event = detector.update(

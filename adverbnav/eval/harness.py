@@ -211,7 +211,7 @@ class _RegistrySource:
     def predict(
         self, sample: Sample, image: np.ndarray, labels: np.ndarray, mapping: LabelMapping
     ) -> tuple[np.ndarray, float | None]:
-        from adverbnav.perception.segmenter import TruthAware, create
+        from adverbnav.perception.segmenter import TruthAware, create, frame_scores
 
         if self._segmenter is None:
             self._segmenter = create(self.spec)
@@ -223,6 +223,8 @@ class _RegistrySource:
         scores = segmenter.segment(image, texts)
         ms = (time.perf_counter() - start) * 1e3
         scores = np.asarray(scores)
+        if scores.ndim == 3 and scores.shape[1:] != labels.shape:
+            scores = frame_scores(scores, *labels.shape)
         expected = (len(texts), *labels.shape)
         if scores.shape != expected:
             raise ModelError(

@@ -213,23 +213,46 @@ class BirdsEyeGrid:
         self._mapx = np.where(ok, u, 0.0).astype(np.float32).reshape(ny, nx)
         self._mapy = np.where(ok, v, 0.0).astype(np.float32).reshape(ny, nx)
         self._hidden = ~ok.reshape(ny, nx)
+        self._grid_maps = {(h, w): (self._mapx, self._mapy)}
         self.visible = ok.reshape(ny, nx)
         """Bool (ny, nx): cells that fall inside the image."""
         self.shape = (ny, nx)
 
     def project(self, scores: np.ndarray) -> np.ndarray:
-        """Per-cell scores ``[Q, ny, nx]`` (float32) from per-pixel scores ``[Q, H, W]``."""
+        """Per-cell scores ``[Q, ny, nx]`` (float32) from scores ``[Q, h, w]`` on a grid that
+        covers the image (the image's own pixels, or a coarser grid such as a segmenter's
+        output: each cell centre is sampled there, no upsampling needed)."""
         s = np.asarray(scores, dtype=np.float32)
-        if s.ndim != 3 or s.shape[1:] != (self.camera.height, self.camera.width):
+        if s.ndim != 3:
             raise ConfigError(
-                f"BirdsEyeGrid.project needs scores of shape [Q, {self.camera.height}, "
-                f"{self.camera.width}], got {list(s.shape)}; use a grid built for this camera."
+                f"BirdsEyeGrid.project needs scores of shape [Q, h, w], got {list(s.shape)}."
             )
+        mapx, mapy = self._maps(s.shape[1:])
         out = np.empty((s.shape[0], *self.shape), np.float32)
         for q in range(s.shape[0]):
             cv2.remap(
-                np.ascontiguousarray(s[q]), self._mapx, self._mapy, cv2.INTER_LINEAR,
+                np.ascontiguousarray(s[q]), mapx, mapy, cv2.INTER_LINEAR,
                 dst=out[q], borderMode=cv2.BORDER_REPLICATE,
             )  # fmt: skip
         out[:, self._hidden] = self.fill
         return out
+
+    def _maps(self, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """Sampling maps into a grid of ``shape`` (h, w) covering the image (kept per shape)."""
+        shape = tuple(int(n) for n in shape)
+        maps = self._grid_maps.get(shape)
+        if maps is not None:
+            return maps
+        height, width = self.camera.height, self.camera.width
+        if len(shape) != 2 or abs(shape[0] * width - shape[1] * height) > max(shape):
+            raise ConfigError(
+                f"BirdsEyeGrid.project needs scores covering the {width}x{height} image, got "
+                f"shape {list(shape)}; use a grid built for this camera."
+            )
+        sx, sy = shape[1] / width, shape[0] / height
+        maps = (
+            ((self._mapx + 0.5) * sx - 0.5).astype(np.float32),
+            ((self._mapy + 0.5) * sy - 0.5).astype(np.float32),
+        )
+        self._grid_maps[shape] = maps
+        return maps

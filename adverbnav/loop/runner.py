@@ -21,6 +21,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import cv2
 import numpy as np
 
 from adverbnav.messages import NavStep, Status
@@ -344,6 +345,9 @@ def _overlay(image: np.ndarray, step: NavStep) -> np.ndarray:
     """Camera frame beside its segmentation (class colours over the image)."""
     class_map = step.class_map
     colours = np.zeros_like(image)
+    if class_map.shape != image.shape[:2] and class_map.size:
+        size = (image.shape[1], image.shape[0])
+        class_map = cv2.resize(class_map, size, interpolation=cv2.INTER_NEAREST)
     if class_map.shape == image.shape[:2]:
         for index in range(len(step.queries)):
             colour = (

@@ -162,7 +162,7 @@ class Navigator:
         timings["segment"] = _ms(clock)
 
         clock = time.perf_counter()
-        pooled = postprocess.pool(scores)
+        pooled = postprocess.pool(scores, frame_shape=np.asarray(image).shape[:2])
         timings["postprocess"] = _ms(clock)
 
         clock = time.perf_counter()

@@ -94,7 +94,8 @@ class LookalikeCheck:
         size = (max(1, width // 2), max(1, height // 2))
         small = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
         scores = self.segmenter.segment(small, [self.landmark, *self.rivals])
-        inside = cv2.resize(blob.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST) > 0
+        grid = (scores.shape[2], scores.shape[1])
+        inside = cv2.resize(blob.astype(np.uint8), grid, interpolation=cv2.INTER_NEAREST) > 0
         if not inside.any():
             return 1.0
         mine = scores[0][inside]

@@ -10,8 +10,10 @@ Linear(384->64) maps text into that space; logits = learned scale x cosine.
 The trained network (image encoder, text projection and scale; built and trained in
 :mod:`adverbnav.training`) is one ONNX file: inputs ``image`` (uint8 [1, 120, 160, 3]
 RGB) and ``text`` (float32 [Q, 384] MiniLM embeddings), output ``probs`` (float32
-[1, Q, 60, 80], softmax over Q). Probabilities are upsampled bilinearly to the frame size
-(a convex combination, so they still sum to 1 over the queries).
+[1, Q, 60, 80], softmax over Q). It runs cut in two (``lseg_head.py``): the image encoder in
+ONNX Runtime once per frame, the text head in numpy once per query set. The scores come back
+on the network's 80x60 output grid, which covers the frame (the Segmenter contract): every
+consumer that needs pixels scales them, none pays for upsampling eight score planes.
 """
 
 from __future__ import annotations
@@ -70,7 +72,7 @@ class LSegMiniSettings:
 class LSegMini:
     """Free-text queries -> per-pixel probabilities, with the shipped ONNX weights.
 
-    ``segment(image HxWx3 uint8 RGB, queries) -> float32 [Q, H, W]`` summing to 1 over Q.
+    ``segment(image HxWx3 uint8 RGB, queries) -> float32 [Q, 60, 80]`` summing to 1 over Q.
     A query set's text embeddings are computed once and kept.
     """
 
@@ -96,21 +98,31 @@ class LSegMini:
         options.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
         options.log_severity_level = 3
         try:
+            import onnx
+
+            from adverbnav.perception.lseg_head import split
+
+            model = onnx.load(str(weights))
+            names = {i.name for i in model.graph.input}
+            parts = split(model) if names == {"image", "text"} else None
+            source = str(weights) if parts is None else parts[0]
             self._session = ort.InferenceSession(
-                str(weights), sess_options=options, providers=["CPUExecutionProvider"]
+                source, sess_options=options, providers=["CPUExecutionProvider"]
             )
-        except Exception as exc:  # onnxruntime raises its own untyped errors
+        except Exception as exc:  # onnx and onnxruntime raise their own untyped errors
             raise ModelError(
                 f"The lseg-mini weights '{weights}' are not a readable ONNX model ({exc}); "
                 "retrain them with 'adverbnav train-seg'."
             ) from exc
-        names = {i.name for i in self._session.get_inputs()}
         if names != {"image", "text"}:
             raise ModelError(
                 f"The ONNX file '{weights}' has inputs {sorted(names)}, not ['image', 'text']; "
                 "it was not written by 'adverbnav train-seg'."
             )
-        meta = self._session.get_modelmeta().custom_metadata_map
+        self._output, self._head = ("probs", None) if parts is None else parts[1:]
+        self._frame: tuple[np.ndarray, np.ndarray] | None = None
+        self._units: dict[tuple[str, ...], np.ndarray] = {}
+        meta = {p.key: p.value for p in model.metadata_props}
         self.metadata: dict[str, str] = dict(meta)
         self._input_hw = (
             int(meta.get("input_height", INPUT_HEIGHT)),
@@ -156,7 +168,8 @@ class LSegMini:
         return features
 
     def segment(self, image: np.ndarray, queries: list[str]) -> np.ndarray:
-        """Per-pixel probabilities float32 [Q, H, W] of each query (sum 1 over Q)."""
+        """Probabilities float32 [Q, 60, 80] of each query (sum 1 over Q) on the network's
+        output grid, which covers the frame."""
         import cv2
 
         image = np.asarray(image)
@@ -173,32 +186,30 @@ class LSegMini:
             if (height, width) == (in_h, in_w)
             else cv2.resize(image, (in_w, in_h), interpolation=cv2.INTER_AREA)
         )
-        (probs,) = self._session.run(
-            ["probs"], {"image": np.ascontiguousarray(small)[None], "text": text}
-        )
-        low = np.ascontiguousarray(probs[0].transpose(1, 2, 0))
-        if low.shape[2] == 1:
-            return np.ones((1, height, width), dtype=np.float32)
-        up = _resize_channels(low, width, height)
-        return np.ascontiguousarray(up.transpose(2, 0, 1), dtype=np.float32)
+        if self._head is None:
+            (probs,) = self._session.run(
+                ["probs"], {"image": np.ascontiguousarray(small)[None], "text": text}
+            )
+            return np.ascontiguousarray(probs[0], dtype=np.float32)
+        key = tuple(queries)
+        unit = self._units.get(key)
+        if unit is None:
+            unit = self._units[key] = self._head.project(text)
+        return self._head.probs(self._pixels(small), unit)
+
+    def _pixels(self, small: np.ndarray) -> np.ndarray:
+        """Unit pixel embeddings [D, h, w] of an input-sized frame; the last frame's are kept,
+        so a second query set on the same frame costs no second pass of the image encoder."""
+        if self._frame is not None and np.array_equal(self._frame[0], small):
+            return self._frame[1]
+        frame = np.ascontiguousarray(small)
+        (pixels,) = self._session.run([self._output], {"image": frame[None]})
+        self._frame = (frame.copy(), np.ascontiguousarray(pixels[0], dtype=np.float32))
+        return self._frame[1]
 
     def close(self) -> None:
         """Release the ONNX session."""
         self._session = None
-
-
-def _resize_channels(array: np.ndarray, width: int, height: int) -> np.ndarray:
-    """Bilinear resize of an HxWxC float array for any C (OpenCV takes at most 512 at once)."""
-    import cv2
-
-    if array.shape[2] <= 512:
-        out = cv2.resize(array, (width, height), interpolation=cv2.INTER_LINEAR)
-        return out if out.ndim == 3 else out[:, :, None]
-    parts = [
-        _resize_channels(array[:, :, i : i + 512], width, height)
-        for i in range(0, array.shape[2], 512)
-    ]
-    return np.concatenate(parts, axis=2)
 
 
 def weights_info(weights: Path = DEFAULT_WEIGHTS) -> dict[str, str]:

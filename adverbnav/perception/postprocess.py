@@ -8,11 +8,16 @@ its top query, and cells whose margin is still small are marked uncertain. So la
 regions come out whole, scattered speckle is voted away (at the latest by the smallest cells),
 a concentrated small object (a distant landmark) survives because its pixels force refinement,
 and genuinely mixed regions are flagged.
+
+The scores may lie on a grid coarser than the frame (``lseg-mini`` answers on its 80x60 output
+grid): given the frame's shape, the cell sizes (pixels of the frame) are divided by the pixels
+per score cell, and the result lies on the scores' grid. Pooling there costs a sixteenth of
+pooling the same scores upsampled to the frame, and decides the same cells.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import cv2
 import numpy as np
@@ -60,7 +65,7 @@ class PooledResult:
     uncertain: np.ndarray
     """bool [H, W]: pixels still ambiguous at the smallest cell size."""
     kernel: np.ndarray
-    """int16 [H, W]: the cell size (px) that decided each pixel."""
+    """int16 [H, W]: the cell size (in cells of the scores' grid) that decided each cell."""
 
 
 def block_means(scores: np.ndarray, k: int) -> np.ndarray:
@@ -108,22 +113,44 @@ def _cell_sums(scores: np.ndarray, k: int) -> np.ndarray:
     )
 
 
+def _on_grid(
+    settings: PoolSettings, grid: tuple[int, int], frame: tuple[int, int] | None
+) -> PoolSettings:
+    """``settings`` with its cell sizes in score cells of ``grid`` covering ``frame``."""
+    if frame is None or tuple(frame) == tuple(grid):
+        return settings
+    step = frame[1] / grid[1]
+    if step < 1 or abs(frame[0] / grid[0] - step) > 0.05 * step:
+        raise ConfigError(f"Scores of shape {grid} do not cover a {frame[0]}x{frame[1]} frame.")
+    smallest = max(1, int(settings.kernels[-1] // step))
+    kernels = [max(smallest, int(k // step) // smallest * smallest) for k in settings.kernels]
+    kernels = tuple(sorted(set(kernels), reverse=True))
+    return replace(settings, kernels=kernels)
+
+
 def _expand(cells: np.ndarray, f: int, shape: tuple[int, int]) -> np.ndarray:
     """Repeat each cell f x f times and crop to ``shape``."""
     return np.repeat(np.repeat(cells, f, axis=-2), f, axis=-1)[..., : shape[0], : shape[1]]
 
 
-def pool(scores: np.ndarray, settings: PoolSettings | None = None) -> PooledResult:
-    """Class map, confidence and uncertain mask of per-pixel scores ``[Q, H, W]``.
+def pool(
+    scores: np.ndarray,
+    settings: PoolSettings | None = None,
+    frame_shape: tuple[int, int] | None = None,
+) -> PooledResult:
+    """Class map, confidence and uncertain mask of scores ``[Q, h, w]`` (on the scores' grid).
 
-    Everything is computed on the grid of the smallest cells (sums and per-pixel winner votes
-    aggregated upwards), then expanded to pixels once.
+    ``frame_shape`` (height, width of the frame the scores cover; default: the scores' own)
+    converts the cell sizes from frame pixels to score cells. Everything is computed on the
+    grid of the smallest cells (sums and per-cell winner votes aggregated upwards), then
+    expanded to the scores' grid once.
     """
     settings = settings or PoolSettings()
     s = np.asarray(scores, dtype=np.float32)
     if s.ndim != 3 or s.shape[0] < 1:
         raise ConfigError(f"pool needs scores of shape [Q, H, W] with Q >= 1, got {list(s.shape)}.")
     q, h, w = s.shape
+    settings = _on_grid(settings, (h, w), frame_shape)
     kmin = int(settings.kernels[-1])
     if q == 1:
         return PooledResult(

@@ -1,7 +1,10 @@
 """The Segmenter protocol and the registry that builds segmenters by name.
 
-A segmenter takes an RGB image and free-text queries and returns per-pixel scores of shape
-[Q, H, W] (float32) that sum to 1 over the queries. Backends register a factory under a name;
+A segmenter takes an RGB image and free-text queries and returns scores of shape [Q, h, w]
+(float32) that sum to 1 over the queries, on a grid that covers the image: the image's own
+pixels (h, w = H, W) or a coarser grid of whole cells (``lseg-mini``: its 80x60 output).
+Consumers work on that grid where they can (pooling, the bird's-eye grid) and call
+:func:`frame_scores` where they need one score per pixel (evaluation against labels). Backends register a factory under a name;
 ``create("clipseg:/path/to/dir")`` passes the text after the colon to the factory.
 
 Segmenters that can use ground truth (the ``oracle``) also implement ``provide_truth``; the
@@ -17,12 +20,13 @@ import numpy as np
 
 from adverbnav.errors import ConfigError
 
-__all__ = ["Segmenter", "TruthAware", "available", "create", "register"]
+__all__ = ["Segmenter", "TruthAware", "available", "create", "frame_scores", "register"]
 
 
 @runtime_checkable
 class Segmenter(Protocol):
-    """(image HxWx3 uint8 RGB, queries) -> float32 scores [Q, H, W] summing to 1 over Q."""
+    """(image HxWx3 uint8 RGB, queries) -> float32 scores [Q, h, w] summing to 1 over Q, on a
+    grid that covers the image."""
 
     name: str
 
@@ -47,6 +51,22 @@ _BUILTIN_MODULES = (
     "adverbnav.perception.lseg_mini",
     "adverbnav.perception.adapters",
 )
+
+
+def frame_scores(scores: np.ndarray, height: int, width: int) -> np.ndarray:
+    """Scores [Q, h, w] at the image's pixels [Q, height, width] (bilinear; still summing to 1
+    over the queries, a convex combination). Scores already at that size come back as they are."""
+    import cv2
+
+    scores = np.asarray(scores, dtype=np.float32)
+    if scores.shape[1:] == (height, width):
+        return scores
+    planes = np.ascontiguousarray(scores.transpose(1, 2, 0))
+    parts = []
+    for i in range(0, planes.shape[2], 512):  # OpenCV resizes at most 512 channels at once
+        out = cv2.resize(planes[:, :, i : i + 512], (width, height), interpolation=cv2.INTER_LINEAR)
+        parts.append(out if out.ndim == 3 else out[:, :, None])
+    return np.ascontiguousarray(np.concatenate(parts, axis=2).transpose(2, 0, 1))
 
 
 def register(name: str, factory: Factory) -> None:

@@ -81,6 +81,26 @@ def test_birds_eye_grid_places_a_pixel_region_where_the_camera_sees_it() -> None
     assert grid.visible[50, 60]
 
 
+def test_scores_on_a_coarser_grid_project_where_their_cells_lie() -> None:
+    """A segmenter's 80x60 output grid covers the 320x240 frame: each cell centre of the
+    bird's-eye grid samples it where its pixel falls, as if the scores were upsampled."""
+    cam = Camera()
+    grid = BirdsEyeGrid(cam, x_range=(0.0, 12.0), y_range=(-5.0, 5.0), resolution=0.1)
+    rows, cols = np.mgrid[0:60, 0:80]
+    centre = cam.pixel_to_ground((cols.ravel() + 0.5) * 4 - 0.5, (rows.ravel() + 0.5) * 4 - 0.5)
+    g = centre.reshape(60, 80, 2)
+    inside = (g[..., 0] > 3) & (g[..., 0] < 5) & (g[..., 1] > 0)
+    coarse = np.stack([~inside, inside]).astype(np.float32)
+    out = grid.project(coarse)
+    from adverbnav.perception.segmenter import frame_scores
+
+    fine = grid.project(frame_scores(coarse, cam.height, cam.width))  # upsampled, then sampled
+    cx, cy = grid.centres[..., 0], grid.centres[..., 1]
+    core = grid.visible & (cx > 3.4) & (cx < 4.3) & (cy > 0.4) & (cy < 2.0)
+    assert out[1][core].mean() > 0.95 and fine[1][core].mean() > 0.95
+    assert np.mean(np.abs(out - fine)[:, grid.visible]) < 0.01
+
+
 def test_bad_settings_raise_config_errors() -> None:
     with pytest.raises(ConfigError, match="hfov_deg"):
         CameraConfig(hfov_deg=200)
@@ -90,3 +110,5 @@ def test_bad_settings_raise_config_errors() -> None:
         BirdsEyeGrid(Camera(), resolution=0.0)
     with pytest.raises(ConfigError, match="shape"):
         BirdsEyeGrid(Camera()).project(np.zeros((2, 10, 10)))
+    with pytest.raises(ConfigError, match="shape"):
+        BirdsEyeGrid(Camera()).project(np.zeros((10, 10)))

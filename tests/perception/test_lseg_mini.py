@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
-from torch.nn import functional as F
 
 from adverbnav.errors import ConfigError, ModelError
 from adverbnav.perception.lseg_mini import (
@@ -15,7 +14,7 @@ from adverbnav.perception.lseg_mini import (
     LSegMini,
     LSegMiniSettings,
 )
-from adverbnav.perception.segmenter import Segmenter, create
+from adverbnav.perception.segmenter import Segmenter, create, frame_scores
 from adverbnav.training.network import LSegNet, export_onnx
 
 
@@ -44,12 +43,12 @@ def test_onnx_matches_the_torch_network(random_net):
     text = seg.text_features(queries)
     with torch.no_grad():
         logits = net(torch.from_numpy(image).permute(2, 0, 1)[None], torch.from_numpy(text))
-        want = F.interpolate(
-            torch.softmax(logits, 1), size=image.shape[:2], mode="bilinear", align_corners=False
-        )[0].numpy()
-    got = seg.segment(image, queries)
-    assert got.shape == (3, INPUT_HEIGHT, INPUT_WIDTH) and got.dtype == np.float32
+        want = torch.softmax(logits, 1)[0].numpy()
+    got = seg.segment(image, queries)  # on the network's output grid, half the input's size
+    assert got.shape == (3, INPUT_HEIGHT // 2, INPUT_WIDTH // 2) and got.dtype == np.float32
     assert np.abs(got - want).max() < 2e-3
+    again = seg.segment(image, ["grass", "other"])  # the same frame: the encoder is not rerun
+    assert np.abs(again - want[[1, 2]] / want[[1, 2]].sum(0)).max() < 2e-3
     assert seg.metadata["note"] == "test"
 
 
@@ -59,7 +58,7 @@ def test_segment_follows_the_protocol_at_any_frame_size(random_net):
     assert isinstance(seg, Segmenter)
     for h, w in ((240, 320), (97, 131)):
         scores = seg.segment(_image(h, w, seed=h), ["road", "other"])
-        assert scores.shape == (2, h, w) and scores.dtype == np.float32
+        assert scores.shape == (2, 60, 80) and scores.dtype == np.float32  # covers the frame
         assert np.allclose(scores.sum(0), 1.0, atol=1e-4)
         assert (scores >= 0).all()
     single = seg.segment(_image(), ["road"])
@@ -108,7 +107,8 @@ def test_shipped_weights_segment_a_simulated_road_scene():
         truth = np.isin(frame.labels, road_ids)
         if truth.mean() < 0.2:
             continue
-        pred = seg.segment(frame.image, ["road", "other"]).argmax(0) == 0
+        scores = frame_scores(seg.segment(frame.image, ["road", "other"]), *truth.shape)
+        pred = scores.argmax(0) == 0
         dice.append(2 * (pred & truth).sum() / (pred.sum() + truth.sum()))
     assert dice and np.mean(dice) > 0.85
 

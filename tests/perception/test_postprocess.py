@@ -102,3 +102,22 @@ def test_fast_cell_sums_equal_the_plain_sums():
     np.testing.assert_allclose(fast, postprocess._aggregate(scores, 4), rtol=1e-6, atol=1e-7)
     odd = scores[:, :237, :301]  # cells that stick out of the image take the plain path
     np.testing.assert_array_equal(postprocess._cell_sums(odd, 4), postprocess._aggregate(odd, 4))
+
+
+def test_pooling_on_a_coarse_grid_decides_what_pooling_its_pixels_decides():
+    """Scores on a segmenter's 80x60 grid pooled with the frame's cell sizes give the class
+    map that pooling the same scores spread over the 320x240 frame gives, cell for cell."""
+    rng = np.random.default_rng(3)
+    coarse = rng.dirichlet(np.full(4, 0.3), size=(60, 80)).transpose(2, 0, 1).astype(np.float32)
+    coarse[:, 20:40, 10:50] = np.array([0.9, 0.05, 0.03, 0.02])[:, None, None]  # a region
+    fine = np.repeat(np.repeat(coarse, 4, axis=1), 4, axis=2)
+    small = pool(coarse, frame_shape=(240, 320))
+    big = pool(fine)
+    assert small.class_map.shape == (60, 80)
+    spread = lambda a: np.repeat(np.repeat(a, 4, axis=0), 4, axis=1)  # noqa: E731
+    assert np.array_equal(spread(small.class_map), big.class_map)
+    assert np.array_equal(spread(small.uncertain), big.uncertain)
+    assert np.allclose(spread(small.confidence), big.confidence, atol=1e-6)
+    assert np.array_equal(spread(small.kernel), big.kernel // 4)  # in score cells
+    with pytest.raises(ConfigError, match="cover"):
+        pool(coarse, frame_shape=(240, 100))

@@ -87,7 +87,7 @@ def test_a_few_training_steps_reduce_nothing_to_nan_and_are_reproducible(frames,
     assert 700_000 < first.parameters < 1_000_000
     seg = LSegMini(LSegMiniSettings(weights=first.weights))
     scores = seg.segment(frames.images[0], ["sandy road", "other"])
-    assert scores.shape == (2, 120, 160)
+    assert scores.shape == (2, 60, 80)
     assert "adverbnav.training" not in seg.metadata.get("command", "")
 
 
