@@ -131,11 +131,11 @@ def test_shipped_weights_are_small_and_know_every_listed_phrase_without_minilm()
     assert not seg._encoder.loaded
 
 
-def test_the_readme_names_the_command_that_made_the_shipped_weights():
+def test_the_perception_page_names_the_command_that_made_the_shipped_weights():
     from pathlib import Path
 
     from adverbnav.perception.lseg_mini import weights_info
 
     command = weights_info()["command"]
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
-    assert command.startswith("adverbnav train-seg ") and f"`{command}`" in readme
+    page = Path(__file__).resolve().parents[2] / "docs" / "perception.md"
+    assert command.startswith("adverbnav train-seg ") and f"`{command}`" in page.read_text("utf-8")
