@@ -41,6 +41,9 @@ EXAMPLES = {
     "sim": "adverbnav sim view paper_study2 --out view",
     "sim view": "adverbnav sim view random --seed 7 --pose 20,0,30 --out view",
     "sim dataset": "adverbnav sim dataset --n 200 --seed 1 --out data/sim200",
+    "sim serve": "adverbnav sim serve --bus ros2 --scenario short_road --max-time 60 --out runs",
+    "drive": 'adverbnav drive --bus ros2 --instruction "Drive slowly on the asphalt road"',
+    "replay": 'adverbnav replay runs/short_road-seed0/run.mcap --instruction "Drive on the road"',
 }
 """One example per command, shown at the end of its ``--help`` (a test parses each)."""
 

@@ -1,7 +1,9 @@
 """Every `adverbnav ...` command shown in README.md and docs/ parses with the CLI's own parser.
 
 So the documentation cannot name a command or an option the code does not have. Options in
-square brackets are optional parts of one command and are parsed with the rest.
+square brackets are optional parts of one command and are parsed with the rest. A command
+written with placeholders (`...`, or upper-case names such as N, FILE, PORT) is checked for
+its command and option names only.
 """
 
 from __future__ import annotations
@@ -71,6 +73,32 @@ def _names_a_command(argv: list[str]) -> bool:
     return True
 
 
+PLACEHOLDER = re.compile(r"^(\.\.\.|[A-Z][A-Z0-9_]*|\{[^}]*\}|[A-Z]+:[A-Z]+|\S*[A-Z]{2,}\S*)$")
+
+
+def _has_placeholders(argv: list[str]) -> bool:
+    return any(PLACEHOLDER.match(word) and not word.startswith("-") for word in argv)
+
+
+def _option_names_exist(argv: list[str]) -> str | None:
+    """None when the command path and every ``--option`` in ``argv`` exist, else what is wrong."""
+    parser, words = build_parser(), list(argv)
+    while words and not words[0].startswith("-"):
+        actions = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        if not actions:
+            break
+        name = words.pop(0)
+        if name not in actions[0].choices:
+            return f"no command '{name}'"
+        parser = actions[0].choices[name]
+    known = {option for action in parser._actions for option in action.option_strings}
+    for word in words:
+        option = word.split("=", 1)[0]
+        if option.startswith("-") and option not in known:
+            return f"no option {option}"
+    return None
+
+
 def _shown_commands() -> list[tuple[str, str]]:
     shown = []
     for path in DOCS:
@@ -97,6 +125,10 @@ def test_a_command_in_the_docs_parses(page, command):
         pytest.skip("a placeholder, not a command")
     if _names_a_command(argv):
         return
+    if _has_placeholders(argv):
+        problem = _option_names_exist(argv)
+        assert problem is None, f"{page}: `{command}`: {problem}"
+        return
     err = io.StringIO()
     try:
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
@@ -109,6 +141,12 @@ def test_the_checker_rejects_a_wrong_command_name():
     assert _names_a_command(["eval-seg"])
     assert _names_a_command(["sim", "view"])
     assert not _names_a_command(["no-such-command"])
+
+
+def test_the_placeholder_check_still_catches_wrong_names():
+    assert _option_names_exist(["run", "...", "--foxglove", "PORT"]) is None
+    assert _option_names_exist(["run", "...", "--no-such-option"]) == "no option --no-such-option"
+    assert _option_names_exist(["no-such-command", "..."]) == "no command 'no-such-command'"
 
 
 def test_the_checker_rejects_a_wrong_option():
