@@ -482,7 +482,7 @@ class Mhe:
         reasons = []
         for plugin, solver in self._solvers:
             try:
-                w = np.array(solver(np.concatenate([guess, par])).nonzeros())
+                w = solver(np.concatenate([guess, par]))
                 stats = solver.stats()
             except RuntimeError as error:
                 reasons.append(f"{plugin}: {str(error).splitlines()[-1]}")

@@ -258,6 +258,8 @@ class Mpc:
         try:
             return self._step(state, target, speed_cap, traction, start)
         except Exception as error:  # the contract: a control loop never sees an exception
+            if isinstance(error.__context__, KeyboardInterrupt):
+                raise KeyboardInterrupt from None
             self.reset()
             return self._safe_stop(state, f"internal error: {error!r}", start)
 
@@ -289,7 +291,7 @@ class Mpc:
         for plugin, warm_solver, cold_solver in self._solvers:
             solver = cold_solver if cold else warm_solver
             try:
-                out = np.array(solver(packed).nonzeros())
+                out = solver(packed)
                 stats = solver.stats()
             except RuntimeError as error:
                 reasons.append(f"{plugin}: {str(error).splitlines()[-1]}")

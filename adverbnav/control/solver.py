@@ -13,8 +13,10 @@ from __future__ import annotations
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
+import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -119,6 +121,37 @@ def nlpsol_factory(
     return make, False
 
 
+def _solve(function: ca.Function, packed: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
+    out = np.array(function(packed).nonzeros())
+    return out, function.stats()
+
+
+def solve_uninterrupted(
+    function: ca.Function, packed: np.ndarray
+) -> tuple[np.ndarray, dict[str, Any]]:
+    """``function(packed)`` as a flat array, and its stats; a Ctrl-C meanwhile is raised after.
+
+    CasADi polls Python for signals while it solves and consumes a pending KeyboardInterrupt
+    (the solve then returns as if nothing happened), and one landing in its numpy conversion
+    turns into a SystemError. So while the call and the conversion run, Ctrl-C only notes
+    itself; once they are done the interrupt is raised here.
+    """
+    if (
+        threading.current_thread() is not threading.main_thread()
+        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        return _solve(function, packed)
+    noted: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: noted.append(signum))
+    try:
+        result = _solve(function, packed)
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if noted:
+        raise KeyboardInterrupt
+    return result
+
+
 class SolverSlot:
     """A solver that can be replaced by a fresh instance.
 
@@ -134,12 +167,16 @@ class SolverSlot:
         self.function = make()
         self._used = False
 
-    def __call__(self, packed: np.ndarray) -> ca.DM:
+    def __call__(self, packed: np.ndarray) -> np.ndarray:
+        """The solution as a flat array (see :func:`solve_uninterrupted`)."""
         self._used = True
-        return self.function(packed)
+        self._stats: dict[str, Any] = {}
+        out, self._stats = solve_uninterrupted(self.function, packed)
+        return out
 
     def stats(self) -> dict[str, Any]:
-        return self.function.stats()
+        """Stats of the last call."""
+        return getattr(self, "_stats", {})
 
     def refresh(self) -> None:
         """Replace a used, stateful solver by a fresh one (keeps the old one if that fails)."""
