@@ -14,6 +14,15 @@ import sys
 from collections.abc import Sequence
 
 from adverbnav.errors import AdverbnavError
+from adverbnav.inputs import (
+    MAX_SEED,
+    MAX_WORKERS,
+    bounded_float,
+    bounded_int,
+    check_output_file,
+    check_output_folder,
+    seed,
+)
 
 __all__ = ["main"]
 
@@ -65,6 +74,8 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
         if result is None:
             raise
         print("interrupted: the run folder holds what was driven so far")
+        print(f"Run folder: {result.folder}", flush=True)
+        return 130
     summary = result.summary
     outcome = "success" if summary["success"] else f"failed ({summary['failure_cause']})"
     print(
@@ -85,6 +96,7 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    check_output_folder(args.out, "--out")
     text, plan = _instruction_plan(args)
     return _drive(args, text, plan)
 
@@ -92,6 +104,7 @@ def _run(args: argparse.Namespace) -> int:
 def _demo(args: argparse.Namespace) -> int:
     from importlib.resources import files
 
+    check_output_folder(args.out, "--out")
     args.audio = str(files("adverbnav").joinpath("data", DEMO_AUDIO))
     args.instruction = None
     text, plan = _instruction_plan(args)
@@ -104,6 +117,9 @@ def _study(args: argparse.Namespace) -> int:
     from adverbnav.language.factory import ParserSettings, make_parser
     from adverbnav.loop import study
 
+    for option, path in (("--json", args.json), ("--figure", args.figure)):
+        if path:
+            check_output_file(path, option)
     parser = make_parser(ParserSettings(speed_config=args.config))
     if args.which == "paper2":
         plan = parser.parse(args.instruction or study.PAPER2_INSTRUCTION)
@@ -149,10 +165,13 @@ def _plan_schema(args: argparse.Namespace) -> int:
 
 def _drive_options(cmd: argparse.ArgumentParser, scenario: str | None) -> None:
     cmd.add_argument("--segmenter", default="lseg-mini", help="segmenter (default: lseg-mini)")
-    cmd.add_argument("--seed", type=int, default=0, help="simulator seed")
+    cmd.add_argument("--seed", type=seed, default=0, help=f"simulator seed (0 to {MAX_SEED})")
     cmd.add_argument("--out", default="runs", help="folder for run folders (default: runs)")
     cmd.add_argument(
-        "--max-time", type=float, default=None, help="stop after this many simulated seconds"
+        "--max-time",
+        type=bounded_float(0.0, 86400.0, low_open=True),
+        default=None,
+        help="stop after this many simulated seconds (at most a day)",
     )
     cmd.add_argument("--no-video", action="store_true", help="skip the camera video")
     cmd.add_argument("--config", help="speed tiers (TOML or YAML)")
@@ -187,10 +206,22 @@ def build_parser() -> argparse.ArgumentParser:
 
     study_cmd = sub.add_parser("study", help="the reference's closed-loop studies")
     study_cmd.add_argument("which", choices=("paper1", "paper2"))
-    study_cmd.add_argument("--seeds", type=int, default=20, help="seeds per variant (paper2)")
-    study_cmd.add_argument("--hours", type=float, default=1.0, help="simulated hours (paper1)")
-    study_cmd.add_argument("--seed-start", type=int, default=0)
-    study_cmd.add_argument("--workers", type=int, default=1, help="local worker processes")
+    study_cmd.add_argument(
+        "--seeds", type=bounded_int(1, 100_000), default=20, help="seeds per variant (paper2)"
+    )
+    study_cmd.add_argument(
+        "--hours",
+        type=bounded_float(0.0, 1000.0, low_open=True),
+        default=1.0,
+        help="simulated hours (paper1, at most 1000)",
+    )
+    study_cmd.add_argument("--seed-start", type=seed, default=0)
+    study_cmd.add_argument(
+        "--workers",
+        type=bounded_int(1, MAX_WORKERS),
+        default=1,
+        help=f"local worker processes (1 to {MAX_WORKERS})",
+    )
     study_cmd.add_argument("--executor", choices=("local", "ray"), default="local")
     study_cmd.add_argument("--segmenter", default="lseg-mini")
     study_cmd.add_argument(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -15,7 +16,7 @@ PATIENCE_S = 120.0
 """How long a test waits for something to happen before it fails (s)."""
 
 
-def start(*args: str, cwd: Path) -> subprocess.Popen:
+def start(*args: str, cwd: Path, stderr: int | None = None) -> subprocess.Popen:
     """``python -m adverbnav ARGS`` in its own process group (a terminal's foreground job)."""
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
@@ -24,10 +25,45 @@ def start(*args: str, cwd: Path) -> subprocess.Popen:
         cwd=cwd,
         env=env,
         stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
+        stderr=subprocess.PIPE if stderr is None else stderr,
         text=True,
         start_new_session=True,
     )
+
+
+class Terminal:
+    """A pseudo-terminal for a process's stderr, so it draws its progress bar there; a thread
+    drains it so the process never blocks on a full terminal."""
+
+    def __init__(self) -> None:
+        import pty
+        import threading
+
+        self.master, self.slave = pty.openpty()
+        self._chunks: list[bytes] = []
+        self._reader = threading.Thread(target=self._drain, daemon=True)
+        self._reader.start()
+
+    def _drain(self) -> None:
+        while True:
+            try:
+                chunk = os.read(self.master, 65536)
+            except OSError:
+                return
+            if not chunk:
+                return
+            self._chunks.append(chunk)
+
+    def read(self) -> str:
+        """Everything written so far."""
+        return b"".join(self._chunks).decode("utf-8", "replace")
+
+    def close(self) -> None:
+        with contextlib.suppress(OSError):
+            os.close(self.slave)
+        self._reader.join(timeout=5)
+        with contextlib.suppress(OSError):
+            os.close(self.master)
 
 
 def wait_until(

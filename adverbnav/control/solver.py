@@ -3,19 +3,16 @@
 With ``jit`` and a C compiler on the PATH, an NLP's functions are generated as C, compiled with
 ``-O2`` and cached under the user's cache folder (``ADVERBNAV_CACHE``, else
 ``$XDG_CACHE_HOME/adverbnav/casadi``) keyed by a hash of the code, the flags and the casadi
-version, so building the same problem again loads the library instead of compiling. A
-library is written under a temporary name and renamed, so a concurrent build never loads half
-of one. Without a compiler (or when compiling fails) the solver runs uncompiled.
+version, so building the same problem again loads the library instead of compiling (see
+``compile_cache``: libraries are verified by size and hash before loading and built under a
+lock). Without a compiler (or when compiling fails) the solver runs uncompiled, with one
+warning line saying why.
 """
 
 from __future__ import annotations
 
-import hashlib
 import os
-import shutil
 import signal
-import subprocess
-import tempfile
 import threading
 from collections.abc import Callable
 from pathlib import Path
@@ -23,6 +20,8 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+
+from adverbnav.control.compile_cache import compile_library, compiler_path, warn_once
 
 __all__ = [
     "SolverSlot",
@@ -46,46 +45,6 @@ def cache_dir(override: str | None = None) -> Path:
     return Path(base) / "adverbnav" / "casadi"
 
 
-def compiler_path() -> str | None:
-    return shutil.which("gcc") or shutil.which("cc")
-
-
-def compile_library(solver: ca.Function, name: str, folder: Path) -> Path | None:
-    """The solver's NLP functions as a shared library, compiled once per hash of their C code.
-
-    A library already in ``folder`` is reused even when no compiler is present; None means
-    no library could be had (no compiler, or compilation failed)."""
-    folder.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=folder) as tmp:
-        generator = ca.CodeGenerator(f"{name}.c", {"with_header": False})
-        generator.add(solver.oracle())
-        for function in solver.get_function():
-            generator.add(solver.get_function(function))
-        generator.generate(tmp + os.sep)
-        source = Path(tmp) / f"{name}.c"
-        flags = ["-O2", "-fPIC", "-shared"]
-        key = hashlib.sha256(
-            source.read_bytes() + " ".join(flags).encode() + ca.__version__.encode()
-        ).hexdigest()
-        library = folder / f"{name}_{key[:20]}.so"
-        if library.exists():
-            return library
-        compiler = compiler_path()
-        if compiler is None:
-            return None
-        partial = Path(tmp) / f"{name}.so"
-        result = subprocess.run(
-            [compiler, *flags, str(source), "-o", str(partial), "-lm"],
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        if result.returncode != 0:
-            return None
-        os.replace(partial, library)  # atomic: a concurrent build never sees half a library
-        return library
-
-
 def nlpsol_factory(
     name: str,
     plugin: str,
@@ -102,7 +61,9 @@ def nlpsol_factory(
         try:
             library = compile_library(plain, name, cache_dir(cache))
             loaded = None if library is None else ca.nlpsol(name, plugin, str(library), options)
-        except (OSError, RuntimeError):  # unwritable cache, unloadable library: run plain
+        except (OSError, RuntimeError) as error:  # an unloadable library: run plain
+            warn_once(f"the compiled {name} could not be loaded ({str(error).splitlines()[-1]}); "
+                      "solving without compiled code (slower).")  # fmt: skip
             loaded = None
         if loaded is not None:
             compiled = [loaded]

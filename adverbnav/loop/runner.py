@@ -5,17 +5,26 @@ navigator the camera frame and the measurements a robot would get, applies the c
 simulated car, and records both the true and the estimated state. A segmenter that is handed
 the true labels (the oracle) gets them here, before each step, never through the navigator. The run folder holds
 ``plan.json``, ``trajectory.csv``, ``events.json``, ``summary.json``, ``topview.png``,
-``speed.png`` and a short camera + segmentation video. It is written under a ``.partial`` name
-and renamed when complete, also after a failure or Ctrl-C.
+``speed.png`` and a short camera + segmentation video. It is written under a unique
+``NAME.XXXX.partial`` name and renamed when complete (to ``NAME``, or ``NAME-1``, ... when
+that is taken), also after a failure or Ctrl-C; the records are written with Ctrl-C held
+back, so a second Ctrl-C during the plots still leaves a valid folder (without them).
 """
 
 from __future__ import annotations
 
 import csv
+import errno
 import json
 import math
+import os
 import shutil
+import signal
+import tempfile
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -251,45 +260,100 @@ class _Recorder:
         }
 
     def write(self, out_dir: Path, plan: Plan, sim: Any, summary: dict[str, Any]) -> Path:
+        """Write the run folder: the records first (with Ctrl-C held back), then the plots and
+        the video; a Ctrl-C during those keeps the records and drops the unfinished file."""
         stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
         name = f"{Path(self.config.scenario).stem}-seed{self.config.seed}-{stamp}"
-        final = out_dir / name
-        n = 1
-        while final.exists():
-            final = out_dir / f"{name}-{n}"
-            n += 1
-        partial = final.with_name(final.name + ".partial")
-        if partial.exists():
-            shutil.rmtree(partial)
-        partial.mkdir(parents=True)
-        (partial / "plan.json").write_text(plan.to_json(indent=2) + "\n")
-        with open(partial / "trajectory.csv", "w", newline="") as handle:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        partial = Path(tempfile.mkdtemp(prefix=f"{name}.", suffix=".partial", dir=out_dir))
+        umask = os.umask(0)
+        os.umask(umask)
+        partial.chmod(0o777 & ~umask)
+        hold = _held_back()
+        hold.__enter__()
+        try:
+            self._write_records(partial, plan, summary)
+        except BaseException:
+            shutil.rmtree(partial, ignore_errors=True)
+            hold.__exit__(None, None, None)
+            raise
+        try:
+            hold.__exit__(None, None, None)  # a Ctrl-C held back so far lands here
+            self._write_extras(partial, plan, sim)
+        except BaseException:  # Ctrl-C or a failed plot: keep the records, drop the rest
+            with _held_back():
+                for leftover in partial.glob(".*.tmp*"):
+                    leftover.unlink(missing_ok=True)
+                _publish(partial, out_dir, name)
+            raise
+        with _held_back():
+            final = _publish(partial, out_dir, name)
+        return final
+
+    def _write_records(self, folder: Path, plan: Plan, summary: dict[str, Any]) -> None:
+        (folder / "plan.json").write_text(plan.to_json(indent=2) + "\n")
+        with open(folder / "trajectory.csv", "w", newline="") as handle:
             writer = csv.writer(handle)
             writer.writerow(TRAJECTORY_COLUMNS)
             writer.writerows(self.rows)
-        (partial / "events.json").write_text(
+        (folder / "events.json").write_text(
             json.dumps(self.events, indent=2, default=_jsonable) + "\n"
         )
-        (partial / "summary.json").write_text(
+        (folder / "summary.json").write_text(
             json.dumps(summary, indent=2, default=_jsonable) + "\n"
         )
+
+    def _write_extras(self, folder: Path, plan: Plan, sim: Any) -> None:
+        from adverbnav.loop import plots
+
+        def put(name: str, write: Any) -> None:
+            temp = folder / f".{name}.tmp{Path(name).suffix}"
+            write(temp)
+            os.replace(temp, folder / name)
+
         if self.config.plots:
-            from adverbnav.loop import plots
-
-            plots.top_view(
-                partial / "topview.png", sim, self.rows, self.leg_switch_points, self.failure_points
-            )
-            plots.speed_plot(partial / "speed.png", self.rows, plan)
+            put("topview.png", lambda path: plots.top_view(
+                path, sim, self.rows, self.leg_switch_points, self.failure_points))  # fmt: skip
+            put("speed.png", lambda path: plots.speed_plot(path, self.rows, plan))
         if self.config.video and self.frames:
-            from adverbnav.loop import plots
+            fps = max(1, int(round(1 / (self.config.dt * self.config.video_every))))
+            put("video.mp4", lambda path: plots.write_video(path, self.frames, fps=fps))
 
-            plots.write_video(
-                partial / "video.mp4",
-                self.frames,
-                fps=max(1, int(round(1 / (self.config.dt * self.config.video_every)))),
-            )
-        partial.rename(final)
+
+MAX_SAME_NAME = 10_000
+"""Most run folders of one scenario, seed and second in one output folder."""
+
+
+def _publish(partial: Path, out_dir: Path, name: str) -> Path:
+    """Rename ``partial`` to the first free ``NAME``, ``NAME-1``, ... and return it.
+
+    The rename is the only way a run folder comes to exist, and renaming a folder onto a
+    non-empty one fails, so two runs finishing at once can never share or mix a folder."""
+    for n in range(MAX_SAME_NAME):
+        final = out_dir / (name if n == 0 else f"{name}-{n}")
+        if final.exists():
+            continue
+        try:
+            os.rename(partial, final)
+        except OSError as error:
+            if error.errno in (errno.EEXIST, errno.ENOTEMPTY):
+                continue
+            raise
         return final
+    raise RuntimeError(f"more than {MAX_SAME_NAME} run folders named {name} in {out_dir}")
+
+
+@contextmanager
+def _held_back() -> Iterator[None]:
+    """Hold Ctrl-C back for a short, must-finish step; it is raised when the step is done."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def _tracking(rows: np.ndarray, sim: Any) -> dict[str, Any]:
