@@ -29,6 +29,7 @@ __all__ = [
     "PlanError",
     "ScenarioError",
     "SolverFailed",
+    "reraise_interrupt",
 ]
 
 
@@ -86,3 +87,14 @@ class DependencyNotInstalled(AdverbnavError):
         )
         self.package = package
         self.extra = extra
+
+
+def reraise_interrupt(error: BaseException) -> None:
+    """Raise KeyboardInterrupt when ``error`` is one in disguise: a Ctrl-C that lands inside
+    a C extension (CasADi, OpenCV, ONNX Runtime) can come out as a SystemError whose context
+    is the KeyboardInterrupt; a catch-all must not turn it into a safe stop."""
+    seen = error
+    while seen is not None:
+        if isinstance(seen, KeyboardInterrupt):
+            raise KeyboardInterrupt from None
+        seen = seen.__context__ or seen.__cause__

@@ -36,7 +36,7 @@ from adverbnav.control.mpc_settings import MpcSettings, MpcSolution, MpcWeights,
 from adverbnav.control.references import NREF, stage_references
 from adverbnav.control.solver import SolverSlot, nlpsol_factory, silent_options, solver_status
 from adverbnav.control.vehicle import NU, NX, Vehicle
-from adverbnav.errors import SolverFailed
+from adverbnav.errors import SolverFailed, reraise_interrupt
 
 __all__ = [
     "Mpc",
@@ -258,8 +258,7 @@ class Mpc:
         try:
             return self._step(state, target, speed_cap, traction, start)
         except Exception as error:  # the contract: a control loop never sees an exception
-            if isinstance(error.__context__, KeyboardInterrupt):
-                raise KeyboardInterrupt from None
+            reraise_interrupt(error)
             self.reset()
             return self._safe_stop(state, f"internal error: {error!r}", start)
 

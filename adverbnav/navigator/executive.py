@@ -27,6 +27,7 @@ import numpy as np
 from adverbnav.control.mhe import Mhe, MheSettings
 from adverbnav.control.mpc import Mpc, MpcSettings
 from adverbnav.control.vehicle import NU, Vehicle
+from adverbnav.errors import reraise_interrupt
 from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.messages import Command, EventKind, Measurement, NavEvent, NavStep, Status
 from adverbnav.navigator import goal, speed
@@ -169,6 +170,7 @@ class Navigator:
         try:
             self._check_landmark(image, pooled, queries, t, events)
         except Exception as error:  # the look-alike check asks the segmenter again
+            reraise_interrupt(error)
             reason = f"perception failed: {error}"
             return self._fail(reason, t, queries, pooled.class_map, events, timings)
         timings["landmark"] = _ms(clock)
@@ -223,6 +225,7 @@ class Navigator:
         try:
             scores = self.segmenter.segment(image, queries)
         except Exception as error:  # a backend failing must end in a safe stop, not a crash
+            reraise_interrupt(error)
             return np.zeros(0), f"perception failed: {error}"
         if scores.shape[0] != len(queries) or not np.all(np.isfinite(scores)):
             return np.zeros(0), "perception returned invalid scores"
