@@ -216,7 +216,7 @@ def test_eval_seg_options(data):
 @given(st.data())
 def test_study_options_never_start_a_study(data):
     # Each draw holds at least one invalid value, so no study (minutes of driving) starts.
-    bad = st.sampled_from(["-1", "0", "x", ""])
+    bad = st.sampled_from(["-1", "0", "x", "", "nan", "inf", "1e9"])
     which = data.draw(st.sampled_from(["paper1", "paper2", "paper3"]))
     table = {
         "--workers": NUMBER,
