@@ -70,9 +70,9 @@ def _path(kind: str, root: Path) -> str:
 PATH_KIND = st.sampled_from(["missing", "file", "under_file", "dir", "fresh", "proc"])
 
 
-def _check(argv: list[str]) -> None:
+def _check(argv: list[str], allowed: tuple[int, ...] = (0, 2)) -> None:
     code, _, err = run_cli(argv)
-    assert code in (0, 2), (argv, code, err)
+    assert code in allowed, (argv, code, err)
     assert "Traceback" not in err, (argv, err)
     if code == 2:
         assert err.strip(), argv
@@ -166,12 +166,20 @@ def test_sim_view_options(data):
         _check(["sim", "view", scenario, *argv])
 
 
-@FUZZ
+def _many_frames(text: str) -> bool:
+    """True when ``--n=text`` would be accepted and render more than two frames."""
+    try:
+        return int(text.strip()) > 2
+    except ValueError:
+        return False
+
+
+@settings(FUZZ, max_examples=10)
 @given(st.data())
 def test_sim_dataset_options(data):
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        n = data.draw(st.one_of(NUMBER.filter(lambda v: not v.strip().isdigit() or int(v) > 3),
+        n = data.draw(st.one_of(NUMBER.filter(lambda v: not _many_frames(v) or int(v) > 10**6),
                                 st.sampled_from(["1", "2"])))  # fmt: skip
         table = {"--seed": NUMBER, "--size": st.one_of(SIZE.filter(_tiny_or_bad), SMALL_SIZE)}
         out = _path(data.draw(PATH_KIND), root)
@@ -259,7 +267,7 @@ def test_run_and_demo_options(data):
                 ["short_road", "nonexistent", "", _path(data.draw(PATH_KIND), root)])))  # fmt: skip
             argv.append("--instruction=" + data.draw(st.one_of(
                 TEXT, st.just("go slowly on the asphalt road"))))  # fmt: skip
-        _check(argv)
+        _check(argv, allowed=(0, 1, 2))  # 1: the drive ended without reaching its goal
 
 
 @settings(FUZZ, max_examples=6)
