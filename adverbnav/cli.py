@@ -75,7 +75,7 @@ def _instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
         plan = checked_plan(parser.parse(text), args)
     finally:
         parser.close()
-    if args.confirm:
+    if getattr(args, "confirm", False):
         from adverbnav.language.confirm import confirm_plan
 
         confirm_plan(plan)

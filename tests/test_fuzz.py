@@ -93,7 +93,7 @@ def _options(draw, table: dict) -> list[str]:
 # ------------------------------------------------------------------------- every command covered
 
 FUZZED = {"parse", "transcribe", "listen", "sim", "eval-seg", "train-seg", "run", "demo", "study",
-          "plan-schema"}  # fmt: skip
+          "plan-schema", "drive", "replay"}  # fmt: skip
 
 
 def test_every_command_is_fuzzed():
@@ -256,6 +256,12 @@ def test_run_and_demo_options(data):
             "--segmenter": st.sampled_from(["oracle", "bogus", "", "clipseg:/nonexistent"]),
             "--out": PATH_KIND.map(lambda k: _path(k, root)),
             "--beam-size": NUMBER,
+            "--world": st.sampled_from(["raster", "x", ""]),
+            "--bag": st.sampled_from(["jpeg", "none", "gif"]),
+            "--say": st.one_of(
+                st.sampled_from(["x", "1:", ":a.wav", "nan:a.wav", "-1:a.wav", "1e9:a.wav"]),
+                PATH_KIND.map(lambda k: "0.1:" + _path(k, root)),
+            ),
         }
         max_time = data.draw(st.one_of(st.sampled_from(["nan", "inf", "-1", "0", "x"]),
                                        st.just("0.2")))  # fmt: skip
@@ -268,6 +274,56 @@ def test_run_and_demo_options(data):
             argv.append("--instruction=" + data.draw(st.one_of(
                 TEXT, st.just("go slowly on the asphalt road"))))  # fmt: skip
         _check(argv, allowed=(0, 1, 2))  # 1: the drive ended without reaching its goal
+
+
+BUS_TABLE = {
+    "--topic": st.one_of(TEXT, st.sampled_from(["cmd_vel=/x", "bogus=/x", "cmd_vel=", "=/x"])),
+    "--camera-type": st.sampled_from(["raw", "compressed", "jpeg"]),
+    "--datum": st.one_of(TEXT, st.sampled_from(["45.5,-73.6", "nan,0", "91,0", "1,2,3"])),
+    "--camera-height": NUMBER,
+    "--camera-pitch": NUMBER,
+}
+
+
+@settings(FUZZ, max_examples=10)
+@given(st.data())
+def test_drive_and_replay_options(data):
+    """The ROS 2 commands: hostile options end in one sentence; a valid drive with no robot on
+    the bus gives up after its short camera-info wait (exit 2), never hangs."""
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        table = dict(BUS_TABLE)
+        table |= {"--plan": PATH_KIND.map(lambda k: _path(k, root)), "--config": PATH_KIND.map(
+            lambda k: _path(k, root)), "--out": PATH_KIND.map(lambda k: _path(k, root))}  # fmt: skip
+        argv = _options(data.draw, table)
+        if not any(a.startswith("--plan=") for a in argv):
+            argv.append("--instruction=" + data.draw(st.one_of(
+                TEXT, st.just("go slowly on the asphalt road"))))  # fmt: skip
+        if not any(a.startswith("--out=") for a in argv):
+            argv.append(f"--out={root / 'runs'}")
+        if data.draw(st.booleans()):
+            wait = data.draw(st.one_of(NUMBER, st.just("0.3")))
+            _check(["drive", "--max-time=1", f"--camera-info-timeout={wait}", *argv])
+        else:
+            bag = data.draw(PATH_KIND.map(lambda k: _path(k, root)))
+            _check(["replay", bag, *argv])
+
+
+@settings(FUZZ, max_examples=6)
+@given(st.data())
+def test_sim_serve_refuses_bad_options_before_serving(data):
+    """`sim serve` waits for commands once it serves, so only refused inputs are fuzzed here (the
+    served loop is tested end to end in tests/bus)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        bad = data.draw(st.sampled_from([
+            ["--scenario=nonexistent"], ["--scenario=short_road", "--seed=-1"],
+            ["--scenario=short_road", "--max-time=nan"], ["--scenario=short_road", "--seed=nan"],
+            ["--scenario=" + _path("file", root)], ["--scenario=short_road", "--command=x"],
+            ["--scenario=short_road", "--out=" + _path("under_file", root)],
+        ]))  # fmt: skip
+        code, _, err = run_cli(["sim", "serve", *bad, *_options(data.draw, BUS_TABLE)])
+        assert code == 2 and err.strip() and "Traceback" not in err, (bad, code, err)
 
 
 @settings(FUZZ, max_examples=6)
