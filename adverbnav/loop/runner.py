@@ -15,7 +15,6 @@ with Ctrl-C held back, so a second Ctrl-C during the plots still leaves a valid 
 from __future__ import annotations
 
 import csv
-import errno
 import json
 import math
 import os
@@ -39,6 +38,7 @@ from adverbnav.navigator import Navigator, NavigatorSettings
 from adverbnav.perception.segmenter import Segmenter, TruthAware, create
 from adverbnav.plan import Plan
 from adverbnav.progress import progress_bar
+from adverbnav.record.folder import publish
 
 __all__ = ["RunConfig", "RunResult", "run_closed_loop"]
 
@@ -346,10 +346,10 @@ class _Recorder:
             with _held_back():
                 for leftover in partial.glob(".*.tmp*"):
                     leftover.unlink(missing_ok=True)
-                _publish(partial, out_dir, name)
+                publish(partial, out_dir, name)
             raise
         with _held_back():
-            final = _publish(partial, out_dir, name)
+            final = publish(partial, out_dir, name)
         return final
 
     def _write_records(self, folder: Path, plan: Plan, summary: dict[str, Any]) -> None:
@@ -383,29 +383,6 @@ class _Recorder:
 
         if bag is not None:
             bag.finish(folder)
-
-
-MAX_SAME_NAME = 10_000
-"""Most run folders of one scenario, seed and second in one output folder."""
-
-
-def _publish(partial: Path, out_dir: Path, name: str) -> Path:
-    """Rename ``partial`` to the first free ``NAME``, ``NAME-1``, ... and return it.
-
-    The rename is the only way a run folder comes to exist, and renaming a folder onto a
-    non-empty one fails, so two runs finishing at once can never share or mix a folder."""
-    for n in range(MAX_SAME_NAME):
-        final = out_dir / (name if n == 0 else f"{name}-{n}")
-        if final.exists():
-            continue
-        try:
-            os.rename(partial, final)
-        except OSError as error:
-            if error.errno in (errno.EEXIST, errno.ENOTEMPTY):
-                continue
-            raise
-        return final
-    raise RuntimeError(f"more than {MAX_SAME_NAME} run folders named {name} in {out_dir}")
 
 
 @contextmanager

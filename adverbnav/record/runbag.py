@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -35,9 +36,8 @@ class RunBag:
         if images not in IMAGE_FORMATS:
             raise ConfigError(f"--bag {images} is not one of {', '.join(IMAGE_FORMATS)}, none.")
         directory.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix=".run.", suffix=".mcap", dir=directory)
-        os.close(fd)
-        self.path = Path(name)
+        self._scratch = Path(tempfile.mkdtemp(prefix=".run.", suffix=".partial", dir=directory))
+        self.path = self._scratch / "run.mcap"
         self.images = images
         self.sim = sim
         self.topics = Topics()
@@ -89,9 +89,10 @@ class RunBag:
         self.writer.close()
         target = folder / "run.mcap"
         os.replace(self.path, target)
+        shutil.rmtree(self._scratch, ignore_errors=True)
         return target
 
     def discard(self) -> None:
         """Close the bag and remove it (the run wrote no folder)."""
         self.writer.close()
-        self.path.unlink(missing_ok=True)
+        shutil.rmtree(self._scratch, ignore_errors=True)

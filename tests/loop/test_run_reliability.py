@@ -10,7 +10,7 @@ import threading
 
 import pytest
 
-from adverbnav.loop.runner import _publish
+from adverbnav.record.folder import publish
 from tests.processes import Terminal, ctrl_c, finish, start, wait_until
 
 DRIVE = ("run", "--scenario", "short_road", "--segmenter", "oracle", "--no-video",
@@ -27,11 +27,11 @@ def test_runs_finishing_at_once_under_one_name_get_one_folder_each(tmp_path):
     finals: list = [None] * 8
     barrier = threading.Barrier(8)
 
-    def publish(i: int) -> None:
+    def publish_one(i: int) -> None:
         barrier.wait()
-        finals[i] = _publish(partials[i], tmp_path, "same")
+        finals[i] = publish(partials[i], tmp_path, "same")
 
-    threads = [threading.Thread(target=publish, args=(i,)) for i in range(8)]
+    threads = [threading.Thread(target=publish_one, args=(i,)) for i in range(8)]
     for thread in threads:
         thread.start()
     for thread in threads:
