@@ -389,10 +389,17 @@ CONFIG_KEYS = st.sampled_from(["cruise", "tiers", "words", "speed", "slow", "ver
 
 @FUZZ
 @given(
-    st.recursive(
-        st.dictionaries(CONFIG_KEYS, HOSTILE, max_size=4),
-        lambda inner: st.dictionaries(CONFIG_KEYS, inner, max_size=3),
-        max_leaves=8,
+    st.dictionaries(  # tables nested three deep (st.recursive warns on lazy strategies)
+        CONFIG_KEYS,
+        st.one_of(
+            HOSTILE,
+            st.dictionaries(
+                CONFIG_KEYS,
+                st.one_of(HOSTILE, st.dictionaries(CONFIG_KEYS, HOSTILE, max_size=3)),
+                max_size=3,
+            ),
+        ),
+        max_size=4,
     ),
     st.sampled_from([".toml", ".yaml"]),
     st.binary(max_size=60),

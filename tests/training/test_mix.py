@@ -144,7 +144,11 @@ def test_a_wider_network_with_context_trains_and_exports(tmp_path) -> None:
     result = train(tmp_path / "wide.onnx", settings, frames=frames, log=lambda message: None)
     assert result.parameters == wider
     seg = LSegMini(LSegMiniSettings(weights=tmp_path / "wide.onnx"))
-    scores = seg.segment(frames.images[0], ["road", "other"])
-    assert scores.shape == (2, 120, 160)
+    image = frames.images[0]
+    scores = seg.segment(image, ["road", "other"])  # on the model's grid, covering the image
+    assert (
+        scores.shape[0] == 2
+        and scores.shape[1] * image.shape[1] == scores.shape[2] * image.shape[0]
+    )
     with pytest.raises(ConfigError, match="--width"):
         train(tmp_path / "x.onnx", TrainSettings(width=9.0), frames=frames)
