@@ -164,12 +164,12 @@ def run_closed_loop(
         if voice is not None:
             voice.finish(nav, obs.t)
             voice.close()
-    summary = recorder.summary(nav.plan, sim, nav, interrupted, stop_reason)
-    if voice is not None:
-        recorder.events.extend(voice.events())
-        summary["voice"] = voice.summary(nav)
     folder = None
     try:
+        summary = recorder.summary(nav.plan, sim, nav, interrupted, stop_reason)
+        if voice is not None:
+            recorder.events.extend(voice.events())
+            summary["voice"] = voice.summary(nav)
         if out_dir is not None:
             folder = recorder.write(Path(out_dir), plan, sim, summary, bag)
     finally:

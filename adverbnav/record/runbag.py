@@ -14,6 +14,7 @@ import json
 import os
 import shutil
 import tempfile
+import weakref
 from pathlib import Path
 from typing import Any
 
@@ -38,6 +39,9 @@ class RunBag:
         directory.mkdir(parents=True, exist_ok=True)
         self._scratch = Path(tempfile.mkdtemp(prefix=".run.", suffix=".partial", dir=directory))
         self.path = self._scratch / "run.mcap"
+        # removes the scratch folder once finished or discarded, or at exit if neither came
+        # (a second Ctrl-C between the drive and the run folder)
+        self._remove_scratch = weakref.finalize(self, shutil.rmtree, self._scratch, True)
         self.images = images
         self.sim = sim
         self.topics = Topics()
@@ -89,10 +93,10 @@ class RunBag:
         self.writer.close()
         target = folder / "run.mcap"
         os.replace(self.path, target)
-        shutil.rmtree(self._scratch, ignore_errors=True)
+        self._remove_scratch()
         return target
 
     def discard(self) -> None:
         """Close the bag and remove it (the run wrote no folder)."""
         self.writer.close()
-        shutil.rmtree(self._scratch, ignore_errors=True)
+        self._remove_scratch()
