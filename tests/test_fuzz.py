@@ -302,7 +302,8 @@ def test_drive_and_replay_options(data):
         if not any(a.startswith("--out=") for a in argv):
             argv.append(f"--out={root / 'runs'}")
         if data.draw(st.booleans()):
-            wait = data.draw(st.one_of(NUMBER, st.just("0.3")))
+            # hostile waits, or a short valid one: a long valid wait would only be waited out
+            wait = data.draw(st.sampled_from(["nan", "inf", "-1", "0", "x", "", "1e9", "0.3"]))
             _check(["drive", "--max-time=1", f"--camera-info-timeout={wait}", *argv])
         else:
             bag = data.draw(PATH_KIND.map(lambda k: _path(k, root)))

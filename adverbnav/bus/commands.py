@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from adverbnav.errors import ConfigError, PlanError
+from adverbnav.inputs import bounded_float, bounded_int, seed
 
 __all__ = ["add_live_options", "open_live_view", "register"]
 
@@ -102,7 +103,7 @@ def _drive(args: argparse.Namespace) -> int:
 
 def add_live_options(cmd: argparse.ArgumentParser) -> None:
     """``--foxglove [PORT]``: the live view (on run, demo and drive)."""
-    cmd.add_argument("--foxglove", nargs="?", type=int, const=8765, default=None,
+    cmd.add_argument("--foxglove", nargs="?", type=bounded_int(1, 65535), const=8765, default=None,
                      metavar="PORT", help="live Foxglove view on 127.0.0.1 (default port 8765)")  # fmt: skip
 
 
@@ -167,10 +168,24 @@ def _bus_options(cmd: argparse.ArgumentParser) -> None:
 
 
 def _camera_options(cmd: argparse.ArgumentParser) -> None:
-    cmd.add_argument("--camera-height", type=float, default=0.28, help="camera height (m)")
-    cmd.add_argument("--camera-pitch", type=float, default=12.0, help="downward pitch (deg)")
-    cmd.add_argument("--camera-forward", type=float, default=0.20, help="ahead of rear axle (m)")
-    cmd.add_argument("--camera-lateral", type=float, default=0.0, help="left of centre (m)")
+    cmd.add_argument(
+        "--camera-height",
+        type=bounded_float(0.0, 10.0, low_open=True),
+        default=0.28,
+        help="camera height (m)",
+    )
+    cmd.add_argument(
+        "--camera-pitch", type=bounded_float(-90.0, 90.0), default=12.0, help="downward pitch (deg)"
+    )
+    cmd.add_argument(
+        "--camera-forward",
+        type=bounded_float(-10.0, 10.0),
+        default=0.20,
+        help="ahead of rear axle (m)",
+    )
+    cmd.add_argument(
+        "--camera-lateral", type=bounded_float(-10.0, 10.0), default=0.0, help="left of centre (m)"
+    )
     cmd.add_argument("--odom-pose", action="store_true",
                      help="take position and heading from odometry too")  # fmt: skip
 
@@ -195,13 +210,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     _bus_options(drive)
     _camera_options(drive)
     drive.add_argument("--ackermann", action="store_true", help="also publish Ackermann commands")
-    drive.add_argument("--max-time", type=float, default=None,
+    drive.add_argument("--max-time", type=bounded_float(0.0, 86400.0, low_open=True), default=None,
                        help="end after this much robot time (s)")  # fmt: skip
-    drive.add_argument("--watchdog", type=float, default=0.5, metavar="S",
+    drive.add_argument("--watchdog", type=bounded_float(0.0, 60.0, low_open=True), default=0.5, metavar="S",
                        help="zero command after this much sensor silence (s, default 0.5)")  # fmt: skip
-    drive.add_argument("--camera-info-timeout", type=float, default=60.0, metavar="S",
+    drive.add_argument("--camera-info-timeout", type=bounded_float(0.0, 3600.0, low_open=True), default=60.0, metavar="S",
                        help="longest wait for the first CameraInfo (s)")  # fmt: skip
-    drive.add_argument("--exit-on-silence", type=float, default=None, metavar="S",
+    drive.add_argument("--exit-on-silence", type=bounded_float(0.0, 86400.0, low_open=True), default=None, metavar="S",
                        help="end when every sensor is silent this long (s)")  # fmt: skip
     add_live_options(drive)
     drive.set_defaults(func=_drive)
@@ -222,8 +237,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         return
     serve = actions[0].add_parser("serve", help="the simulator as a ROS 2 robot (DDS)")
     serve.add_argument("--scenario", required=True, help="shipped scenario name or a YAML file")
-    serve.add_argument("--seed", type=int, default=0, help="simulator seed")
-    serve.add_argument("--max-time", type=float, default=None, help="simulated seconds at most")
+    serve.add_argument("--seed", type=seed, default=0, help="simulator seed")
+    serve.add_argument(
+        "--max-time",
+        type=bounded_float(0.0, 86400.0, low_open=True),
+        default=None,
+        help="simulated seconds at most",
+    )
     serve.add_argument("--out", default="runs", help="folder for run folders (default: runs)")
     serve.add_argument("--command", choices=("twist", "ackermann"), default="twist",
                        help="obey cmd_vel (Twist) or Ackermann commands")  # fmt: skip
