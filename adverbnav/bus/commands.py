@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from adverbnav.errors import ConfigError, PlanError
-from adverbnav.inputs import bounded_float, bounded_int, seed
+from adverbnav.inputs import bounded_float, bounded_int, check_output_folder, seed
 
 __all__ = ["add_live_options", "open_live_view", "register"]
 
@@ -70,6 +70,7 @@ def _drive(args: argparse.Namespace) -> int:
 
     if args.bus != "ros2":
         raise ConfigError(f"--bus {args.bus} is not supported; use --bus ros2.")
+    check_output_folder(args.out, "--out")
     from adverbnav.language.commands import open_parser
 
     settings = DriveSettings(
@@ -124,6 +125,7 @@ def _serve(args: argparse.Namespace) -> int:
 
     if args.bus != "ros2":
         raise ConfigError(f"--bus {args.bus} is not supported; use --bus ros2.")
+    check_output_folder(args.out, "--out")
     settings = RobotSettings(
         topics=_topics(args), camera_type=args.camera_type, command=args.command,
         datum=_datum(args.datum) or Datum(), max_time_s=args.max_time,
@@ -142,6 +144,7 @@ def _replay(args: argparse.Namespace) -> int:
     from adverbnav.bus.replay import ReplaySettings, replay
     from adverbnav.perception.segmenter import create
 
+    check_output_folder(args.out, "--out")
     settings = ReplaySettings(topics=_topics(args), pilot=_pilot_settings(args),
                               video=not args.no_video)  # fmt: skip
     plan = _plan(args)
