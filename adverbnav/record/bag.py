@@ -12,6 +12,7 @@ one schema per message type (``ros2msg`` definitions, dependencies appended), ch
 from __future__ import annotations
 
 import queue
+import struct
 import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -162,7 +163,7 @@ def _read_mcap(path: Path, topics: set[str] | None) -> Iterator[BagMessage]:
                     _register(schema.name, schema.data.decode())
                 msg = TYPESTORE.deserialize_cdr(record.data, msgtype)
                 yield BagMessage(channel.topic, msgtype, record.log_time, msg)
-        except (McapError, ValueError, EOFError) as error:
+        except (McapError, ValueError, EOFError, struct.error) as error:
             raise DatasetError(
                 f"Bag '{path}' is not a readable MCAP file ({error}); record it with ros2 bag "
                 "record -s mcap or give a rosbag2 folder."

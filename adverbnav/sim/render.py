@@ -350,6 +350,9 @@ class Renderer:
         if light.clouds > 0.02:
             oy, ox = light.cloud_offset
             cl = self._clouds[oy : oy + n, ox : ox + w]
+            if cl.shape != (n, w):  # a frame larger than the cloud texture: wrap it around
+                tall, wide = self._clouds.shape[:2]
+                cl = self._clouds[np.ix_((oy + np.arange(n)) % tall, (ox + np.arange(w)) % wide)]
             cover = np.clip((cl - (1.2 - 2.0 * light.clouds)) * 0.8, 0.0, 0.85)[..., None]
             sky = sky + cover * (np.float32(235.0) - sky)
         np.copyto(img[:n], sky.astype(np.uint8), where=cc.sky_mask3)

@@ -98,3 +98,10 @@ def test_background_writer_encodes_in_its_thread(tmp_path: Path) -> None:
     back = list(read_bag(path))
     assert len(back) == 20 and back[-1].log_time_ns == int(round(1.9e9))
     assert np.array_equal(convert.image_from_msg(back[0].message), rgb)
+
+
+def test_a_file_that_is_not_a_bag_is_one_sentence(tmp_path: Path) -> None:
+    garbage = tmp_path / "x.mcap"
+    garbage.write_text("x")
+    with pytest.raises(DatasetError, match="not a readable MCAP file"):
+        list(read_bag(garbage))

@@ -101,6 +101,13 @@ def test_frame_size_follows_the_camera() -> None:
     assert f.image.shape == (120, 160, 3) and f.labels.shape == (120, 160)
 
 
+def test_a_frame_wider_than_the_cloud_texture_renders_under_clouds() -> None:
+    world = World(load_scenario("short_road"))
+    cam = Camera(CameraConfig().resized(1025, 219))
+    f = Renderer(world, cam).render(5.0, 0.0, 0.0, Lighting(clouds=0.8))
+    assert f.image.shape == (219, 1025, 3)
+
+
 def test_far_field_comes_from_the_world_overview() -> None:
     far = {
         "name": "far",
