@@ -10,6 +10,7 @@ so the whole fuzz stays around a minute.
 from __future__ import annotations
 
 import json
+import os
 import struct
 import tempfile
 from pathlib import Path
@@ -32,6 +33,8 @@ FUZZ = settings(
     max_examples=25,
     deadline=None,
     database=None,
+    # the same examples on every run, so CI is repeatable; ADVERBNAV_FUZZ_RANDOM=1 explores anew
+    derandomize=not os.environ.get("ADVERBNAV_FUZZ_RANDOM"),
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 
