@@ -19,7 +19,7 @@ import threading
 from collections.abc import Iterator
 from typing import Any
 
-__all__ = ["spawning", "stop_pool", "worker_init"]
+__all__ = ["ctrl_c_held_back", "process_alive", "spawning", "stop_pool", "worker_init"]
 
 _PR_SET_PDEATHSIG = 1
 _POLL_S = 0.5
@@ -51,12 +51,11 @@ def _watch(parent: int) -> None:
 
 
 @contextlib.contextmanager
-def spawning() -> Iterator[None]:
-    """Hold Ctrl-C back while worker processes start (wrap pool creation and ``submit``).
+def ctrl_c_held_back() -> Iterator[None]:
+    """Hold Ctrl-C back for a short, must-finish step; it is raised when the step is done.
 
-    A child inherits the blocked signal, so a Ctrl-C that lands while a worker is still
-    importing never reaches it; the parent gets the held-back signal when the block ends.
-    """
+    A child started meanwhile inherits the blocked signal, so a Ctrl-C that lands while a
+    worker is still importing never reaches it. Off the main thread it does nothing."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -65,6 +64,21 @@ def spawning() -> Iterator[None]:
         yield
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+spawning = ctrl_c_held_back
+"""Wrap pool creation and ``submit`` in it: workers start with Ctrl-C held back."""
+
+
+def process_alive(pid: int) -> bool:
+    """Whether process ``pid`` exists (one owned by another user counts as alive)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def stop_pool(pool: Any) -> None:

@@ -25,6 +25,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from adverbnav.lifeline import process_alive
+
 __all__ = ["compile_library", "compiler_path", "library_is_valid", "warn_once"]
 
 FLAGS = ("-O2", "-fPIC", "-shared")
@@ -68,18 +70,8 @@ def _remove_stale_builds() -> None:
     """Temp folders of builds whose process is gone (killed mid-build)."""
     for folder in Path(tempfile.gettempdir()).glob(f"{_BUILD_PREFIX}*"):
         pid = folder.name[len(_BUILD_PREFIX) :].split("-", 1)[0]
-        if pid.isdigit() and not _alive(int(pid)):
+        if pid.isdigit() and not process_alive(int(pid)):
             shutil.rmtree(folder, ignore_errors=True)
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
 
 
 @contextlib.contextmanager

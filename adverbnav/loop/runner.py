@@ -19,12 +19,9 @@ import json
 import math
 import os
 import shutil
-import signal
 import tempfile
-import threading
 import time
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -33,6 +30,7 @@ from typing import Any
 import cv2
 import numpy as np
 
+from adverbnav.lifeline import ctrl_c_held_back
 from adverbnav.messages import NavStep, Status
 from adverbnav.navigator import Navigator, NavigatorSettings
 from adverbnav.perception.segmenter import Segmenter, TruthAware, create
@@ -331,7 +329,7 @@ class _Recorder:
         umask = os.umask(0)
         os.umask(umask)
         partial.chmod(0o777 & ~umask)
-        hold = _held_back()
+        hold = ctrl_c_held_back()
         hold.__enter__()
         try:
             self._write_records(partial, plan, summary)
@@ -343,12 +341,12 @@ class _Recorder:
             hold.__exit__(None, None, None)  # a Ctrl-C held back so far lands here
             self._write_extras(partial, plan, sim, bag)
         except BaseException:  # Ctrl-C or a failed plot: keep the records, drop the rest
-            with _held_back():
+            with ctrl_c_held_back():
                 for leftover in partial.glob(".*.tmp*"):
                     leftover.unlink(missing_ok=True)
                 publish(partial, out_dir, name)
             raise
-        with _held_back():
+        with ctrl_c_held_back():
             final = publish(partial, out_dir, name)
         return final
 
@@ -383,19 +381,6 @@ class _Recorder:
 
         if bag is not None:
             bag.finish(folder)
-
-
-@contextmanager
-def _held_back() -> Iterator[None]:
-    """Hold Ctrl-C back for a short, must-finish step; it is raised when the step is done."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def _tracking(rows: np.ndarray, sim: Any) -> dict[str, Any]:

@@ -33,6 +33,7 @@ import numpy as np
 
 from adverbnav.errors import DatasetError
 from adverbnav.geometry.camera import Camera, CameraConfig
+from adverbnav.lifeline import process_alive
 from adverbnav.sim.classes import CLASS_IDS, CLASSES, GROUPS, LANDMARKS, MATERIALS, ROAD_MATERIALS
 from adverbnav.sim.random_world import random_scenario
 from adverbnav.sim.render import Frame, Lighting, RenderConfig, Renderer
@@ -246,19 +247,9 @@ def _stale_temps(parent: Path, name: str) -> list[Path]:
     stale = []
     for tmp in parent.glob(f".{glob.escape(name)}.partial-*"):
         pid_text = tmp.name.rsplit("-", 2)[-2] if tmp.name.count("-") >= 2 else ""
-        if pid_text.isdigit() and not _alive(int(pid_text)):
+        if pid_text.isdigit() and not process_alive(int(pid_text)):
             stale.append(tmp)
     return stale
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
 
 
 def _write_image(path: Path, image: np.ndarray) -> None:
