@@ -78,6 +78,9 @@ def _drive(args: argparse.Namespace) -> int:
         ackermann=args.ackermann, max_time_s=args.max_time, exit_on_silence_s=args.exit_on_silence,
         camera_info_timeout_s=args.camera_info_timeout, watchdog_s=args.watchdog,
     )  # fmt: skip
+    from adverbnav.cli import _voice_config, _voice_lines
+
+    voice = _voice_config(args)  # a bad --say is one sentence before the node starts
     plan = _plan(args)
     if plan is not None:
         print(plan.readback(), flush=True)
@@ -87,7 +90,7 @@ def _drive(args: argparse.Namespace) -> int:
     live = open_live_view(args)
     segmenter = create(args.segmenter)
     try:
-        node = DriveNode(segmenter, plan, settings, parse=parser.parse, live=live)
+        node = DriveNode(segmenter, plan, settings, parse=parser.parse, live=live, voice=voice)
         summary, folder = node.run(Path(args.out))
     finally:
         segmenter.close()
@@ -98,6 +101,8 @@ def _drive(args: argparse.Namespace) -> int:
     lat_text = "-" if lat is None else f"{lat:.1f} ms"
     print(f"Ended: {summary['end']} ({summary['status']}) after {summary['steps']} frames; "
           f"frame -> cmd_vel median {lat_text}")  # fmt: skip
+    for line in _voice_lines(summary.get("voice")):
+        print(line)
     print(f"Run folder: {folder}")
     return 0 if summary["end"] in ("plan ended", "sensors silent", "time limit") else 1
 
@@ -221,6 +226,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="longest wait for the first CameraInfo (s)")  # fmt: skip
     drive.add_argument("--exit-on-silence", type=bounded_float(0.0, 86400.0, low_open=True), default=None, metavar="S",
                        help="end when every sensor is silent this long (s)")  # fmt: skip
+    drive.add_argument("--say", action="append", default=[], metavar="T:FILE",
+                       help="feed an audio clip to the listener T s of robot time after the "
+                       "first frame (repeatable)")  # fmt: skip
+    drive.add_argument("--listen", action="store_true",
+                       help="listen to the microphone while driving (stop, go, changes of plan)")  # fmt: skip
     add_live_options(drive)
     drive.set_defaults(func=_drive)
 

@@ -29,8 +29,10 @@ from adverbnav.messages import Measurement
 
 __all__ = [
     "Datum",
+    "action_from_ackermann",
     "action_from_twist",
     "ackermann_from_command",
+    "ackermann_stop",
     "camera_config_from_info",
     "camera_info",
     "compressed_image",
@@ -311,11 +313,26 @@ def twist_from_command(u: np.ndarray, state: np.ndarray, dt: float, params: Vehi
 def ackermann_from_command(
     u: np.ndarray, state: np.ndarray, dt: float, params: VehicleParams, t: float
 ) -> Any:
-    """``ackermann_msgs/AckermannDriveStamped`` for ``u`` (targets plus the rates themselves)."""
+    """``ackermann_msgs/AckermannDriveStamped`` for ``u``: the target speed and steering angle,
+    with the rates as ackermann_msgs defines them, absolute limits (``|accel|``,
+    ``|steer rate|``; the target carries the direction)."""
     speed, steer = _targets(u, state, dt, params)
     drive = message(
         "ackermann_msgs/msg/AckermannDrive", steering_angle=steer,
-        steering_angle_velocity=float(u[1]), speed=speed, acceleration=float(u[0]), jerk=0.0,
+        steering_angle_velocity=abs(float(u[1])), speed=speed, acceleration=abs(float(u[0])),
+        jerk=0.0,
+    )  # fmt: skip
+    return message(
+        "ackermann_msgs/msg/AckermannDriveStamped", header=header(t, "base_link"), drive=drive
+    )
+
+
+def ackermann_stop(t: float, brake: float, steer: float = 0.0) -> Any:
+    """``AckermannDriveStamped`` that stops: speed 0 at deceleration ``brake`` (m/s^2), the
+    steering angle ``steer`` held."""
+    drive = message(
+        "ackermann_msgs/msg/AckermannDrive", steering_angle=steer, steering_angle_velocity=0.0,
+        speed=0.0, acceleration=abs(brake), jerk=0.0,
     )  # fmt: skip
     return message(
         "ackermann_msgs/msg/AckermannDriveStamped", header=header(t, "base_link"), drive=drive
@@ -334,6 +351,30 @@ def action_from_twist(
     else:
         steer = math.atan(float(twist.angular.z) * params.wheelbase / speed)
         steer_rate = (float(np.clip(steer, -params.max_steer, params.max_steer)) - state[4]) / dt
+    return np.array(
+        [
+            float(np.clip(accel, -params.max_brake, params.max_accel)),
+            float(np.clip(steer_rate, -params.max_steer_rate, params.max_steer_rate)),
+        ]
+    )
+
+
+def action_from_ackermann(
+    msg: Any, state: np.ndarray, dt: float, params: VehicleParams
+) -> np.ndarray:
+    """(accel, steer rate) that reach an ``AckermannDrive``'s speed and steering angle within
+    ``dt`` from ``state``, each rate within the message's limit (ackermann_msgs: a positive
+    ``acceleration`` / ``steering_angle_velocity`` is an absolute limit, 0 means as fast as
+    the car can); the car's own limits apply last."""
+    drive = msg.drive
+    accel = (float(drive.speed) - float(state[3])) / dt
+    steer = float(np.clip(drive.steering_angle, -params.max_steer, params.max_steer))
+    steer_rate = (steer - float(state[4])) / dt
+    if drive.acceleration:
+        accel = float(np.clip(accel, -abs(drive.acceleration), abs(drive.acceleration)))
+    if drive.steering_angle_velocity:
+        limit = abs(drive.steering_angle_velocity)
+        steer_rate = float(np.clip(steer_rate, -limit, limit))
     return np.array(
         [
             float(np.clip(accel, -params.max_brake, params.max_accel)),

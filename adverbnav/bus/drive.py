@@ -7,6 +7,12 @@ messages are queued by Cyclone's listener thread; the main thread steps the ``Pi
 newest frame. Safety: a zero command when the camera or odometry is silent for more than
 ``watchdog_s`` once driving, when the navigator stops or fails, on Ctrl-C and on exit.
 
+With a listener (``voice``: ``--listen`` or ``--say``, see ``bus.voice``) the audio up to each
+frame is heard before its step: a stop word publishes a zero command at once (it answers the
+frame; the step that follows keeps the estimate and the plan, its command is not sent again),
+the navigator stays held, commanding zero, until "go" / "carry on"; an amendment changes the
+plan (published on the plan topic); every utterance is an event and is in the next status.
+
 The run ends when the plan ends (stopped or failed), after ``max_time_s`` of robot time, on
 Ctrl-C, or when every sensor has been silent for ``exit_on_silence_s``. It writes a run folder
 with ``plan.json``, ``commands.csv``, ``events.json``, ``summary.json`` and ``run.mcap``.
@@ -27,7 +33,7 @@ import numpy as np
 
 from adverbnav.bus import convert
 from adverbnav.bus.dds import LATCHED, SENSOR, Node
-from adverbnav.bus.pilot import Pilot, PilotSettings, PilotStep, zero_twist
+from adverbnav.bus.pilot import Pilot, PilotSettings, PilotStep, zero_ackermann, zero_twist
 from adverbnav.bus.safety import Watchdog
 from adverbnav.bus.topics import Topics
 from adverbnav.bus.types import stamp_seconds
@@ -36,8 +42,9 @@ from adverbnav.messages import Status
 from adverbnav.plan import Plan
 from adverbnav.record.bag import BagWriter
 from adverbnav.record.folder import new_run_folder
+from adverbnav.record.runbag import record_step
 
-__all__ = ["DriveNode", "DriveSettings", "record_step"]
+__all__ = ["DriveNode", "DriveSettings"]
 
 
 @dataclass(frozen=True)
@@ -70,7 +77,9 @@ class DriveNode:
         settings: DriveSettings | None = None,
         parse: Callable[[str], Plan] | None = None,
         live: Any = None,
+        voice: Any = None,
     ) -> None:
+        """``voice``: a ``voice.drive.VoiceConfig`` to listen while driving; None: deaf."""
         self.settings = settings or DriveSettings()
         self.pilot = Pilot(segmenter, self.settings.pilot)
         self.initial_plan = plan
@@ -85,6 +94,9 @@ class DriveNode:
         self._sensors_heard = time.monotonic()
         self._last_frame_stamp = float("-inf")
         self.node: Node | None = None
+        self.voice_config = voice
+        self.voice: Any = None
+        self._heard: list[dict[str, Any]] = []
 
     # -- listener thread
     def _on_frame(self, msg: Any) -> None:
@@ -151,25 +163,39 @@ class DriveNode:
             )
         cause = None
         try:
-            self._setup(node)
-            cause = self._loop()
-        except KeyboardInterrupt:
-            cause = "interrupted"
+            try:
+                self._setup(node)
+                cause = self._loop()
+            except KeyboardInterrupt:
+                cause = "interrupted"
+            voice = self._finish_voice()
         except BaseException:
             self._stop(node)
             if folder is not None:
                 folder.discard()
             raise
+        finally:
+            if self.voice is not None:
+                self.voice.close()
         self._stop(node)
         summary = self._summary(cause)
+        if voice is not None:
+            summary["voice"] = voice
         if folder is None:
             return summary, None
         return summary, self._write(folder, summary)
 
+    def _zero(self, t: float) -> None:
+        """The stop command on every command topic."""
+        self.pub["cmd"].publish(zero_twist())
+        if "ackermann" in self.pub:
+            state = self.pilot.last_state
+            self.pub["ackermann"].publish(zero_ackermann(t, self.settings.pilot.vehicle, state))
+
     def _stop(self, node: Node) -> None:
         """Zero commands (reliable, three times), then leave the graph and close the bag."""
         for _ in range(3):
-            self.pub["cmd"].publish(zero_twist())
+            self._zero(self._last_frame_stamp if self.rows else 0.0)
         time.sleep(0.05)
         node.close()
         self.node = None
@@ -207,10 +233,52 @@ class DriveNode:
 
     def _new_plan(self, plan: Plan, t: float) -> None:
         self.pilot.set_plan(plan)
+        self._show_plan(plan, t)
+        if self.voice_config is None:
+            return
+        if self.voice is None:
+            from adverbnav.bus.voice import BusVoice
+
+            self.voice = BusVoice(self.voice_config, plan)
+        else:
+            self.voice.new_plan(plan)
+
+    def _show_plan(self, plan: Plan, t: float, **extra: Any) -> None:
         self.pub["plan"].publish(convert.json_string(json.loads(plan.to_json())))
         if self.live is not None:
             self.live.plan(plan)
-        self._event(t, "plan", plan.readback())
+        self._event(t, "plan", plan.readback(), **extra)
+
+    def _listen(self, msg: Any) -> bool:
+        """Hear the audio up to this frame; True when a stop word was just obeyed (the zero
+        command is out: it answers this frame)."""
+        nav, t = self.pilot.navigator, stamp_seconds(msg.header.stamp)
+        if self.voice is not None:
+            self.voice.start(t)
+        if self.voice is None or nav is None or self.pilot.last_state is None:
+            return False
+        heard = self.voice.hear(nav, t, float(self.pilot.last_state[3]))
+        if heard.held:
+            self._zero(t)
+        for record in heard.events:
+            self._heard.append(dict(record))
+            self._event(record.pop("t"), record.pop("kind"), record.pop("detail"), **record)
+        if heard.held:
+            stop = self.voice.robot_event(self.voice.loop.stops[-1])
+            self._event(t, "voice_stop", f"'{stop['word']}': zero command", **stop)
+        if heard.plan is not None:
+            self.pilot.plan = heard.plan
+            self._show_plan(heard.plan, t, source="voice")
+        return heard.held
+
+    def _finish_voice(self) -> dict[str, Any] | None:
+        nav = self.pilot.navigator
+        if self.voice is None or nav is None:
+            return None
+        summary = self.voice.finish(nav)
+        for record in self.voice.remaining_events():
+            self._event(record.pop("t"), record.pop("kind"), record.pop("detail"), **record)
+        return summary
 
     def _event(self, t: float, kind: str, detail: str, **extra: Any) -> None:
         record = {"t": round(t, 4), "kind": kind, "detail": detail, **extra}
@@ -241,7 +309,7 @@ class DriveNode:
             if frame is None:
                 silent = self.watchdog.silent(waiting_since)
                 if driving and silent and time.monotonic() - silent_since_zero > 0.1:
-                    self.pub["cmd"].publish(zero_twist())
+                    self._zero(last_t)
                     if silent_since_zero == 0.0:
                         self._event(last_t, "watchdog", f"silent: {', '.join(silent)}")
                     silent_since_zero = time.monotonic()
@@ -250,21 +318,23 @@ class DriveNode:
                     return "sensors silent"
                 continue
             msg, arrived = frame
+            answered = self._listen(msg)
             out = self.pilot.frame(msg)  # listeners keep receiving while it steps
             if out is None:
-                if driving and self.pilot.held:
-                    self.pub["cmd"].publish(zero_twist())
+                if driving and self.pilot.held and not answered:
+                    self._zero(stamp_seconds(msg.header.stamp))
                     self._event(stamp_seconds(msg.header.stamp), "watchdog", self.pilot.held)
                     waiting_since = time.monotonic()
                 continue
             silent_since_zero = 0.0
-            self.pub["cmd"].publish(out.twist)
+            if not answered:
+                self.pub["cmd"].publish(out.twist)
             waiting_since = time.monotonic()
             self.latencies_ms.append((time.perf_counter() - arrived) * 1e3)
             driving = True
             last_t = out.t
             first_t = out.t if first_t is None else first_t
-            self._publish(out)
+            self._publish(out, answered)
             nav = self.pilot.navigator
             if nav.finished:
                 return None if nav.status is Status.STOPPED else f"failed: {nav.failure}"
@@ -282,11 +352,13 @@ class DriveNode:
             return
         self._new_plan(plan, t)
 
-    def _publish(self, out: PilotStep) -> None:
+    def _publish(self, out: PilotStep, answered: bool = False) -> None:
         s, topics, pilot = self.settings, self.settings.topics, self.pilot
-        if s.ackermann:
+        if s.ackermann and not answered:
             self.pub["ackermann"].publish(pilot.ackermann(out))
         status = pilot.status(out)
+        if self._heard:
+            status["heard"], self._heard = self._heard, []
         status_msg = convert.json_string(status)
         self.pub["status"].publish(status_msg)
         overlay = pilot.overlay(out)
@@ -340,24 +412,3 @@ class DriveNode:
         (folder.partial / "events.json").write_text(json.dumps(self.events, indent=2) + "\n")
         (folder.partial / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
         return folder.finish()
-
-
-def record_step(
-    bag: BagWriter,
-    topics: Topics,
-    out: PilotStep,
-    status: Any,
-    overlay: Any,
-    grid: Any,
-    estimate: Any,
-) -> None:
-    """One navigator step into a run's bag: the frame (lossless PNG, encoded by the bag's
-    thread), the command, status, estimate, overlay (JPEG) and grid."""
-    image, t = out.image, out.t
-    bag.write(topics.camera_compressed, lambda: convert.compressed_image(image, t, fmt="png"), t)
-    bag.write(topics.cmd_vel, out.twist, t)
-    bag.write(topics.status, status, t)
-    bag.write(topics.estimate, estimate, t)
-    pixels = np.asarray(overlay.data).reshape(overlay.height, overlay.width, 3)
-    bag.write(topics.overlay_compressed, lambda: convert.compressed_image(pixels, t), t)
-    bag.write(topics.grid, grid, t)

@@ -29,7 +29,7 @@ from adverbnav.messages import Measurement, Status
 from adverbnav.navigator import Navigator, NavigatorSettings, NavStep
 from adverbnav.plan import Plan
 
-__all__ = ["Pilot", "PilotSettings", "PilotStep", "command_twist", "zero_twist"]
+__all__ = ["Pilot", "PilotSettings", "PilotStep", "command_twist", "zero_ackermann", "zero_twist"]
 
 MEASUREMENT_TYPES = ("sensor_msgs/msg/NavSatFix", "sensor_msgs/msg/Imu", "nav_msgs/msg/Odometry")
 CAMERA_TYPES = ("sensor_msgs/msg/Image", "sensor_msgs/msg/CompressedImage")
@@ -176,9 +176,12 @@ class Pilot:
 
     # -- outputs
     def ackermann(self, out: PilotStep) -> Any:
-        u = out.step.u if out.twist.linear.x or out.twist.angular.z else np.zeros(2)
+        """The step's command as ``AckermannDriveStamped``; the stop command when its Twist is
+        zero (stopped, failed, held)."""
+        if not (out.twist.linear.x or out.twist.angular.z):
+            return zero_ackermann(out.t, self.settings.vehicle, out.step.state)
         return convert.ackermann_from_command(
-            u, out.step.state, self.settings.navigator.dt, self.settings.vehicle, out.t
+            out.step.u, out.step.state, self.settings.navigator.dt, self.settings.vehicle, out.t
         )
 
     def grid(self, out: PilotStep) -> Any:
@@ -211,8 +214,8 @@ class Pilot:
 
 
 def command_twist(step: NavStep, dt: float, params: VehicleParams) -> Any:
-    """``cmd_vel`` for a navigator step: zero once stopped or failed."""
-    if step.status in (Status.STOPPED, Status.FAILED):
+    """``cmd_vel`` for a navigator step: zero once stopped or failed, and while held by voice."""
+    if step.status in (Status.STOPPED, Status.FAILED, Status.HELD):
         return zero_twist()
     return convert.twist_from_command(step.u, step.state, dt, params)
 
@@ -223,6 +226,14 @@ def zero_twist() -> Any:
 
     zero = message("geometry_msgs/msg/Vector3", x=0.0, y=0.0, z=0.0)
     return message("geometry_msgs/msg/Twist", linear=zero, angular=zero)
+
+
+def zero_ackermann(t: float, params: VehicleParams, state: np.ndarray | None = None) -> Any:
+    """The stop command as ``AckermannDriveStamped``: speed 0 reached at full braking
+    (``acceleration`` is -max_brake, what a rate-following consumer like ``sim serve`` applies),
+    the steering held where the estimate has it."""
+    steer = 0.0 if state is None else float(state[4])
+    return convert.ackermann_stop(t, params.max_brake, steer)
 
 
 def _vehicle(params: VehicleParams) -> Any:

@@ -5,7 +5,8 @@ Each control period the robot publishes what its sensors gave since the last one
 the camera frame (``/camera/image_raw`` or ``.../compressed``) and ``/clock``; the camera
 model is on ``/camera/camera_info`` (latched). It then waits for a command on ``/cmd_vel``
 (or ``/ackermann_cmd``), which its low-level loop turns into (accel, steering rate) for the
-next period (``convert.action_from_twist``), and steps the world. Simulated time advances
+next period (``convert.action_from_twist``, ``action_from_ackermann``: the speed and steering
+angle asked for, within the message's rate limits), and steps the world. Simulated time advances
 only when a command came (lock-step: a slow navigator does not make the car drive blind); an
 unanswered frame is sent again every ``resend_s``; no command within ``command_timeout_s``
 is a zero command (the robot's own failsafe), none for ``idle_timeout_s`` ends the run.
@@ -202,8 +203,7 @@ class SimRobot:
     def _action(self, command: Any, params: Any) -> np.ndarray:
         x = self.sim.truth.state
         if self.settings.command == "ackermann":
-            drive = command.drive
-            return np.array([drive.acceleration, drive.steering_angle_velocity], float)
+            return convert.action_from_ackermann(command, x, self.settings.dt, params)
         return convert.action_from_twist(command, x, self.settings.dt, params)
 
     def _summary(self, rows: list, events: list, cause: str | None) -> dict[str, Any]:

@@ -18,6 +18,8 @@ import weakref
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from adverbnav.bus import convert
 from adverbnav.bus.outputs import occupancy, overlay
 from adverbnav.bus.pilot import command_twist
@@ -25,7 +27,7 @@ from adverbnav.bus.topics import Topics
 from adverbnav.errors import ConfigError
 from adverbnav.record.bag import BagWriter
 
-__all__ = ["IMAGE_FORMATS", "RunBag"]
+__all__ = ["IMAGE_FORMATS", "RunBag", "record_step"]
 
 IMAGE_FORMATS = ("jpeg", "png")
 
@@ -100,3 +102,24 @@ class RunBag:
         """Close the bag and remove it (the run wrote no folder)."""
         self.writer.close()
         self._remove_scratch()
+
+
+def record_step(
+    bag: BagWriter,
+    topics: Topics,
+    out: Any,
+    status: Any,
+    overlay: Any,
+    grid: Any,
+    estimate: Any,
+) -> None:
+    """One ``drive`` step (a ``bus.pilot.PilotStep``) into its bag: the frame (lossless PNG,
+    encoded by the bag's thread), the command, status, estimate, overlay (JPEG) and grid."""
+    image, t = out.image, out.t
+    bag.write(topics.camera_compressed, lambda: convert.compressed_image(image, t, fmt="png"), t)
+    bag.write(topics.cmd_vel, out.twist, t)
+    bag.write(topics.status, status, t)
+    bag.write(topics.estimate, estimate, t)
+    pixels = np.asarray(overlay.data).reshape(overlay.height, overlay.width, 3)
+    bag.write(topics.overlay_compressed, lambda: convert.compressed_image(pixels, t), t)
+    bag.write(topics.grid, grid, t)

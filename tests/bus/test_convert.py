@@ -61,12 +61,32 @@ def test_standstill_twist_holds_the_steering() -> None:
     assert action[1] == 0.0 and action[0] == 0.0
 
 
-def test_ackermann_carries_the_rates() -> None:
+def test_ackermann_carries_the_rates_as_limits() -> None:
     msg = convert.ackermann_from_command(
-        np.array([1.0, 0.5]), np.array([0, 0, 0, 1.0, 0.0]), 0.1, VehicleParams(), 2.0
+        np.array([-1.0, 0.5]), np.array([0, 0, 0, 1.0, 0.0]), 0.1, VehicleParams(), 2.0
     )
     assert msg.drive.acceleration == 1.0 and msg.drive.steering_angle_velocity == 0.5
-    assert msg.drive.speed == pytest.approx(1.1) and msg.drive.steering_angle == pytest.approx(0.05)
+    assert msg.drive.speed == pytest.approx(0.9) and msg.drive.steering_angle == pytest.approx(0.05)
+
+
+def test_ackermann_round_trip_gives_the_command_back() -> None:
+    params = VehicleParams()
+    state = np.array([0.0, 0.0, 0.0, 1.0, 0.1])
+    for u in (np.array([0.8, -0.3]), np.array([-2.0, 0.4])):
+        msg = convert.ackermann_from_command(u, state, 0.1, params, 0.0)
+        action = convert.action_from_ackermann(msg, state, 0.1, params)
+        assert action == pytest.approx(u, abs=1e-5)
+
+
+def test_ackermann_limits_and_the_stop() -> None:
+    params = VehicleParams()
+    state = np.array([0.0, 0.0, 0.0, 2.0, 0.2])
+    slow = convert.ackermann_stop(0.0, 0.5, steer=0.2)
+    assert convert.action_from_ackermann(slow, state, 0.1, params) == pytest.approx([-0.5, 0.0])
+    hard = convert.ackermann_stop(0.0, params.max_brake, steer=0.2)
+    assert convert.action_from_ackermann(hard, state, 0.1, params)[0] == -params.max_brake
+    free = convert.ackermann_stop(0.0, 0.0)  # 0: as fast as the car can
+    assert convert.action_from_ackermann(free, state, 0.1, params)[0] == -params.max_brake
 
 
 def test_camera_info_round_trip_keeps_the_mount() -> None:

@@ -205,3 +205,49 @@ def test_ctrl_c_brings_a_zero_command_and_a_run_folder(tmp_path: Path, ros_domai
     assert code == 1 and "Ended: interrupted" in log, log
     assert commands and all(v == 0.0 for v in commands)
     assert [p for p in tmp_path.iterdir() if p.name.startswith("drive-") and p.is_dir()]
+
+
+@pytest.mark.slow
+def test_compressed_camera_in_ackermann_out_over_the_bus(tmp_path: Path, ros_domain: int) -> None:
+    """``sim serve`` publishes JPEG CompressedImage and obeys only Ackermann; ``drive`` decodes
+    the frames and drives it with AckermannDriveStamped, which a third participant decodes."""
+    import cv2
+
+    from adverbnav.bus.dds import SENSOR, Node
+
+    drives: list = []
+    frames: list = []
+    with Node("observer") as node:
+        node.subscribe("/ackermann_cmd", "ackermann_msgs/msg/AckermannDriveStamped", drives.append)
+        node.subscribe("/camera/image_raw/compressed", "sensor_msgs/msg/CompressedImage",
+                       frames.append, SENSOR)  # fmt: skip
+        serve = _adverbnav("sim", "serve", "--scenario", "short_road", "--max-time", "8",
+                           "--camera-type", "compressed", "--command", "ackermann",
+                           "--out", str(tmp_path), log=tmp_path / "serve.log")  # fmt: skip
+        drive = _adverbnav("drive", "--instruction", "Drive on the asphalt road", "--ackermann",
+                           "--camera-type", "compressed", "--exit-on-silence", "3",
+                           "--watchdog", "5", "--out", str(tmp_path), log=tmp_path / "drive.log")  # fmt: skip
+        try:
+            assert serve.wait(timeout=600) == 1, (tmp_path / "serve.log").read_text()  # time limit
+            assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
+        finally:
+            for proc in (serve, drive):
+                if proc.poll() is None:
+                    proc.kill()
+                    proc.wait()
+    robot = json.loads((_folder(tmp_path, "serve-short_road") / "summary.json").read_text())
+    node_summary = json.loads((_folder(tmp_path, "drive") / "summary.json").read_text())
+    assert robot["failure_cause"] == "time limit" and robot["distance_m"] > 8.0, robot
+    assert robot["commands"] >= 70 and node_summary["steps"] >= 70, (robot, node_summary)
+    assert node_summary["dropped"].get("camera", 0) == 0
+    assert frames and frames[-1].format.lower().startswith("jpeg")
+    image = cv2.imdecode(np.frombuffer(bytes(frames[-1].data), np.uint8), cv2.IMREAD_COLOR)
+    assert image.shape == (240, 320, 3)
+    moving = [m for m in drives if m.drive.speed > 0.5]
+    assert len(moving) > 30, [m.drive.speed for m in drives]
+    stamps = [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in drives]
+    assert stamps == sorted(stamps)
+    assert all(m.drive.acceleration >= 0.0 and m.drive.steering_angle_velocity >= 0.0
+               for m in drives)  # fmt: skip
+    last = drives[-1].drive  # the exit's stop command
+    assert last.speed == 0.0 and last.acceleration > 0.0
