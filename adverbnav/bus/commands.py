@@ -81,6 +81,10 @@ def _drive(args: argparse.Namespace) -> int:
     from adverbnav.cli import _voice_config, _voice_lines
 
     voice = _voice_config(args)  # a bad --say is one sentence before the node starts
+    if voice is not None and voice.listen:
+        from adverbnav.language.speech import _sounddevice
+
+        _sounddevice()  # no microphone library: one sentence, before the node starts
     plan = _plan(args)
     if plan is not None:
         print(plan.readback(), flush=True)

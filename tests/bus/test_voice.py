@@ -15,6 +15,26 @@ from tests.bus.test_drive import ROOT, _adverbnav, _folder
 VOICE = ROOT / "tests" / "data" / "voice"
 
 
+@pytest.mark.parametrize(
+    "options",
+    [
+        ["--say=soon:stop.wav"],
+        ["--say=-1:stop.wav"],
+        ["--say=2:no_such_clip.wav"],
+        [f"--say=2:{VOICE / 'stop_00.wav'}", "--listen"],
+    ],
+)
+def test_bad_voice_options_are_one_sentence_before_the_node_starts(
+    tmp_path: Path, options: list[str]
+) -> None:
+    from tests.cli_runner import assert_one_line_error
+
+    line = assert_one_line_error(["drive", "--instruction", "drive on the road", "--out",
+                                  str(tmp_path), "--camera-info-timeout=0.1", *options])  # fmt: skip
+    assert "--say" in line or "audio file" in line, line
+    assert not list(tmp_path.iterdir())  # refused before the node started: no run folder
+
+
 @pytest.mark.slow
 def test_spoken_stop_zeroes_cmd_vel_and_the_robot_stands_until_carry_on(
     tmp_path: Path, ros_domain: int
