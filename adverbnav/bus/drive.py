@@ -398,7 +398,8 @@ class DriveNode:
                 "p90": float(np.percentile(lat, 90)) if lat.size else None,
             },
             "navigator_ms_median": float(np.median(nav_ms)) if nav_ms.size else None,
-            "dropped": {**self.pilot.gate.dropped, **self.pilot.dropped},
+            "dropped": dict(self.pilot.gate.dropped),
+            "undecodable": dict(self.pilot.dropped),
         }
 
     def _write(self, folder: Any, summary: dict[str, Any]) -> Path:

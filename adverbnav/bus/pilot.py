@@ -86,11 +86,12 @@ class Pilot:
         self._have_position = self._have_heading = False
         self.datum = self.settings.datum
         self.dropped: dict[str, int] = {}
+        """Messages that could not be read, per stream (the gate counts stale ones)."""
         self._lock = threading.Lock()
         self.held: str | None = None
+        """Why the last frame was not acted on although fresh (then the command is zero)."""
         self.last_state: np.ndarray | None = None
         """The estimate of the last step (a new plan starts from it)."""
-        """Why the last frame was not acted on although fresh (then the command is zero)."""
 
     # -- inputs
     def camera_info(self, msg: Any) -> None:

@@ -145,5 +145,6 @@ def _summary(rows: list[list[Any]], pilot: Pilot, bag: Path) -> dict[str, Any]:
         "status": str(nav.status) if nav else None,
         "failure": nav.failure if nav else None,
         "legs_completed": nav.leg_index + (nav.status == "stopped") if nav else 0,
-        "dropped": {**pilot.gate.dropped, **pilot.dropped},
+        "dropped": dict(pilot.gate.dropped),
+        "undecodable": dict(pilot.dropped),
     }

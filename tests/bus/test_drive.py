@@ -239,7 +239,7 @@ def test_compressed_camera_in_ackermann_out_over_the_bus(tmp_path: Path, ros_dom
     node_summary = json.loads((_folder(tmp_path, "drive") / "summary.json").read_text())
     assert robot["failure_cause"] == "time limit" and robot["distance_m"] > 8.0, robot
     assert robot["commands"] >= 70 and node_summary["steps"] >= 70, (robot, node_summary)
-    assert node_summary["dropped"].get("camera", 0) == 0
+    assert node_summary["undecodable"] == {}  # every JPEG frame decoded (repeats are "dropped")
     assert frames and frames[-1].format.lower().startswith("jpeg")
     image = cv2.imdecode(np.frombuffer(bytes(frames[-1].data), np.uint8), cv2.IMREAD_COLOR)
     assert image.shape == (240, 320, 3)
