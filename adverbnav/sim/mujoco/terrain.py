@@ -141,7 +141,7 @@ def _texture(world: World, mat: np.ndarray, x0: float, y0: float, res: float) ->
         reps = (int(math.ceil(my / side)), int(math.ceil(mx / side)), 1)
         full = np.tile(tile, reps)[:my, :mx]
         cv2.copyTo(full, (mat == cid).view(np.uint8), rgb)
-    rgb = world._shade(rgb, x0, y0, res)
+    rgb = world.shade(rgb, x0, y0, res)
     _markings(world, rgb, x0, y0, res)
     return rgb
 
