@@ -27,30 +27,17 @@ from pydantic import ValidationError
 
 from adverbnav.errors import InstructionError
 from adverbnav.language.adverbs import SpeedConfig, SpeedLexicon
+from adverbnav.language.clause_items import ItemReader, Items
 from adverbnav.language.cues import (
     ALTERNATIVE,
-    AVOID,
-    CONDITIONAL,
-    CONTINUE,
     GOAL,
-    HAZARD_HEADS,
-    MASK,
-    NEG_NO,
-    NEG_VERB,
-    NOT_TERRAIN_OBJECTS,
     NP_STOP,
     PARTICIPLE,
-    PLACE_HEADS,
-    POSITION_WORDS,
-    PRONOUNS,
     SPLIT_CLAUSES,
     SPLIT_SENTENCES,
     STOP_AT,
-    TERRAIN_CUE,
     TERRAIN_HEADS,
     TRIGGERS,
-    TURN,
-    TURN_ADJECTIVE,
     VERBS,
     normalize,
     noun_phrase,
@@ -88,27 +75,13 @@ class _Draft:
         )
 
 
-@dataclass
-class _Items:
-    """What one stretch of clause text says."""
-
-    terrain: list[str] = field(default_factory=list)
-    avoid: list[str] = field(default_factory=list)
-    speeds: list[tuple[float, str | None]] = field(default_factory=list)
-    continues: bool = False
-    stop: bool = False
-    turn: str | None = None
-
-    def actionable(self) -> bool:
-        return bool(self.terrain or self.avoid or self.speeds or self.continues or self.turn)
-
-
 class RulesParser:
     """Deterministic instruction parser; ``parse(text) -> Plan`` or ``InstructionError``."""
 
     def __init__(self, speed_config: SpeedConfig | None = None) -> None:
         self.lexicon = SpeedLexicon(speed_config)
         self.config = self.lexicon.config
+        self._reader = ItemReader(self.lexicon)
 
     # ---------------------------------------------------------------------------------------
     def parse(self, text: str) -> Plan:
@@ -242,19 +215,19 @@ class RulesParser:
                 r"(?:" + "|".join(sorted(VERBS)) + r")\b", rest[pos + joiner.end() :]
             ):
                 return found, pos
-            phrase, used = noun_phrase(self._mask_speeds(rest[pos + joiner.end() :]))
-            if not valid_phrase(phrase) or self._is_terrain_phrase(phrase):
+            phrase, used = noun_phrase(self._reader.mask_speeds(rest[pos + joiner.end() :]))
+            if not valid_phrase(phrase) or self._reader.is_terrain_phrase(phrase):
                 return found, pos
             found.append(phrase)
             pos += joiner.end() + used
 
     def _landmark_list(self, clause: str, drafts: list[_Draft]) -> bool:
         """A clause of bare noun phrases after a landmark route ('..., the statue, the kiosk')."""
-        phrases, used = self._phrase_list(clause)
+        phrases, used = self._reader.phrase_list(clause)
         if (
             not phrases
             or clause[used:].strip(" ,.")
-            or any(self._is_terrain_phrase(p) or self.lexicon.find(p) for p in phrases)
+            or any(self._reader.is_terrain_phrase(p) or self.lexicon.find(p) for p in phrases)
         ):
             return False
         for phrase in phrases:
@@ -268,7 +241,7 @@ class RulesParser:
         tail = after if following is None else after[: following[1]]
         return self._items_at(drafts, tail).actionable()
 
-    def _items_at(self, drafts: list[_Draft], text: str) -> _Items:
+    def _items_at(self, drafts: list[_Draft], text: str) -> Items:
         speeds = [d.speed for d in drafts if d.speed is not None]
         return self._items(text, speeds[-1] if speeds else None)
 
@@ -283,7 +256,7 @@ class RulesParser:
         current.until = landmark
         drafts.append(_Draft())
 
-    def _apply(self, draft: _Draft, items: _Items) -> None:
+    def _apply(self, draft: _Draft, items: Items) -> None:
         for phrase in items.terrain:
             if phrase not in draft.terrain:
                 draft.terrain.append(phrase)
@@ -300,7 +273,7 @@ class RulesParser:
     # ---------------------------------------------------------------------------------------
     def _find_trigger(self, clause: str) -> tuple[str, int, str, int] | None:
         """(kind, start, landmark, end) of the first landmark trigger in the clause, or None."""
-        masked = self._mask_speeds(clause)
+        masked = self._reader.mask_speeds(clause)
         best: tuple[str, int, str, int] | None = None
         candidates: list[tuple[str, re.Match[str]]] = []
         for match in STOP_AT.finditer(masked):
@@ -318,7 +291,7 @@ class RulesParser:
                 continue
             if (
                 kind in ("at", "to", "until")
-                and self._is_terrain_phrase(landmark)
+                and self._reader.is_terrain_phrase(landmark)
                 and kind != "until"
             ):
                 continue
@@ -351,135 +324,8 @@ class RulesParser:
             best = (kind, match.start(), landmark, match.end() + used)
         return best
 
-    def _is_terrain_phrase(self, phrase: str) -> bool:
-        """Whether a phrase names a surface to drive on (not a place like 'fork' or 'bridge')."""
-        words = phrase.split()
-        return bool(words) and words[-1] in TERRAIN_HEADS and words[-1] not in PLACE_HEADS
-
-    def _mask_speeds(self, text: str) -> str:
-        chars = list(text)
-        for mention in self.lexicon.find_all(text):
-            for i in range(mention.start, mention.end):
-                chars[i] = MASK
-        return "".join(chars)
-
-    # ---------------------------------------------------------------------------------------
-    def _items(self, text: str, current: float | None = None) -> _Items:
-        """Speeds, avoided and preferred terrains said in a stretch of text (no triggers).
-
-        ``current`` is the speed in force before this text, for relative words ('faster').
-        """
-        items = _Items()
-        if not text.strip():
-            return items
-        for mention in self.lexicon.find_all(text, current):
-            items.speeds.append((mention.speed, mention.adverb))
-        masked = self._mask_speeds(text)
-        masked = self._take_turn(masked, items)
-        masked = CONDITIONAL.sub(MASK, masked)
-        masked = self._take_avoid(masked, items)
-        self._take_terrain(masked, items)
-        if CONTINUE.search(masked):
-            items.continues = True
-        if re.search(r"\b(?:stop|halt|park)\b", masked):
-            items.stop = True
-        return items
-
-    def _take_turn(self, masked: str, items: _Items) -> str:
-        """'take a left', 'keep right', and 'the left road' when the clause names a landmark."""
-        match = TURN.search(masked)
-        if match is not None:
-            items.turn = match.group("a") or match.group("b")
-            return masked[: match.start()] + MASK * len(match.group(0)) + masked[match.end() :]
-        match = TURN_ADJECTIVE.search(masked)
-        if match is not None and getattr(self, "_clause_landmark", False):
-            items.turn = match.group("c")
-            return (
-                masked[: match.start()]
-                + "the"
-                + " " * (len(match.group(0)) - 3)
-                + masked[match.end() :]
-            )
-        return masked
-
-    def _phrase_list(self, text: str) -> tuple[list[str], int]:
-        """Noun phrases joined by 'and' / 'or' / ',' at the start of text, and chars used."""
-        phrases: list[str] = []
-        pos = 0
-        while True:
-            phrase, used = noun_phrase(text[pos:])
-            if not valid_phrase(phrase):
-                break
-            phrases.append(phrase)
-            pos += used
-            joiner = re.match(
-                r"\s*(?:,\s*)?(?:or|and|nor|as\s+well\s+as|plus|,)\s+(?:also\s+)?(?:the\s+|any\s+)?(?!"
-                + "|".join(sorted(VERBS))
-                + r"\b)",
-                text[pos:],
-            )
-            if not joiner:
-                break
-            pos += joiner.end()
-        return phrases, pos
-
-    def _take_avoid(self, masked: str, items: _Items) -> str:
-        for pattern in (NEG_VERB, NEG_NO, AVOID):
-            while True:
-                match = pattern.search(masked)
-                if match is None:
-                    break
-                phrases, used = self._phrase_list(masked[match.end() :])
-                phrases = [p for p in phrases if p not in PRONOUNS]
-                end = match.end() + used
-                masked = masked[: match.start()] + MASK * (end - match.start()) + masked[end:]
-                for phrase in phrases:
-                    if phrase not in items.avoid:
-                        items.avoid.append(phrase)
-        return masked
-
-    def _take_terrain(self, masked: str, items: _Items) -> None:
-        found = False
-        for match in TERRAIN_CUE.finditer(masked):
-            phrase, used = noun_phrase(masked[match.end() :])
-            if not valid_phrase(phrase) or not self._plausible_terrain(match.group(0), phrase):
-                continue
-            found = True
-            self._add_terrain(items, phrase)
-            rest = masked[match.end() + used :]
-            while True:
-                alternative = ALTERNATIVE.match(rest)
-                if alternative is None:
-                    break
-                phrase2, used2 = noun_phrase(rest[alternative.end() :])
-                if not valid_phrase(phrase2):
-                    break
-                self._add_terrain(items, phrase2)
-                rest = rest[alternative.end() + used2 :]
-        if not found:
-            for match in re.finditer(r"(?:^|(?<=\s))[\w']+", masked):
-                phrase, _ = noun_phrase(masked[match.start() :])
-                if (
-                    valid_phrase(phrase)
-                    and self._is_terrain_phrase(phrase)
-                    and phrase.split()[-1] not in HAZARD_HEADS
-                ):
-                    self._add_terrain(items, phrase)
-                    break
-
-    def _plausible_terrain(self, cue: str, phrase: str) -> bool:
-        """Reject cue + object pairs that are not a surface ('take a break', 'in front')."""
-        cue = " ".join(cue.split())
-        words = phrase.split()
-        if words[-1] in NOT_TERRAIN_OBJECTS:
-            return False
-        if cue in ("in", "up", "down", "enter", "entering", "join", "joining"):
-            return words[-1] in TERRAIN_HEADS
-        return words[-1] not in POSITION_WORDS
-
-    def _add_terrain(self, items: _Items, phrase: str) -> None:
-        if phrase not in items.terrain and phrase not in items.avoid:
-            items.terrain.append(phrase)
+    def _items(self, text: str, current: float | None = None) -> Items:
+        return self._reader.items(text, current, getattr(self, "_clause_landmark", False))
 
     # ---------------------------------------------------------------------------------------
     def _finish(self, drafts: list[_Draft], original: str) -> Plan:
