@@ -16,18 +16,19 @@ Enter or a pause after speech stops.
 from __future__ import annotations
 
 import os
-import sys
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
 
 from adverbnav.errors import AudioError, ModelError
 from adverbnav.language.adverbs import SpeedLexicon
+from adverbnav.language.audio import MIN_DURATION_S, SAMPLE_RATE, check_samples, load_audio
+from adverbnav.language.microphone import RecordSettings, SilenceEndpointer, record
 
 __all__ = [
     "MIN_DURATION_S",
@@ -44,21 +45,6 @@ __all__ = [
     "shared_transcriber",
     "vocabulary_prompt",
 ]
-
-SAMPLE_RATE = 16_000
-"""Whisper's input rate (Hz); every input is resampled to it."""
-MIN_DURATION_S = 0.3
-"""Shorter audio is refused: no instruction fits in it (s)."""
-MAX_DURATION_S = 600.0
-"""Longer audio is refused before it is decoded: an instruction is seconds, not hours (s)."""
-MAX_FILE_BYTES = 64 << 20
-"""Larger audio files are refused before they are decoded (bytes)."""
-RATE_RANGE_HZ = (1_000, 384_000)
-"""Sample rates a header may give (Hz); anything else is a broken or hostile header."""
-_MAX_CHANNELS = 32
-_SILENCE_PEAK = 1e-3
-"""Audio whose absolute peak stays below this (full scale = 1) is taken as silence."""
-_FORMATS = "WAV, FLAC, MP3 or OGG"
 
 _BIAS_ADVERBS = (
     "briskly",
@@ -130,133 +116,6 @@ def vocabulary_prompt(extra_words: Sequence[str] = ()) -> str:
         f"Drive {', '.join(adverbs)} on the {', the '.join(_BIAS_TERRAINS)}; stay off or avoid them. "
         f"When you pass or see the {', the '.join(_BIAS_LANDMARKS)}, stop."
     )
-
-
-# ---------------------------------------------------------------------------------------------
-# Audio input
-
-
-def _to_mono_16k(samples: np.ndarray, rate: int) -> np.ndarray:
-    if samples.ndim == 2:
-        samples = samples.mean(axis=1)
-    samples = samples.astype(np.float32, copy=False)
-    if rate != SAMPLE_RATE and samples.size:
-        from scipy.signal import resample_poly
-
-        g = int(np.gcd(int(rate), SAMPLE_RATE))
-        samples = resample_poly(samples, SAMPLE_RATE // g, int(rate) // g).astype(np.float32)
-    return samples
-
-
-_SNDFILE_SUFFIXES = {".wav", ".wave", ".flac", ".ogg", ".oga", ".aif", ".aiff", ".au"}
-
-
-def _check_header(path: Path, rate: int, channels: int, frames: int) -> None:
-    """Refuse a header whose rate, channels or length would make no sense or no sane array."""
-    low, high = RATE_RANGE_HZ
-    if not low <= rate <= high:
-        raise AudioError(
-            f"The audio file '{path}' claims a sample rate of {rate} Hz; rates from {low} to "
-            f"{high} Hz are read, so re-export it as 16 kHz WAV."
-        )
-    if not 1 <= channels <= _MAX_CHANNELS:
-        raise AudioError(
-            f"The audio file '{path}' claims {channels} channels; 1 to {_MAX_CHANNELS} are read."
-        )
-    if frames > MAX_DURATION_S * rate:
-        raise AudioError(
-            f"The audio file '{path}' is {frames / rate:.0f} s long; give at most "
-            f"{MAX_DURATION_S:.0f} s of speech."
-        )
-
-
-def _decode(path: Path) -> np.ndarray:
-    """soundfile for WAV, FLAC and OGG; PyAV (FFmpeg) for MP3 and anything soundfile cannot read.
-
-    MP3 goes straight to PyAV: libsndfile's MP3 decoder prints notes on stderr for bad files.
-    """
-    if path.suffix.lower() in _SNDFILE_SUFFIXES:
-        import soundfile as sf
-
-        try:
-            info = sf.info(str(path))
-        except (sf.LibsndfileError, RuntimeError, ValueError, TypeError):
-            info = None
-        if info is not None:
-            _check_header(path, info.samplerate, info.channels, info.frames)
-            try:
-                samples, rate = sf.read(str(path), dtype="float32", always_2d=True)
-                return _to_mono_16k(samples, rate)
-            except (sf.LibsndfileError, RuntimeError, ValueError, TypeError):
-                pass
-    try:
-        import av
-        from faster_whisper.audio import decode_audio
-
-        return decode_audio(str(path), sampling_rate=SAMPLE_RATE)
-    except (av.error.FFmpegError, ValueError, IndexError, StopIteration) as exc:
-        raise AudioError(
-            f"The file '{path}' is not audio that can be decoded ({type(exc).__name__}); "
-            f"give a {_FORMATS} file."
-        ) from None
-
-
-def check_samples(samples: np.ndarray, name: str) -> np.ndarray:
-    """Refuse audio no instruction can be in: empty, non-finite, too short, or silent."""
-    samples = np.asarray(samples, dtype=np.float32)
-    if samples.ndim == 2:
-        samples = samples.mean(axis=1)
-    if samples.ndim != 1:
-        raise AudioError(
-            f"The audio {name} must be a 1-D array of samples, not shape {samples.shape}."
-        )
-    if samples.size == 0:
-        raise AudioError(f"The audio {name} is empty; record or give a file with speech in it.")
-    if not np.all(np.isfinite(samples)):
-        raise AudioError(
-            f"The audio {name} holds NaN or infinite samples; re-export it as PCM audio."
-        )
-    duration = samples.size / SAMPLE_RATE
-    if duration < MIN_DURATION_S:
-        raise AudioError(
-            f"The audio {name} is only {duration:.2f} s long; give at least {MIN_DURATION_S} s of speech."
-        )
-    if float(np.max(np.abs(samples))) < _SILENCE_PEAK:
-        raise AudioError(
-            f"No speech detected in the audio {name}: it is silent; check the microphone or file."
-        )
-    return samples
-
-
-def load_audio(source: str | os.PathLike[str]) -> np.ndarray:
-    """Read an audio file (WAV, FLAC, MP3, OGG, ...) as 16 kHz mono float32 in [-1, 1].
-
-    Raises AudioError with one sentence for a missing, empty, undecodable, too short or
-    silent file.
-    """
-    path = Path(source)
-    if not path.exists():
-        raise AudioError(
-            f"The audio file '{path}' does not exist; give the path of a {_FORMATS} file."
-        )
-    if not path.is_file():
-        raise AudioError(f"'{path}' is not a file; give the path of a {_FORMATS} file.")
-    if path.stat().st_size == 0:
-        raise AudioError(
-            f"The audio file '{path}' is empty (0 bytes); give a {_FORMATS} file with speech."
-        )
-    if path.stat().st_size > MAX_FILE_BYTES:
-        raise AudioError(
-            f"The audio file '{path}' is larger than {MAX_FILE_BYTES >> 20} MiB; give at most "
-            f"{MAX_DURATION_S:.0f} s of speech."
-        )
-    samples = check_samples(_decode(path), f"'{path}'")
-    if samples.size > MAX_DURATION_S * SAMPLE_RATE:
-        raise AudioError(
-            f"The audio file '{path}' is {samples.size / SAMPLE_RATE:.0f} s long; give at most "
-            f"{MAX_DURATION_S:.0f} s of speech."
-        )
-    return samples
 
 
 # ---------------------------------------------------------------------------------------------
@@ -398,127 +257,3 @@ def shared_transcriber(settings: AsrSettings | None = None) -> WhisperTranscribe
             transcriber = WhisperTranscriber(settings)
             _SHARED[settings] = transcriber
         return transcriber
-
-
-# ---------------------------------------------------------------------------------------------
-# Microphone
-
-
-@dataclass(frozen=True)
-class RecordSettings:
-    """How one utterance is taken from the microphone."""
-
-    max_s: float = 30.0
-    """Longest recording (s)."""
-    silence_s: float = 1.5
-    """A pause this long after speech ends the recording (s); 0 waits for Enter only."""
-    threshold_dbfs: float = -40.0
-    """Blocks louder than this (dB re full scale) count as speech."""
-    block_s: float = 0.05
-    """Length of one block the endpointer looks at (s)."""
-    device: int | str | None = None
-    """sounddevice input device (index or name); None: the system default."""
-
-
-class SilenceEndpointer:
-    """Says when an utterance is over: speech was heard, then ``silence_s`` of quiet."""
-
-    def __init__(self, settings: RecordSettings | None = None) -> None:
-        self.settings = settings or RecordSettings()
-        self._threshold = 10.0 ** (self.settings.threshold_dbfs / 20.0)
-        self.heard_speech = False
-        self._quiet_s = 0.0
-
-    def feed(self, block: np.ndarray) -> bool:
-        """Take one block of samples; True once the utterance has ended."""
-        seconds = block.size / SAMPLE_RATE
-        rms = float(np.sqrt(np.mean(np.square(block, dtype=np.float64)))) if block.size else 0.0
-        if rms >= self._threshold:
-            self.heard_speech = True
-            self._quiet_s = 0.0
-        elif self.heard_speech:
-            self._quiet_s += seconds
-        return (
-            self.settings.silence_s > 0
-            and self.heard_speech
-            and self._quiet_s >= self.settings.silence_s
-        )
-
-
-def _sounddevice() -> Any:
-    try:
-        import sounddevice
-    except ImportError:
-        raise AudioError(
-            "sounddevice is not installed, so no microphone can be opened; install it with "
-            "'pip install sounddevice' or use 'adverbnav parse --audio FILE'."
-        ) from None
-    except OSError:
-        raise AudioError(
-            "The PortAudio library is missing, so no microphone can be opened; install it "
-            "(Debian/Ubuntu: apt-get install libportaudio2) or use 'adverbnav parse --audio FILE'."
-        ) from None
-    return sounddevice
-
-
-def record(
-    settings: RecordSettings | None = None,
-    wait_for_enter: bool = True,
-    stdin: IO[str] | None = None,
-    say: Callable[[str], None] | None = None,
-) -> np.ndarray:
-    """Record one utterance from the microphone as 16 kHz mono float32.
-
-    With ``wait_for_enter`` it waits for Enter before it listens; it stops on Enter, on a
-    pause after speech (``silence_s``) or at ``max_s``. No PortAudio or no input device
-    raises AudioError with what to do.
-    """
-    settings = settings or RecordSettings()
-    stdin = stdin or sys.stdin
-    say = say or (lambda line: print(line, file=sys.stderr, flush=True))
-    sd = _sounddevice()
-    try:
-        sd.check_input_settings(
-            device=settings.device, channels=1, samplerate=SAMPLE_RATE, dtype="float32"
-        )
-    except Exception as exc:  # PortAudio reports a missing device in several ways
-        raise AudioError(
-            f"No usable microphone ({str(exc).splitlines()[0] if str(exc) else type(exc).__name__}); "
-            "connect one, pick it with --device, or use 'adverbnav parse --audio FILE'."
-        ) from None
-    if wait_for_enter:
-        say("Press Enter, then speak the instruction.")
-        stdin.readline()
-    done = threading.Event()
-    blocks: list[np.ndarray] = []
-    endpointer = SilenceEndpointer(settings)
-    limit = int(settings.max_s * SAMPLE_RATE)
-
-    def on_block(indata: np.ndarray, frames: int, t: Any, status: Any) -> None:
-        block = indata[:, 0].copy()
-        blocks.append(block)
-        if endpointer.feed(block) or sum(b.size for b in blocks) >= limit:
-            done.set()
-
-    def on_enter() -> None:
-        if stdin.readline():  # EOF (no terminal) leaves the pause and max_s to stop it
-            done.set()
-
-    threading.Thread(target=on_enter, daemon=True).start()
-    say("Listening... (Enter or a pause stops)")
-    try:
-        with sd.InputStream(
-            samplerate=SAMPLE_RATE,
-            channels=1,
-            dtype="float32",
-            blocksize=int(settings.block_s * SAMPLE_RATE),
-            device=settings.device,
-            callback=on_block,
-        ):
-            done.wait(timeout=settings.max_s + 1.0)
-    except sd.PortAudioError as exc:
-        raise AudioError(
-            f"The microphone could not be opened ({exc}); check it and try again."
-        ) from None
-    samples = np.concatenate(blocks) if blocks else np.zeros(0, np.float32)
-    return check_samples(samples, "from the microphone")

@@ -44,7 +44,7 @@ class MicrophoneFeed:
     """The default input device as a queue of 20 ms blocks (sounddevice)."""
 
     def __init__(self) -> None:
-        from adverbnav.language.speech import _sounddevice
+        from adverbnav.language.microphone import open_sounddevice as _sounddevice
 
         sd = _sounddevice()
         self._blocks: queue.Queue[np.ndarray] = queue.Queue()
