@@ -32,6 +32,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from adverbnav.control.mpc_problem import build_mpc_problem, pseudo_huber
 from adverbnav.control.mpc_settings import MpcSettings, MpcSolution, MpcWeights, StageData
 from adverbnav.control.references import NREF, stage_references
 from adverbnav.control.solver import SolverSlot, nlpsol_factory, silent_options, solver_status
@@ -49,8 +50,6 @@ __all__ = [
 
 GRAVITY = 9.81
 """Standard gravity (m/s^2)."""
-
-_NUS = NU + 1  # controls per stage: accel, steer_rate, lateral slack
 
 
 class Mpc:
@@ -134,101 +133,15 @@ class Mpc:
 
     # ------------------------------------------------------------------ problem
     def _build_problem(self) -> None:
-        s = self.settings
-        w = s.weights
-        n = s.horizon
-        p = self.vehicle.params
-        xs = [ca.SX.sym(f"x{k}", NX) for k in range(n + 1)]
-        us = [ca.SX.sym(f"u{k}", _NUS) for k in range(n)]
-        slack_n = ca.SX.sym("s_n")
-        par = ca.SX.sym("p", NX + 1 + NREF * (n + 1))
-        x_init = par[:NX]
-        traction = par[NX]
-        variables: list[ca.SX] = []
-        constraints: list[ca.SX] = []
-        equality: list[bool] = []
-        cost = ca.SX(0)
-        for k in range(n + 1):
-            ref = par[NX + 1 + NREF * k : NX + 1 + NREF * (k + 1)]
-            xk = xs[k]
-            slack = us[k][NU] if k < n else slack_n
-            variables += [xk, us[k] if k < n else slack_n]
-            err = xk[:2] - ref[:2]
-            tx, ty = ref[2], ref[3]
-            cross = -ty * err[0] + tx * err[1]
-            along = tx * err[0] + ty * err[1]
-            heading = (ca.cos(xk[2]) - tx) ** 2 + (ca.sin(xk[2]) - ty) ** 2
-            scale = w.terminal if k == n else 1.0
-            position = w.cross_track * pseudo_huber(cross, w.huber)
-            position += ref[5] * pseudo_huber(along, w.huber)
-            cost += scale * (position + ref[6] * heading)
-            cost += w.speed * (xk[3] - ref[4]) ** 2 + w.steer * xk[4] ** 2
-            cost += w.slack_l1 * slack + w.slack_l2 * slack**2
-            if k < n:
-                uk = us[k]
-                cost += w.accel * uk[0] ** 2 + w.steer_rate * uk[1] ** 2
-                constraints.append(xs[k + 1] - self.vehicle.rk4(xk, uk[:NU], traction, s.dt))
-                equality += [True] * NX
-            if k == 0:
-                constraints.append(xk - x_init)
-                equality += [True] * NX
-            else:
-                a_lat = self.vehicle.lateral_accel(xk)
-                constraints.append(ca.vertcat(a_lat - slack, -a_lat - slack))
-                equality += [False, False]
-        self._nlp = {
-            "x": ca.vertcat(*variables),
-            "p": par,
-            "f": cost,
-            "g": ca.vertcat(*constraints),
-        }
-        self._equality = equality
-        self._nw = int(self._nlp["x"].numel())
-        self._ng = int(self._nlp["g"].numel())
-        stride = NX + _NUS
-        self._x_index = np.array([[k * stride + i for i in range(NX)] for k in range(n + 1)])
-        self._u_index = np.array([[k * stride + NX + i for i in range(_NUS)] for k in range(n)])
-        self._lat_rows = np.flatnonzero(~np.array(equality))
-        self._shift_x, self._shift_g = self._shift_maps()
-
-        lbx = np.full(self._nw, -np.inf)
-        ubx = np.full(self._nw, np.inf)
-        for k in range(1, n + 1):
-            lbx[self._x_index[k, 3]] = 0.0
-            ubx[self._x_index[k, 3]] = p.max_speed
-            lbx[self._x_index[k, 4]] = -p.max_steer
-            ubx[self._x_index[k, 4]] = p.max_steer
-        for k in range(n):
-            lbx[self._u_index[k, 0]] = -p.max_brake
-            ubx[self._u_index[k, 0]] = p.max_accel
-            lbx[self._u_index[k, 1]] = -p.max_steer_rate
-            ubx[self._u_index[k, 1]] = p.max_steer_rate
-            lbx[self._u_index[k, 2]] = 0.0
-        lbx[-1] = 0.0
-        self._lbx = lbx
-        self._ubx = ubx
-        self._lbg = np.zeros(self._ng)
-        self._lbg[self._lat_rows] = -np.inf
-        self._ubg = np.zeros(self._ng)
-
-    def _shift_maps(self) -> tuple[np.ndarray, np.ndarray]:
-        """Index maps that move a solution one stage forward (the last stage is repeated)."""
-        n = self.settings.horizon
-        shift_x = np.arange(self._nw)
-        for k in range(n):
-            shift_x[self._x_index[k]] = self._x_index[k + 1]
-        for k in range(n - 1):
-            shift_x[self._u_index[k]] = self._u_index[k + 1]
-        # rows: stage 0 = dynamics (5) + initial state (5); stage 0<k<N = dynamics (5) +
-        # lateral (2); stage N = lateral (2)
-        dyn = [0] + [2 * NX + (k - 1) * (NX + 2) for k in range(1, n)]
-        lat = [None] + [d + NX for d in dyn[1:]] + [2 * NX + (n - 1) * (NX + 2)]
-        shift_g = np.arange(self._ng)
-        for k in range(n - 1):
-            shift_g[dyn[k] : dyn[k] + NX] = np.arange(dyn[k + 1], dyn[k + 1] + NX)
-        for k in range(1, n):
-            shift_g[lat[k] : lat[k] + 2] = np.arange(lat[k + 1], lat[k + 1] + 2)
-        return shift_x, shift_g
+        problem = build_mpc_problem(self.vehicle, self.settings)
+        self._nlp = problem.nlp
+        self._equality = problem.equality
+        self._nw, self._ng = problem.nw, problem.ng
+        self._x_index, self._u_index = problem.x_index, problem.u_index
+        self._lat_rows = problem.lat_rows
+        self._shift_x, self._shift_g = problem.shift_x, problem.shift_g
+        self._lbx, self._ubx = problem.lbx, problem.ubx
+        self._lbg, self._ubg = problem.lbg, problem.ubg
 
     # ------------------------------------------------------------------ public
     def reset(self) -> None:
@@ -473,11 +386,6 @@ class Mpc:
             solve_ms=(time.perf_counter() - start) * 1e3,
             ok=False,
         )
-
-
-def pseudo_huber(error: ca.SX, delta: float) -> ca.SX:
-    """Pseudo-Huber penalty: error^2 near zero, about 2 * delta * |error| far away."""
-    return 2 * delta**2 * (ca.sqrt(1 + (error / delta) ** 2) - 1)
 
 
 def _as_floats(value: Any, flat: bool = True) -> np.ndarray | None:
