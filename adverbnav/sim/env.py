@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from enum import StrEnum
 from pathlib import Path
 
 import numpy as np
@@ -59,9 +60,23 @@ from adverbnav.sim.plant import Plant, PlantConfig
 from adverbnav.sim.render import Lighting, RenderConfig, Renderer
 from adverbnav.sim.world import Scenario, World, WorldObject, load_scenario
 
-__all__ = ["Event", "Sim", "SimConfig", "Truth"]
+__all__ = ["TERMINAL", "Event", "Sim", "SimConfig", "SimEventKind", "Truth"]
 
-TERMINAL = ("collision", "off_traversable", "skid_off", "stuck", "timeout", "goal")
+
+class SimEventKind(StrEnum):
+    """What a simulator :class:`Event` reports; all but ``SKID`` end the run."""
+
+    COLLISION = "collision"
+    OFF_TRAVERSABLE = "off_traversable"
+    SKID = "skid"
+    SKID_OFF = "skid_off"
+    STUCK = "stuck"
+    TIMEOUT = "timeout"
+    GOAL = "goal"
+
+
+TERMINAL = frozenset(SimEventKind) - {SimEventKind.SKID}
+"""The event kinds that end a run."""
 
 
 @dataclass(frozen=True)
@@ -98,8 +113,7 @@ class SimConfig:
 class Event:
     """Something that happened, with when, where and why."""
 
-    kind: str
-    """collision | off_traversable | skid | skid_off | stuck | timeout | goal."""
+    kind: SimEventKind
     time: float
     """Simulated time (s)."""
     position: tuple[float, float]
@@ -169,7 +183,7 @@ class Sim:
 
     @property
     def success(self) -> bool:
-        return any(e.kind == "goal" for e in self.events)
+        return any(e.kind is SimEventKind.GOAL for e in self.events)
 
     def reset(self) -> Observation:
         """Start the run again from the scenario's start (with the seed's small offsets)."""
@@ -260,7 +274,7 @@ class Sim:
             self.truth.labels = frame.labels
         return Observation(img, meas, self.t)
 
-    def _event(self, kind: str, cause: str) -> Event:
+    def _event(self, kind: SimEventKind, cause: str) -> Event:
         cx, cy = self._centre()
         if kind in TERMINAL:
             self.done = True
@@ -275,7 +289,7 @@ class Sim:
         if skidding and not tr.skidding:
             out.append(
                 self._event(
-                    "skid",
+                    SimEventKind.SKID,
                     f"lateral acceleration {a_lat:.2f} m/s^2 exceeded mu g = {ground.mu * 9.81:.2f} m/s^2 on {ground.name} at {v:.2f} m/s",
                 )
             )
@@ -285,22 +299,32 @@ class Sim:
         here = self._ground = self.world.physics_at(cx, cy)
         if not here.traversable:
             if t - tr.last_skid <= self.config.skid_memory_s:
-                out.append(self._event("skid_off", f"skidded off into {here.name} at {v:.2f} m/s"))
+                out.append(
+                    self._event(
+                        SimEventKind.SKID_OFF, f"skidded off into {here.name} at {v:.2f} m/s"
+                    )
+                )
             else:
-                out.append(self._event("off_traversable", f"drove into {here.name} at {v:.2f} m/s"))
+                out.append(
+                    self._event(
+                        SimEventKind.OFF_TRAVERSABLE, f"drove into {here.name} at {v:.2f} m/s"
+                    )
+                )
             return out
         hit = self._collision(cx, cy)
         if hit is not None:
-            out.append(self._event("collision", f"hit the {hit.kind} at {v:.2f} m/s"))
+            out.append(self._event(SimEventKind.COLLISION, f"hit the {hit.kind} at {v:.2f} m/s"))
             return out
         goal = self.world.goal
         if goal is not None and math.hypot(cx - goal[0], cy - goal[1]) <= goal[2]:
-            out.append(self._event("goal", "reached the goal region"))
+            out.append(self._event(SimEventKind.GOAL, "reached the goal region"))
             return out
         sc = self.scenario
         if sc.time_limit_s is not None and t >= sc.time_limit_s - 1e-9:
             out.append(
-                self._event("timeout", f"no goal within the time limit of {sc.time_limit_s:g} s")
+                self._event(
+                    SimEventKind.TIMEOUT, f"no goal within the time limit of {sc.time_limit_s:g} s"
+                )
             )
             return out
         if not tr.history or t - tr.history[-1][0] >= 0.5 - 1e-9:
@@ -312,7 +336,7 @@ class Sim:
             if old and math.hypot(cx - old[-1][1], cy - old[-1][2]) < sc.stuck_distance_m:
                 out.append(
                     self._event(
-                        "stuck",
+                        SimEventKind.STUCK,
                         f"moved less than {sc.stuck_distance_m:g} m in {sc.stuck_time_s:g} s on {here.name}",
                     )
                 )
