@@ -50,7 +50,7 @@ def _errors(sim, proj, plane, imu, heading, rng_px) -> dict[str, np.ndarray]:
     depth = sim._render("depth")
     seg = sim._render("seg")
     ground = (seg[..., 1] == 5) & (sim.scene.geom_class[np.maximum(seg[..., 0], 0)] == 255)
-    pts = ground_points(depth, d.cam_xpos[cid], d.cam_xmat[cid], sim._fovy)
+    pts = ground_points(depth, d.cam_xpos[cid], d.cam_xmat[cid], sim.fovy_deg)
     x, y, yaw = sim.truth.state[:3]
     c, s = math.cos(yaw), math.sin(yaw)
     rel = pts[..., :2] - (x, y)

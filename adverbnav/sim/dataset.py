@@ -42,11 +42,14 @@ from adverbnav.sim.world import World
 __all__ = [
     "CLASSES",
     "GROUPS",
+    "POSE_KINDS",
     "DatasetConfig",
     "Frame",
     "classes_json",
     "export_dataset",
     "generate_frames",
+    "pose_ok",
+    "sample_pose",
 ]
 
 POSE_KINDS = ("road", "mixed", "junction", "offroad", "landmark")
@@ -125,7 +128,8 @@ def _camera_pool(
     return pool
 
 
-def _sample_pose(world: World, kind: str, rng: np.random.Generator) -> tuple[float, float, float]:
+def sample_pose(world: World, kind: str, rng: np.random.Generator) -> tuple[float, float, float]:
+    """A random camera pose (x, y, heading) of the pose kind ``kind`` (``POSE_KINDS``) in ``world``."""
     roads = list(world.roads.values())
     x0, y0, x1, y1 = world.bounds
     if kind == "landmark":
@@ -178,7 +182,8 @@ def _sample_pose(world: World, kind: str, rng: np.random.Generator) -> tuple[flo
     return rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(-math.pi, math.pi)
 
 
-def _pose_ok(world: World, x: float, y: float) -> bool:
+def pose_ok(world: World, x: float, y: float) -> bool:
+    """Whether a camera may stand at (x, y): inside the bounds, on traversable ground, clear of objects."""
     b = world.bounds
     if not (b[0] <= x <= b[2] and b[1] <= y <= b[3]):
         return False
@@ -214,8 +219,8 @@ def generate_frames(
         for _ in range(min(cfg.frames_per_world, n - made)):
             kind = str(rng.choice(POSE_KINDS, p=weights))
             for _attempt in range(20):
-                x, y, h = _sample_pose(world, kind, rng)
-                if _pose_ok(world, x, y):
+                x, y, h = sample_pose(world, kind, rng)
+                if pose_ok(world, x, y):
                     break
             cam, rc = pool[int(rng.integers(0, len(pool)))]
             light = Lighting.sample(rng, 1.0, cfg.noise_std, cfg.blur_share)

@@ -60,7 +60,7 @@ from adverbnav.sim.plant import Plant, PlantConfig
 from adverbnav.sim.render import Lighting, RenderConfig, Renderer
 from adverbnav.sim.world import Scenario, World, WorldObject, load_scenario
 
-__all__ = ["TERMINAL", "Event", "Sim", "SimConfig", "SimEventKind", "Truth"]
+__all__ = ["TERMINAL", "Event", "Sim", "SimConfig", "SimEventKind", "Tracker", "Truth"]
 
 
 class SimEventKind(StrEnum):
@@ -150,7 +150,9 @@ class Truth:
 
 
 @dataclass
-class _Tracker:
+class Tracker:
+    """What the run checks remember between steps: the last skid and where the car was."""
+
     last_skid: float = -1e9
     skidding: bool = False
     history: list[tuple[float, float, float]] = field(default_factory=list)
@@ -206,7 +208,7 @@ class Sim:
             self.lighting = Lighting(noise_std=cfg.image_noise_std)
         self.events = []
         self.done = False
-        self._track = _Tracker(history=[(0.0, x, y)])
+        self._track = Tracker(history=[(0.0, x, y)])
         ground = self._ground = self.world.physics_at(*self._centre())
         self.truth = Truth(
             self.plant.x.copy(), None, ground.name, ground.mu, ground.traction, False, 0.0, 0.0, 0.0

@@ -21,7 +21,7 @@ import numpy as np
 from adverbnav.control.vehicle import VehicleParams
 from adverbnav.geometry.camera import CameraConfig
 
-__all__ = ["WHEELS", "CarConfig", "Driver", "actuators_xml", "car_xml"]
+__all__ = ["WHEELS", "CarConfig", "Driver", "actuators_xml", "car_xml", "fovy"]
 
 WHEELS = ("fl", "fr", "rl", "rr")
 _FREE_DAMPING = 1e-4
@@ -104,14 +104,15 @@ def car_xml(
         f'pos="{0.2 * L} 0 {r + 0.095}" mass="0.01" contype="0" conaffinity="0" rgba="0.45 0.08 0.08 1"/>'
         f'<site name="imu" pos="{L / 2} 0 {r + 0.05}"/>'
         f'<camera name="front" pos="{cam_pos[0]} {cam_pos[1]} {cam_z:.4f}" '
-        f'xyaxes="0 -1 0 {math.sin(p):.6f} 0 {math.cos(p):.6f}" fovy="{_fovy(camera):.5f}"/>'
+        f'xyaxes="0 -1 0 {math.sin(p):.6f} 0 {math.cos(p):.6f}" fovy="{fovy(camera):.5f}"/>'
         + "".join(wheels)
         + "</body>"
     )
     return body
 
 
-def _fovy(camera: CameraConfig) -> float:
+def fovy(camera: CameraConfig) -> float:
+    """Vertical field of view (deg) of ``camera``, as MuJoCo's ``fovy`` takes it."""
     f = (camera.width / 2) / math.tan(math.radians(camera.hfov_deg) / 2)
     return math.degrees(2 * math.atan((camera.height / 2) / f))
 

@@ -20,7 +20,7 @@ import numpy as np
 from adverbnav.errors import DatasetError
 from adverbnav.geometry.camera import CameraConfig
 from adverbnav.sim import SimConfig
-from adverbnav.sim.dataset import POSE_KINDS, DatasetConfig, _pose_ok, _sample_pose
+from adverbnav.sim.dataset import POSE_KINDS, DatasetConfig, pose_ok, sample_pose
 from adverbnav.sim.elevation import Elevation, Hill
 from adverbnav.sim.random_world import random_scenario
 from adverbnav.sim.render import Frame, Lighting
@@ -62,7 +62,7 @@ def generate_frames(
     config: MujocoDatasetConfig | None = None,
 ) -> Iterator[Frame]:
     """Yield ``n`` labelled MuJoCo frames (image RGB uint8 HxWx3, labels uint8 HxW, meta)."""
-    from adverbnav.sim.mujoco.env import MujocoSim, _photometric
+    from adverbnav.sim.mujoco.env import MujocoSim, photometric
 
     if n < 0:
         raise DatasetError(f"The number of frames must be >= 0, got {n}.")
@@ -84,8 +84,8 @@ def generate_frames(
             for _ in range(min(base.frames_per_world, n - made)):
                 kind = str(rng.choice(POSE_KINDS, p=weights))
                 for _attempt in range(20):
-                    x, y, h = _sample_pose(sim.world, kind, rng)
-                    if _pose_ok(sim.world, x, y):
+                    x, y, h = sample_pose(sim.world, kind, rng)
+                    if pose_ok(sim.world, x, y):
                         break
                 height = float(rng.uniform(*base.height_m))
                 pitch = math.radians(float(rng.uniform(*base.pitch_deg)))
@@ -94,10 +94,10 @@ def generate_frames(
                 m.cam_pos[cam] = pos0[0], pos0[1], height
                 m.cam_quat[cam] = _camera_quat(pitch)
                 m.cam_fovy[cam] = math.degrees(2 * math.atan((camera.height / 2) / f))
-                sim._fovy = float(m.cam_fovy[cam])
+                sim.fovy_deg = float(m.cam_fovy[cam])
                 rgb, labels = sim.view(x, y, h, cfg.settle_s)
                 light = Lighting.sample(rng, 1.0, base.noise_std)
-                image = _photometric(rgb, light, rng)
+                image = photometric(rgb, light, rng)
                 roll, pitch_g = sim._attitude()
                 meta = {
                     "index": made, "world_seed": world_seed, "pose_kind": kind, "world": "mujoco",

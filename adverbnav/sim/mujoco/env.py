@@ -29,98 +29,31 @@ side slip over ``skid_slip_m_s``. The same seed gives the same run.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 
 import cv2
 import numpy as np
 
-from adverbnav.control.vehicle import NX, Vehicle
+from adverbnav.control.vehicle import Vehicle
 from adverbnav.geometry.camera import Camera
 from adverbnav.messages import Measurement
-from adverbnav.sim.env import Observation, Sim, SimConfig, Truth, _Tracker
+from adverbnav.sim.env import Sim, SimConfig, Tracker
 from adverbnav.sim.mujoco import RendererUnavailable, load_mujoco
-from adverbnav.sim.mujoco.car import CarConfig, Driver, _fovy
+from adverbnav.sim.mujoco.car import Driver, fovy
 from adverbnav.sim.mujoco.labels import label_image
-from adverbnav.sim.mujoco.scene import RenderSettings, build_scene
+from adverbnav.sim.mujoco.scene import build_scene
+from adverbnav.sim.mujoco.types import (
+    ImuSample,
+    MujocoConfig,
+    MujocoObservation,
+    MujocoTruth,
+    PlantPose,
+)
 from adverbnav.sim.render import Lighting
 from adverbnav.sim.world import Scenario, World, load_scenario
 
 __all__ = ["ImuSample", "MujocoConfig", "MujocoObservation", "MujocoSim", "MujocoTruth"]
-
-
-@dataclass(frozen=True)
-class MujocoConfig:
-    """Settings of the MuJoCo world that the raster one does not have."""
-
-    car: CarConfig = CarConfig()
-    render: RenderSettings = RenderSettings()
-    timestep_s: float = 0.002
-    """Physics step (s); five of them make one 10 ms substep of the driver and sensors."""
-    imu_rate_hz: float = 50.0
-    imu_attitude_std_rad: float = 0.005
-    """Noise of the IMU's roll and pitch (rad)."""
-    imu_gyro_std: float = 0.01
-    """Noise of the yaw rate (rad/s)."""
-    imu_accel_std: float = 0.05
-    """Noise of the accelerations (m/s^2)."""
-    skid_slip_m_s: float = 0.25
-    """Side slip speed of the rear axle above which the car counts as skidding (m/s)."""
-
-
-@dataclass(frozen=True)
-class ImuSample:
-    """One IMU reading: attitude from the filter on board, rates and specific forces."""
-
-    t: float
-    roll: float
-    """Rotation about the forward axis (rad, right side down positive)."""
-    pitch: float
-    """Rotation about the left axis (rad, nose down positive)."""
-    yaw_rate: float
-    """Turn rate about the body's up axis (rad/s)."""
-    accel: tuple[float, float, float]
-    """Specific force along the body's forward, left and up axes (m/s^2; 9.81 up at rest)."""
-
-
-@dataclass
-class MujocoObservation(Observation):
-    imu: list[ImuSample] = field(default_factory=list)
-    """IMU samples since the last step, oldest first."""
-
-
-class MujocoTruth(Truth):
-    """``Truth`` whose labels are rendered on first read, plus the attitude of the car."""
-
-    def __init__(self, *args, roll: float = 0.0, pitch: float = 0.0, z: float = 0.0, render=None):
-        self._render = render
-        self._labels = None
-        super().__init__(*args)
-        self.roll, self.pitch, self.z = roll, pitch, z
-
-    @property
-    def labels(self) -> np.ndarray | None:
-        if self._labels is None and self._render is not None:
-            self._labels = self._render()
-            self._render = None
-        return self._labels
-
-    @labels.setter
-    def labels(self, value: np.ndarray | None) -> None:
-        self._labels = value
-
-
-class _Pose:
-    """What the inherited checks read of a plant: the state and the time."""
-
-    def __init__(self) -> None:
-        self.x = np.zeros(NX)
-        self.k = 0
-        self.substep_s = 0.01
-
-    @property
-    def t(self) -> float:
-        return self.k * self.substep_s
 
 
 class MujocoSim(Sim):
@@ -156,8 +89,8 @@ class MujocoSim(Sim):
         self.model = self.scene.model
         self.data = self.mj.MjData(self.model)
         self._renderer = None
-        self._fovy = _fovy(self.config.camera)
-        self.plant: _Pose | None = None
+        self.fovy_deg = fovy(self.config.camera)
+        self.plant: PlantPose | None = None
         self.truth: MujocoTruth | None = None
         self.events = []
         self.done = False
@@ -218,7 +151,7 @@ class MujocoSim(Sim):
             d.qvel[dof] = speed / r
         mj.mj_forward(m, d)
         self.driver = Driver(cfg.vehicle, self.settings.car, cfg.plant.substep_s)
-        self.plant = _Pose()
+        self.plant = PlantPose()
         self.plant.substep_s = cfg.plant.substep_s
         self.plant.x = self._state()
         self.lighting = (
@@ -229,7 +162,7 @@ class MujocoSim(Sim):
         self.events = []
         self.done = False
         cx, cy = self._centre()
-        self._track = _Tracker(history=[(0.0, cx, cy)])
+        self._track = Tracker(history=[(0.0, cx, cy)])
         self._ground = self.world.physics_at(cx, cy)
         self.truth = self._truth(False, 0.0, 0.0)
         return self._observe(*self._sense())
@@ -388,7 +321,7 @@ class MujocoSim(Sim):
         cid = self.scene.ids["camera"]
         return label_image(
             seg, depth, self.scene.geom_class, self.scene.ground,
-            self.data.cam_xpos[cid], self.data.cam_xmat[cid], self._fovy,
+            self.data.cam_xpos[cid], self.data.cam_xmat[cid], self.fovy_deg,
         )  # fmt: skip
 
     def _observe(self, meas: list[Measurement], imu: list[ImuSample]) -> MujocoObservation:
@@ -400,11 +333,11 @@ class MujocoSim(Sim):
                     self._r_frame.normal(0.0, self.config.exposure_flicker)
                 )
                 light = replace(light, gain=gain)
-            img = _photometric(self._render("rgb"), light, self._r_frame)
+            img = photometric(self._render("rgb"), light, self._r_frame)
         return MujocoObservation(img, meas, self.t, imu)
 
 
-def _photometric(img: np.ndarray, light: Lighting, rng: np.random.Generator) -> np.ndarray:
+def photometric(img: np.ndarray, light: Lighting, rng: np.random.Generator) -> np.ndarray:
     """Exposure, white balance, gamma and sensor noise, as the raster camera has them."""
     img = cv2.LUT(np.ascontiguousarray(img), light.lut)
     if light.noise_std > 0:
