@@ -30,7 +30,7 @@ import casadi as ca
 import numpy as np
 
 from adverbnav.control.mhe_settings import Estimate, MheSettings
-from adverbnav.control.solver import SolverSlot, nlpsol_factory, solver_status
+from adverbnav.control.solver import SolverSlot, solver_slot, solver_status
 from adverbnav.control.vehicle import NU, NX, Vehicle
 from adverbnav.messages import Measurement
 
@@ -72,16 +72,14 @@ class Mhe:
                     "max_iter": self.settings.max_iter,
                     "tol": self.settings.tolerance,
                 }
-            make, compiled = nlpsol_factory(
+            slot, compiled = solver_slot(
                 f"adverbnav_mhe_{plugin}",
                 plugin,
                 self._nlp,
                 options,
                 self.settings.jit and index == 0,  # the rare fallback runs uncompiled
                 self.settings.cache,
-            )
-            slot = SolverSlot(
-                plugin, lambda make=make: self._packed(make()), stateful=plugin == "fatrop"
+                self._packed,
             )
             self._solvers.append((plugin, slot))
             self.compiled[plugin] = compiled

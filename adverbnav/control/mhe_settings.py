@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 
+from adverbnav.control.mpc_settings import check_horizon, check_positive, check_solver
 from adverbnav.errors import ConfigError
 
 __all__ = ["Estimate", "MheSettings"]
@@ -78,8 +78,7 @@ class MheSettings:
     """Folder for compiled solvers; None uses the MPC's default cache folder."""
 
     def __post_init__(self) -> None:
-        if not isinstance(self.horizon, int) or self.horizon < 2:
-            raise ConfigError(f"MheSettings.horizon must be an integer >= 2, got {self.horizon!r}.")
+        check_horizon("MheSettings", self.horizon)
         for name, value in self.__dict__.items():
             if name in (
                 "horizon",
@@ -91,18 +90,14 @@ class MheSettings:
                 "solver",
             ):
                 continue
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                raise ConfigError(f"MheSettings.{name} must be a positive number, got {value!r}.")
+            check_positive("MheSettings", name, value)
         low, high = self.theta_bounds
         if not 0 < low < self.initial_theta < high:
             raise ConfigError(
                 "MheSettings.theta_bounds must satisfy 0 < low < initial_theta < high, "
                 f"got {self.theta_bounds} with initial_theta {self.initial_theta}."
             )
-        if self.solver not in ("fatrop", "ipopt"):
-            raise ConfigError(
-                f"MheSettings.solver must be 'fatrop' or 'ipopt', got {self.solver!r}."
-            )
+        check_solver("MheSettings", self.solver)
         if self.reinit_after < 1 or self.max_iter < 1:
             raise ConfigError("MheSettings.reinit_after and max_iter must be at least 1.")
 

@@ -35,7 +35,7 @@ import numpy as np
 from adverbnav.control.mpc_problem import build_mpc_problem, pseudo_huber
 from adverbnav.control.mpc_settings import MpcSettings, MpcSolution, MpcWeights, StageData
 from adverbnav.control.references import NREF, stage_references
-from adverbnav.control.solver import SolverSlot, nlpsol_factory, silent_options, solver_status
+from adverbnav.control.solver import SolverSlot, silent_options, solver_slot, solver_status
 from adverbnav.control.vehicle import NU, NX, Vehicle
 from adverbnav.errors import SolverFailed, reraise_interrupt
 
@@ -84,21 +84,16 @@ class Mpc:
                     options["structure_detection"] = "auto"
                     options["equality"] = self._equality
                 try:
-                    make, compiled = nlpsol_factory(
+                    slot, compiled = solver_slot(
                         f"adverbnav_mpc_{plugin}",
                         plugin,
                         self._nlp,
                         options,
                         self.settings.jit and index == 0,  # the rare fallback runs uncompiled
                         self.settings.cache,
+                        self._packed,
                     )
-                    built.append(
-                        SolverSlot(
-                            plugin,
-                            lambda make=make: self._packed(make()),
-                            stateful=plugin == "fatrop",
-                        )
-                    )
+                    built.append(slot)
                 except RuntimeError as error:  # e.g. a casadi build without this plugin
                     self.unavailable[plugin] = str(error).splitlines()[-1]
                     break

@@ -129,19 +129,7 @@ def build_mpc_problem(vehicle: Vehicle, settings: MpcSettings) -> MpcProblem:
     lbg[lat_rows] = -np.inf
     ubg = np.zeros(ng)
     return MpcProblem(
-        nlp=nlp,
-        equality=equality,
-        nw=nw,
-        ng=ng,
-        x_index=x_index,
-        u_index=u_index,
-        lat_rows=lat_rows,
-        shift_x=shift_x,
-        shift_g=shift_g,
-        lbx=lbx,
-        ubx=ubx,
-        lbg=lbg,
-        ubg=ubg,
+        nlp, equality, nw, ng, x_index, u_index, lat_rows, shift_x, shift_g, lbx, ubx, lbg, ubg
     )
 
 

@@ -10,7 +10,33 @@ import numpy as np
 
 from adverbnav.errors import ConfigError
 
-__all__ = ["MpcSettings", "MpcSolution", "MpcWeights", "StageData"]
+__all__ = [
+    "MpcSettings",
+    "MpcSolution",
+    "MpcWeights",
+    "StageData",
+    "check_horizon",
+    "check_positive",
+    "check_solver",
+]
+
+
+def check_horizon(owner: str, horizon: object) -> None:
+    """``owner.horizon`` must be an integer >= 2 (one sentence otherwise)."""
+    if not isinstance(horizon, int) or horizon < 2:
+        raise ConfigError(f"{owner}.horizon must be an integer >= 2, got {horizon!r}.")
+
+
+def check_positive(owner: str, name: str, value: object) -> None:
+    """``owner.name`` must be a finite number > 0 (one sentence otherwise)."""
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise ConfigError(f"{owner}.{name} must be a positive number, got {value!r}.")
+
+
+def check_solver(owner: str, solver: object) -> None:
+    """``owner.solver`` must name a solver the controllers build: fatrop or ipopt."""
+    if solver not in ("fatrop", "ipopt"):
+        raise ConfigError(f"{owner}.solver must be 'fatrop' or 'ipopt', got {solver!r}.")
 
 
 @dataclass(frozen=True)
@@ -97,8 +123,7 @@ class MpcSettings:
     """Folder for compiled solvers; None uses $ADVERBNAV_CACHE or the user's cache folder."""
 
     def __post_init__(self) -> None:
-        if not isinstance(self.horizon, int) or self.horizon < 2:
-            raise ConfigError(f"MpcSettings.horizon must be an integer >= 2, got {self.horizon!r}.")
+        check_horizon("MpcSettings", self.horizon)
         checks = {
             "dt": self.dt,
             "lateral_margin": self.lateral_margin,
@@ -112,8 +137,7 @@ class MpcSettings:
             "cold_mu_init": self.cold_mu_init,
         }
         for name, value in checks.items():
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                raise ConfigError(f"MpcSettings.{name} must be a positive number, got {value!r}.")
+            check_positive("MpcSettings", name, value)
         for name in ("brake_share", "accel_share", "stop_decel_share"):
             if getattr(self, name) > 1.0:
                 raise ConfigError(
@@ -121,10 +145,7 @@ class MpcSettings:
                 )
         if not (math.isfinite(self.cap_margin) and self.cap_margin >= 0):
             raise ConfigError(f"MpcSettings.cap_margin must be >= 0 m/s, got {self.cap_margin!r}.")
-        if self.solver not in ("fatrop", "ipopt"):
-            raise ConfigError(
-                f"MpcSettings.solver must be 'fatrop' or 'ipopt', got {self.solver!r}."
-            )
+        check_solver("MpcSettings", self.solver)
         if self.max_iter < 1 or self.fallback_max_iter < 1:
             raise ConfigError("MpcSettings.max_iter and fallback_max_iter must be at least 1.")
 

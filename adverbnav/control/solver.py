@@ -30,6 +30,7 @@ __all__ = [
     "compiler_path",
     "nlpsol_factory",
     "silent_options",
+    "solver_slot",
     "solver_status",
 ]
 
@@ -80,6 +81,22 @@ def nlpsol_factory(
         return first.pop() if first else ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
 
     return make, False
+
+
+def solver_slot(
+    name: str,
+    plugin: str,
+    nlp: dict[str, ca.SX],
+    options: dict[str, Any],
+    jit: bool,
+    cache: str | None,
+    pack: Callable[[ca.Function], ca.Function],
+) -> tuple[SolverSlot, bool]:
+    """A :class:`SolverSlot` of ``plugin`` for ``nlp`` whose every instance is wrapped by
+    ``pack`` (see :func:`nlpsol_factory` for ``jit`` and ``cache``), and whether it runs
+    compiled code; fatrop's slot is stateful."""
+    make, compiled = nlpsol_factory(name, plugin, nlp, options, jit, cache)
+    return SolverSlot(plugin, lambda: pack(make()), stateful=plugin == "fatrop"), compiled
 
 
 def _solve(function: ca.Function, packed: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
@@ -158,6 +175,7 @@ def solver_status(stats: dict[str, Any]) -> str:
 def silent_options(
     plugin: str, max_iter: int, tolerance: float, mu_init: float = 0.1
 ) -> dict[str, Any]:
+    """nlpsol options of ``plugin`` that print nothing, with its iteration limit and tolerance."""
     if plugin == "fatrop":
         return {
             "print_time": False,
