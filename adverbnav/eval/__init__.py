@@ -10,8 +10,7 @@ start without numpy-heavy imports.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from adverbnav.lazy import lazy_attributes
 
 __all__ = [
     "EvalResult",
@@ -42,7 +41,6 @@ _HOMES = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _HOMES:
-        return getattr(importlib.import_module(f"adverbnav.eval.{_HOMES[name]}"), name)
-    raise AttributeError(f"module 'adverbnav.eval' has no attribute {name!r}")
+__getattr__ = lazy_attributes(
+    __name__, {name: f"adverbnav.eval.{home}" for name, home in _HOMES.items()}
+)

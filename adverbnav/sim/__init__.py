@@ -10,8 +10,7 @@ The navigator never imports this package; it sees only what
 ``adverbnav.messages.Observation`` holds.
 """
 
-import importlib
-from typing import Any
+from adverbnav.lazy import lazy_attributes
 
 _EXPORTS = {
     "CLASSES": "adverbnav.sim.classes",
@@ -27,14 +26,8 @@ _EXPORTS = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    """Import the heavy parts (OpenCV, scikit-image) only when they are used, so the CLI
-    that registers `adverbnav sim ...` starts fast."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'adverbnav.sim' has no attribute '{name}'")
-    return getattr(importlib.import_module(module), name)
-
+__getattr__ = lazy_attributes(__name__, _EXPORTS)
+"""The heavy parts (OpenCV, scikit-image) load only when used, so the CLI starts fast."""
 
 __all__ = [
     "CLASSES",

@@ -15,10 +15,11 @@ import os
 from typing import Any
 
 from adverbnav.errors import AdverbnavError
+from adverbnav.lazy import lazy_attributes
 
 _EXPORTS = {
-    "ImuSample": "adverbnav.sim.mujoco.env",
-    "MujocoConfig": "adverbnav.sim.mujoco.env",
+    "ImuSample": "adverbnav.sim.mujoco.types",
+    "MujocoConfig": "adverbnav.sim.mujoco.types",
     "MujocoSim": "adverbnav.sim.mujoco.env",
     "RenderSettings": "adverbnav.sim.mujoco.scene",
 }
@@ -38,11 +39,7 @@ def load_mujoco() -> Any:
     return importlib.import_module("mujoco")
 
 
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'adverbnav.sim.mujoco' has no attribute '{name}'")
-    return getattr(importlib.import_module(module), name)
+__getattr__ = lazy_attributes(__name__, _EXPORTS)
 
 
 __all__ = [
