@@ -23,6 +23,7 @@ __all__ = [
     "MAX_WORKERS",
     "bounded_float",
     "bounded_int",
+    "check_input_file",
     "check_output_file",
     "check_output_folder",
     "frame_size",
@@ -149,6 +150,23 @@ def check_output_file(path: str | Path, option: str) -> Path:
         raise ConfigError(f"{option} {out} is a folder; give a file name.")
     _writable_dir(out.parent, option, out)
     return out
+
+
+def check_input_file(
+    path: Path,
+    what: str,
+    max_bytes: int,
+    error: type[Exception],
+    missing: str,
+    too_large: str,
+) -> None:
+    """``path`` must be a file of at most ``max_bytes``; else ``error`` with one sentence,
+    "{what} '{path}' does not exist; {missing}." or "... is larger than N MiB; {too_large}."."""
+    if not path.is_file():
+        raise error(f"{what} '{path}' does not exist; {missing}.")
+    if path.stat().st_size > max_bytes:
+        size = f"{max_bytes >> 20} MiB" if max_bytes >= 1 << 20 else f"{max_bytes >> 10} KiB"
+        raise error(f"{what} '{path}' is larger than {size}; {too_large}.")
 
 
 def parse_reason(exc: BaseException) -> str:

@@ -101,13 +101,16 @@ def _pair(images: dict[str, Path], masks: dict[str, Path], mask_dir: Path) -> li
     return samples
 
 
+def _require_folders(folders: tuple[Path, ...], layout: str) -> None:
+    """The first of ``folders`` that is missing is one sentence ending in what ``layout`` needs."""
+    for folder in folders:
+        if not folder.is_dir():
+            raise DatasetError(f"The folder {folder} is missing; {layout}.")
+
+
 def open_folder(spec: str, root: Path) -> Dataset:
     image_dir, mask_dir = root / "images", root / "masks"
-    for folder in (image_dir, mask_dir):
-        if not folder.is_dir():
-            raise DatasetError(
-                f"The folder {folder} is missing; a folder: dataset needs images/ and masks/."
-            )
+    _require_folders((image_dir, mask_dir), "a folder: dataset needs images/ and masks/")
     classes, groups = read_classes_file(root)
     images = _stem_index(image_dir, _IMAGE_SUFFIXES)
     masks = _stem_index(mask_dir, (".png",))
@@ -173,12 +176,9 @@ def _find_file(root: Path, name: str) -> Path | None:
 
 def open_rugd(spec: str, root: Path) -> Dataset:
     frames, annotations = root / "RUGD_frames-with-annotations", root / "RUGD_annotations"
-    for folder in (frames, annotations):
-        if not folder.is_dir():
-            raise DatasetError(
-                f"The folder {folder} is missing; rugd: expects RUGD_frames-with-annotations/ "
-                "and RUGD_annotations/."
-            )
+    _require_folders(
+        (frames, annotations), "rugd: expects RUGD_frames-with-annotations/ and RUGD_annotations/"
+    )
     colormap = _find_file(root, "RUGD_annotation-colormap.txt")
     if colormap is None:
         raise DatasetError(

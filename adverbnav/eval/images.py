@@ -50,12 +50,18 @@ def check_file_kind(path: Path, what: str, png_only: bool) -> None:
 
 def read_image(path: Path) -> np.ndarray:
     """An RGB uint8 image from a PNG or JPEG file."""
+    return _read_colour(path, "image", png_only=False)
+
+
+def _read_colour(path: Path, what: str, png_only: bool) -> np.ndarray:
+    """An RGB uint8 image from a checked PNG (or JPEG unless ``png_only``) file."""
     import cv2
 
-    check_file_kind(path, "image", png_only=False)
+    check_file_kind(path, what, png_only=png_only)
     image = cv2.imread(str(path), cv2.IMREAD_COLOR)
     if image is None:
-        raise DatasetError(f"Cannot read the image {path}; check that it is a PNG or JPEG file.")
+        kind = "a PNG" if png_only else "a PNG or JPEG"
+        raise DatasetError(f"Cannot read the {what} {path}; check that it is {kind} file.")
     return cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
 
 
@@ -89,13 +95,7 @@ def read_label_png(path: Path, what: str = "mask") -> np.ndarray:
 
 def read_rgb_png(path: Path) -> np.ndarray:
     """An RGB uint8 image from a PNG file (a colour-coded mask)."""
-    import cv2
-
-    check_file_kind(path, "colour mask", png_only=True)
-    data = cv2.imread(str(path), cv2.IMREAD_COLOR)
-    if data is None:
-        raise DatasetError(f"Cannot read the colour mask {path}; check that it is a PNG file.")
-    return cv2.cvtColor(data, cv2.COLOR_BGR2RGB)
+    return _read_colour(path, "colour mask", png_only=True)
 
 
 def decode_colors(rgb: np.ndarray, colors: dict[int, int], path: Path) -> np.ndarray:

@@ -16,6 +16,7 @@ from types import MappingProxyType
 from typing import Any
 
 from adverbnav.errors import ConfigError
+from adverbnav.inputs import check_input_file
 
 __all__ = ["DEFAULT_MAX_SPEED", "TIER_ORDER", "SpeedConfig", "load_speed_config"]
 
@@ -73,15 +74,10 @@ def load_speed_config(path: str | Path | None = None) -> SpeedConfig:
     if path is None:
         return SpeedConfig()
     source = Path(path)
-    if not source.is_file():
-        raise ConfigError(
-            f"The config file '{source}' does not exist; give the path of a TOML or YAML file."
-        )
-    if source.stat().st_size > _MAX_CONFIG_BYTES:
-        raise ConfigError(
-            f"The config file '{source}' is larger than {_MAX_CONFIG_BYTES // 1024} KiB; "
-            "give a file of speed settings."
-        )
+    check_input_file(
+        source, "The config file", _MAX_CONFIG_BYTES, ConfigError,
+        missing="give the path of a TOML or YAML file", too_large="give a file of speed settings",
+    )  # fmt: skip
     text = source.read_text(encoding="utf-8", errors="replace")
     try:
         if source.suffix.lower() == ".toml":

@@ -7,6 +7,7 @@ them. New classes are appended at the end.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -56,6 +57,11 @@ def class_id(name: str) -> int:
     return CLASS_IDS[name]
 
 
+def _by_name(*items: Any) -> dict[str, Any]:
+    """Items keyed by their ``name``, in the order given."""
+    return {item.name: item for item in items}
+
+
 @dataclass(frozen=True)
 class Material:
     """Physics of one terrain material."""
@@ -72,21 +78,18 @@ class Material:
     """False where the car is lost (water, the drop beyond a cliff edge)."""
 
 
-MATERIALS: dict[str, Material] = {
-    m.name: m
-    for m in (
-        Material("asphalt road", traction=1.00, mu=0.90, rolling=0.05),
-        Material("concrete road", traction=1.00, mu=0.85, rolling=0.05),
-        Material("gravel road", traction=0.80, mu=0.60, rolling=0.15),
-        Material("dirt road", traction=0.85, mu=0.65, rolling=0.12),
-        Material("sandy road", traction=0.65, mu=0.50, rolling=0.30),
-        Material("grass", traction=0.75, mu=0.55, rolling=0.20),
-        Material("tall grass", traction=0.60, mu=0.50, rolling=0.45),
-        Material("mud", traction=0.40, mu=0.30, rolling=0.50),
-        Material("water", traction=0.20, mu=0.10, rolling=1.50, traversable=False),
-        Material("drop", traction=0.00, mu=0.00, rolling=0.00, traversable=False),
-    )
-}
+MATERIALS: dict[str, Material] = _by_name(
+    Material("asphalt road", traction=1.00, mu=0.90, rolling=0.05),
+    Material("concrete road", traction=1.00, mu=0.85, rolling=0.05),
+    Material("gravel road", traction=0.80, mu=0.60, rolling=0.15),
+    Material("dirt road", traction=0.85, mu=0.65, rolling=0.12),
+    Material("sandy road", traction=0.65, mu=0.50, rolling=0.30),
+    Material("grass", traction=0.75, mu=0.55, rolling=0.20),
+    Material("tall grass", traction=0.60, mu=0.50, rolling=0.45),
+    Material("mud", traction=0.40, mu=0.30, rolling=0.50),
+    Material("water", traction=0.20, mu=0.10, rolling=1.50, traversable=False),
+    Material("drop", traction=0.00, mu=0.00, rolling=0.00, traversable=False),
+)
 """Terrain material name -> physics."""
 
 
@@ -108,25 +111,22 @@ class ObjectKind:
     """Width of the billboard when wider than the footprint (a tree's crown), else None (m)."""
 
 
-OBJECT_KINDS: dict[str, ObjectKind] = {
-    k.name: k
-    for k in (
-        ObjectKind("parked car", height_m=1.5, width_m=4.3, depth_m=1.8),
-        ObjectKind("animal sculpture", height_m=2.6, width_m=2.4, depth_m=1.0),
-        ObjectKind("red barn", height_m=6.5, width_m=9.0, depth_m=7.0),
-        ObjectKind(
-            "water tower", height_m=10.0, width_m=4.0, depth_m=4.0, round=True, visual_width_m=5.0
-        ),
-        ObjectKind("stop sign", height_m=2.3, width_m=0.8, depth_m=0.8, round=True),
-        ObjectKind("orange cone", height_m=0.9, width_m=0.5, depth_m=0.5, round=True),
-        ObjectKind("fallen tree", height_m=0.9, width_m=6.0, depth_m=0.8),
-        ObjectKind("blue tent", height_m=1.8, width_m=3.0, depth_m=2.4),
-        ObjectKind("rock", height_m=0.8, width_m=1.2, depth_m=1.2, round=True),
-        ObjectKind("barrier", height_m=1.1, width_m=4.0, depth_m=0.4),
-        ObjectKind("tree", height_m=6.0, width_m=0.8, depth_m=0.8, round=True, visual_width_m=4.0),
-        ObjectKind("bush", height_m=1.2, width_m=1.6, depth_m=1.6, round=True),
-    )
-}
+OBJECT_KINDS: dict[str, ObjectKind] = _by_name(
+    ObjectKind("parked car", height_m=1.5, width_m=4.3, depth_m=1.8),
+    ObjectKind("animal sculpture", height_m=2.6, width_m=2.4, depth_m=1.0),
+    ObjectKind("red barn", height_m=6.5, width_m=9.0, depth_m=7.0),
+    ObjectKind(
+        "water tower", height_m=10.0, width_m=4.0, depth_m=4.0, round=True, visual_width_m=5.0
+    ),
+    ObjectKind("stop sign", height_m=2.3, width_m=0.8, depth_m=0.8, round=True),
+    ObjectKind("orange cone", height_m=0.9, width_m=0.5, depth_m=0.5, round=True),
+    ObjectKind("fallen tree", height_m=0.9, width_m=6.0, depth_m=0.8),
+    ObjectKind("blue tent", height_m=1.8, width_m=3.0, depth_m=2.4),
+    ObjectKind("rock", height_m=0.8, width_m=1.2, depth_m=1.2, round=True),
+    ObjectKind("barrier", height_m=1.1, width_m=4.0, depth_m=0.4),
+    ObjectKind("tree", height_m=6.0, width_m=0.8, depth_m=0.8, round=True, visual_width_m=4.0),
+    ObjectKind("bush", height_m=1.2, width_m=1.6, depth_m=1.6, round=True),
+)
 """Object class name -> size."""
 
 

@@ -216,14 +216,19 @@ class Sim:
         m = self.plant.sense()
         return self._observe([m] if m else [])
 
-    def step(self, action, dt: float = 0.1) -> tuple[Observation, list[Event]]:
-        """Apply ``action`` = [accel, steer_rate] for ``dt`` seconds (a multiple of the substep)."""
+    def _check_step(self, dt: float) -> None:
+        """A step needs a reset run that is not over and a positive ``dt`` (one sentence)."""
         if self.plant is None:
-            raise RuntimeError("Sim.step was called before Sim.reset(); call reset() first.")
+            name = type(self).__name__
+            raise RuntimeError(f"{name}.step was called before reset(); call reset() first.")
         if self.done:
             raise RuntimeError("The run is over (sim.done); call reset() to start again.")
         if not dt > 0:
             raise ValueError(f"dt must be > 0 seconds, got {dt}.")
+
+    def step(self, action, dt: float = 0.1) -> tuple[Observation, list[Event]]:
+        """Apply ``action`` = [accel, steer_rate] for ``dt`` seconds (a multiple of the substep)."""
+        self._check_step(dt)
         plant = self.plant
         plant.command(np.asarray(action, float))
         n = max(1, int(round(dt / plant.config.substep_s)))

@@ -80,26 +80,11 @@ def random_scenario(seed: int, size_m: float | None = None) -> Scenario:
                 {"material": str(mat), "share": share, "scale_m": float(rng.uniform(3.0, 12.0))}
             )
     areas: list[dict[str, Any]] = []
-    for _ in range(int(rng.integers(1, 4))):
-        areas.append(
-            {
-                "material": "water",
-                "circle": {
-                    "center": [float(v) for v in rng.uniform(0, size, 2)],
-                    "radius_m": float(rng.uniform(3.0, 10.0)),
-                },
-            }
-        )
-    for _ in range(int(rng.integers(1, 5))):
-        areas.append(
-            {
-                "material": "mud",
-                "circle": {
-                    "center": [float(v) for v in rng.uniform(0, size, 2)],
-                    "radius_m": float(rng.uniform(2.0, 7.0)),
-                },
-            }
-        )
+    for material, most, radius in (("water", 4, (3.0, 10.0)), ("mud", 5, (2.0, 7.0))):
+        for _ in range(int(rng.integers(1, most))):
+            center = [float(v) for v in rng.uniform(0, size, 2)]
+            circle = {"center": center, "radius_m": float(rng.uniform(*radius))}
+            areas.append({"material": material, "circle": circle})
     if rng.uniform() < 0.3:
         edge = float(rng.uniform(0.1, 0.25) * size)
         areas.append(

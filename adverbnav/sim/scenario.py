@@ -31,7 +31,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from adverbnav.errors import ScenarioError
-from adverbnav.inputs import MAX_SEED, parse_reason
+from adverbnav.inputs import MAX_SEED, check_input_file, parse_reason
 from adverbnav.sim.classes import OBJECT_KINDS, ROAD_MATERIALS, TERRAIN_MATERIALS
 from adverbnav.sim.elevation import Elevation
 
@@ -71,6 +71,13 @@ Angle = Annotated[float, Field(ge=-3600.0, le=3600.0)]
 
 class _Spec(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+def _exactly_one(spec: Any, first: str, second: str) -> Any:
+    """``spec``, which must set exactly one of the fields ``first`` and ``second``."""
+    if (getattr(spec, first) is None) == (getattr(spec, second) is None):
+        raise ValueError(f"give exactly one of '{first}' or '{second}'")
+    return spec
 
 
 def _check_material(value: str, allowed: tuple[str, ...]) -> str:
@@ -119,8 +126,7 @@ class Area(_Spec):
 
     @model_validator(mode="after")
     def _one_shape(self) -> Area:
-        if (self.polygon is None) == (self.circle is None):
-            raise ValueError("give exactly one of 'polygon' or 'circle'")
+        _exactly_one(self, "polygon", "circle")
         if self.polygon is not None and len(self.polygon) < 3:
             raise ValueError("a polygon needs at least 3 points")
         return self
@@ -217,9 +223,7 @@ class ObjectSpec(_Spec):
 
     @model_validator(mode="after")
     def _place(self) -> ObjectSpec:
-        if (self.at is None) == (self.along is None):
-            raise ValueError("give exactly one of 'at' or 'along'")
-        return self
+        return _exactly_one(self, "at", "along")
 
 
 class StartSpec(_Spec):
@@ -230,9 +234,7 @@ class StartSpec(_Spec):
 
     @model_validator(mode="after")
     def _place(self) -> StartSpec:
-        if (self.at is None) == (self.along is None):
-            raise ValueError("give exactly one of 'at' or 'along'")
-        return self
+        return _exactly_one(self, "at", "along")
 
 
 class GoalSpec(_Spec):
@@ -242,9 +244,7 @@ class GoalSpec(_Spec):
 
     @model_validator(mode="after")
     def _place(self) -> GoalSpec:
-        if (self.center is None) == (self.along is None):
-            raise ValueError("give exactly one of 'center' or 'along'")
-        return self
+        return _exactly_one(self, "center", "along")
 
 
 class Scenario(_Spec):
@@ -358,15 +358,10 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
                 f"Scenario '{text}' is neither a shipped scenario ({', '.join(list_scenarios())}, "
                 "random:SEED) nor a file; give one of those names or a YAML path."
             )
-    if not path.is_file():
-        raise ScenarioError(
-            f"Scenario file '{path}' does not exist; give a YAML file or a shipped name."
-        )
-    if path.stat().st_size > MAX_SCENARIO_BYTES:
-        raise ScenarioError(
-            f"Scenario file '{path}' is larger than {MAX_SCENARIO_BYTES >> 20} MiB; "
-            "give a scenario YAML file."
-        )
+    check_input_file(
+        path, "Scenario file", MAX_SCENARIO_BYTES, ScenarioError,
+        missing="give a YAML file or a shipped name", too_large="give a scenario YAML file",
+    )  # fmt: skip
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
     except UnicodeDecodeError:

@@ -53,6 +53,12 @@ def _rect(img, alpha, x0, y0, x1, y1, colour):
     _poly(img, alpha, [(x0, y0), (x1, y0), (x1, y1), (x0, y1)], colour)
 
 
+def _lettering(img, text, origin, scale, colour):
+    """Bold anti-aliased letters whose baseline starts at ``origin`` (pixels)."""
+    org = (int(origin[0]), int(origin[1]))
+    cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, colour, 2, cv2.LINE_AA)
+
+
 def _parked_car(img, alpha, w, h, rng, variant):
     colours = [(30, 70, 170), (200, 200, 205), (150, 20, 25), (40, 40, 45), (20, 110, 60)]
     body = colours[variant % len(colours)]
@@ -188,16 +194,7 @@ def _water_tower(img, alpha, w, h, rng, variant):
     _poly(
         img, alpha, [(0.1 * w, 0.16 * h), (0.5 * w, 0.02 * h), (0.9 * w, 0.16 * h)], (110, 110, 115)
     )
-    cv2.putText(
-        img,
-        "H2O",
-        (int(0.25 * w), int(0.4 * h)),
-        cv2.FONT_HERSHEY_SIMPLEX,
-        w / 90,
-        (60, 60, 70),
-        2,
-        cv2.LINE_AA,
-    )
+    _lettering(img, "H2O", (0.25 * w, 0.4 * h), w / 90, (60, 60, 70))
 
 
 def _stop_sign(img, alpha, w, h, rng, variant):
@@ -216,16 +213,7 @@ def _stop_sign(img, alpha, w, h, rng, variant):
         list(zip(cx + 0.88 * r * np.cos(ang), cy + 0.88 * r * np.sin(ang), strict=True)),
         (200, 20, 25),
     )
-    cv2.putText(
-        img,
-        "STOP",
-        (int(0.1 * w), int(0.26 * h)),
-        cv2.FONT_HERSHEY_SIMPLEX,
-        w / 150,
-        (245, 245, 245),
-        2,
-        cv2.LINE_AA,
-    )
+    _lettering(img, "STOP", (0.1 * w, 0.26 * h), w / 150, (245, 245, 245))
 
 
 def _cone(img, alpha, w, h, rng, variant):

@@ -161,10 +161,7 @@ def base_textures(family: str = "train") -> dict[str, np.ndarray]:
         "water": 0.7 * ripples + 0.5 * mid + 0.2 * fine,
         "drop": 1.0 * blotch + 0.4 * mid + 0.3 * fine,
     }
-    out = {k: (v / (v.std() + 1e-6)).astype(np.float32) for k, v in tex.items()}
-    low = _wrap_blur(out["grass"], (0, 0), 20)
-    out["grass low"] = (low / (low.std() + 1e-6)).astype(np.float32)
-    return out
+    return _normalised(tex, grass_low_sigma=20)
 
 
 def _heldout_base() -> dict[str, np.ndarray]:
@@ -198,8 +195,14 @@ def _heldout_base() -> dict[str, np.ndarray]:
         "water": 0.5 * ripples + 0.7 * mid + 0.3 * fine,
         "drop": 0.8 * blotch + 0.5 * moon + 0.3 * fine,
     }
+    return _normalised(tex, grass_low_sigma=28)
+
+
+def _normalised(tex: dict[str, np.ndarray], grass_low_sigma: float) -> dict[str, np.ndarray]:
+    """Each texture scaled to about unit std, plus ``grass low``: the grass blurred by
+    ``grass_low_sigma`` pixels (the far-field look of grass), scaled the same way."""
     out = {k: (v / (v.std() + 1e-6)).astype(np.float32) for k, v in tex.items()}
-    low = _wrap_blur(out["grass"], (0, 0), 28)
+    low = _wrap_blur(out["grass"], (0, 0), grass_low_sigma)
     out["grass low"] = (low / (low.std() + 1e-6)).astype(np.float32)
     return out
 

@@ -143,22 +143,12 @@ def object_body(index: int, obj: WorldObject, ground_z: float, assets: list[str]
         )
     elif kind == "stop sign":
         g.add("cylinder", (0.03 * obj.scale, 0.37 * h), (0, 0, 0.37 * h), (0.6, 0.6, 0.6))
-        g.add(
-            "mesh",
-            None,
-            (0.03, 0, 0.78 * h),
-            (0.85, 0.05, 0.05),
-            _qy(math.pi / 2),
-            mesh("oct", "octagon", 0.75 * a, 0.75 * a, 0.03),
-        )
-        g.add(
-            "mesh",
-            None,
-            (0.05, 0, 0.78 * h),
-            (0.95, 0.95, 0.95),
-            _qy(math.pi / 2),
-            mesh("octw", "octagon", 0.3 * a, 0.5 * a, 0.01),
-        )
+        for name, x, rgb, width, height, depth in (
+            ("oct", 0.03, (0.85, 0.05, 0.05), 0.75 * a, 0.75 * a, 0.03),  # the red plate
+            ("octw", 0.05, (0.95, 0.95, 0.95), 0.3 * a, 0.5 * a, 0.01),  # the white band on it
+        ):
+            plate = mesh(name, "octagon", width, height, depth)
+            g.add("mesh", None, (x, 0, 0.78 * h), rgb, _qy(math.pi / 2), plate)
     elif kind == "orange cone":
         g.add("box", (a / 2, a / 2, 0.02 * h), (0, 0, 0.02 * h), (0.95, 0.4, 0.02))
         g.add(

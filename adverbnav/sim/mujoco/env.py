@@ -169,12 +169,7 @@ class MujocoSim(Sim):
 
     def step(self, action, dt: float = 0.1) -> tuple[MujocoObservation, list]:
         """Apply ``action`` = [accel, steer_rate] for ``dt`` seconds (a multiple of the substep)."""
-        if self.plant is None:
-            raise RuntimeError("MujocoSim.step was called before reset(); call reset() first.")
-        if self.done:
-            raise RuntimeError("The run is over (sim.done); call reset() to start again.")
-        if not dt > 0:
-            raise ValueError(f"dt must be > 0 seconds, got {dt}.")
+        self._check_step(dt)
         a = np.asarray(action, float).reshape(-1)
         if a.shape != (2,) or not np.all(np.isfinite(a)):
             raise ValueError(
