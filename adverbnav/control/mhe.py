@@ -72,15 +72,9 @@ class Mhe:
                     "max_iter": self.settings.max_iter,
                     "tol": self.settings.tolerance,
                 }
-            slot, compiled = solver_slot(
-                f"adverbnav_mhe_{plugin}",
-                plugin,
-                self._nlp,
-                options,
-                self.settings.jit and index == 0,  # the rare fallback runs uncompiled
-                self.settings.cache,
-                self._packed,
-            )
+            jit = self.settings.jit and index == 0  # the rare fallback runs uncompiled
+            name, cache = f"adverbnav_mhe_{plugin}", self.settings.cache
+            slot, compiled = solver_slot(name, plugin, self._nlp, options, jit, cache, self._packed)
             self._solvers.append((plugin, slot))
             self.compiled[plugin] = compiled
         self.reset()

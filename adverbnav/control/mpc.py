@@ -84,14 +84,10 @@ class Mpc:
                     options["structure_detection"] = "auto"
                     options["equality"] = self._equality
                 try:
+                    jit = self.settings.jit and index == 0  # the rare fallback runs uncompiled
+                    name, cache = f"adverbnav_mpc_{plugin}", self.settings.cache
                     slot, compiled = solver_slot(
-                        f"adverbnav_mpc_{plugin}",
-                        plugin,
-                        self._nlp,
-                        options,
-                        self.settings.jit and index == 0,  # the rare fallback runs uncompiled
-                        self.settings.cache,
-                        self._packed,
+                        name, plugin, self._nlp, options, jit, cache, self._packed
                     )
                     built.append(slot)
                 except RuntimeError as error:  # e.g. a casadi build without this plugin

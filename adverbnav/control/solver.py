@@ -28,7 +28,6 @@ __all__ = [
     "cache_dir",
     "compile_library",
     "compiler_path",
-    "nlpsol_factory",
     "silent_options",
     "solver_slot",
     "solver_status",
@@ -46,43 +45,6 @@ def cache_dir(override: str | None = None) -> Path:
     return Path(base) / "adverbnav" / "casadi"
 
 
-def nlpsol_factory(
-    name: str,
-    plugin: str,
-    nlp: dict[str, ca.SX],
-    options: dict[str, Any],
-    jit: bool,
-    cache: str | None = None,
-) -> tuple[Callable[[], ca.Function], bool]:
-    """A function that builds a fresh ``nlpsol`` for ``nlp`` each call, and whether those
-    solvers run compiled code: compiled (and cached, see :func:`compile_library`) when
-    ``jit`` and a compiler allow, else plain. The first call returns the solver built here."""
-    plain = ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
-    if jit:
-        try:
-            library = compile_library(plain, name, cache_dir(cache))
-            loaded = None if library is None else ca.nlpsol(name, plugin, str(library), options)
-        except (OSError, RuntimeError) as error:  # an unloadable library: run plain
-            warn_once(f"the compiled {name} could not be loaded ({str(error).splitlines()[-1]}); "
-                      "solving without compiled code (slower).")  # fmt: skip
-            loaded = None
-        if loaded is not None:
-            compiled = [loaded]
-
-            def make_compiled() -> ca.Function:
-                if compiled:
-                    return compiled.pop()
-                return ca.nlpsol(name, plugin, str(library), options)
-
-            return make_compiled, True
-    first = [plain]
-
-    def make() -> ca.Function:
-        return first.pop() if first else ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
-
-    return make, False
-
-
 def solver_slot(
     name: str,
     plugin: str,
@@ -92,11 +54,30 @@ def solver_slot(
     cache: str | None,
     pack: Callable[[ca.Function], ca.Function],
 ) -> tuple[SolverSlot, bool]:
-    """A :class:`SolverSlot` of ``plugin`` for ``nlp`` whose every instance is wrapped by
-    ``pack`` (see :func:`nlpsol_factory` for ``jit`` and ``cache``), and whether it runs
-    compiled code; fatrop's slot is stateful."""
-    make, compiled = nlpsol_factory(name, plugin, nlp, options, jit, cache)
-    return SolverSlot(plugin, lambda: pack(make()), stateful=plugin == "fatrop"), compiled
+    """A :class:`SolverSlot` of ``plugin`` for ``nlp``, each instance wrapped by ``pack``, and
+    whether it runs compiled code: compiled (and cached, see :func:`compile_library`) when
+    ``jit`` and a compiler allow, else plain. fatrop's slot is stateful."""
+    plain = ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
+    loaded = None
+    if jit:
+        try:
+            library = compile_library(plain, name, cache_dir(cache))
+            loaded = None if library is None else ca.nlpsol(name, plugin, str(library), options)
+        except (OSError, RuntimeError) as error:  # an unloadable library: run plain
+            warn_once(f"the compiled {name} could not be loaded ({str(error).splitlines()[-1]}); "
+                      "solving without compiled code (slower).")  # fmt: skip
+            loaded = None
+    ready = [plain if loaded is None else loaded]
+
+    def make() -> ca.Function:
+        if ready:
+            return ready.pop()
+        if loaded is not None:
+            return ca.nlpsol(name, plugin, str(library), options)
+        return ca.nlpsol(name, plugin, nlp, {**options, "expand": True})
+
+    slot = SolverSlot(plugin, lambda: pack(make()), stateful=plugin == "fatrop")
+    return slot, loaded is not None
 
 
 def _solve(function: ca.Function, packed: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
