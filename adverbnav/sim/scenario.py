@@ -80,6 +80,11 @@ def _exactly_one(spec: Any, first: str, second: str) -> Any:
     return spec
 
 
+def _one_place(first: str) -> Any:
+    """A model validator: exactly one of the fields ``first`` and ``along`` is set."""
+    return model_validator(mode="after")(lambda spec: _exactly_one(spec, first, "along"))
+
+
 def _check_material(value: str, allowed: tuple[str, ...]) -> str:
     if value not in allowed:
         raise ValueError(f"'{value}' is not one of: {', '.join(allowed)}")
@@ -221,9 +226,7 @@ class ObjectSpec(_Spec):
     def _kind(cls, v: str) -> str:
         return _check_material(v, tuple(OBJECT_KINDS))
 
-    @model_validator(mode="after")
-    def _place(self) -> ObjectSpec:
-        return _exactly_one(self, "at", "along")
+    _place = _one_place("at")
 
 
 class StartSpec(_Spec):
@@ -232,9 +235,7 @@ class StartSpec(_Spec):
     heading_deg: Angle = 0.0
     speed: float = Field(default=0.0, ge=0.0, le=50.0)
 
-    @model_validator(mode="after")
-    def _place(self) -> StartSpec:
-        return _exactly_one(self, "at", "along")
+    _place = _one_place("at")
 
 
 class GoalSpec(_Spec):
@@ -242,9 +243,7 @@ class GoalSpec(_Spec):
     along: Along | None = None
     radius_m: float = Field(default=3.0, gt=0, le=1000.0)
 
-    @model_validator(mode="after")
-    def _place(self) -> GoalSpec:
-        return _exactly_one(self, "center", "along")
+    _place = _one_place("center")
 
 
 class Scenario(_Spec):

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 import cv2
 import numpy as np
@@ -232,20 +232,12 @@ class DatasetFrames:
         return FrameSet(images, labels, classes, groups)
 
 
-def open_source(
-    spec: str = "sim",
-    size: tuple[int, int] = (320, 240),
-    frames_per_world: int = 48,
-    workers: int = 1,
-    executor: str = "local",
-    textures: tuple[str, ...] = ("train",),
-    views: str = "default",
-    repeat: bool = False,
-) -> FrameSource:
+def open_source(spec: str = "sim", repeat: bool = False, **sim: Any) -> FrameSource:
     """The frame source ``spec`` names (see the module doc; counts are ``data_parts``'
-    business); ``size`` ... ``views`` apply to the simulator, ``repeat`` to data sets."""
+    business); ``sim`` holds :class:`SimFrames`' keyword arguments (``size`` ... ``views``)
+    for the simulator, ``repeat`` applies to data sets."""
     if spec == "sim":
-        return SimFrames(size, frames_per_world, workers, executor, textures, views)
+        return SimFrames(**sim)
     if spec.startswith("sim:"):
         raise DatasetError(f"Give '{spec}' to data_parts, which reads the count of sim:N.")
     return DatasetFrames(spec, repeat)

@@ -146,8 +146,9 @@ def read_frames(
     parts = []
     for k, (spec, count) in enumerate(data_parts(settings.data, settings.n_images)):
         source = open_source(
-            spec, settings.render_size, settings.frames_per_world, settings.render_workers,
-            settings.executor, settings.textures, settings.views, repeat=count is not None,
+            spec, repeat=count is not None, size=settings.render_size,
+            frames_per_world=settings.frames_per_world, workers=settings.render_workers,
+            executor=settings.executor, textures=settings.textures, views=settings.views,
         )  # fmt: skip
         if count is None:
             count = len(source.dataset)
