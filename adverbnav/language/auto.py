@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 from adverbnav.errors import AdverbnavError
+from adverbnav.language.llm import PlanSource
 from adverbnav.plan import Plan
 
 __all__ = ["AutoParser"]
@@ -22,11 +23,11 @@ class AutoParser:
     def __init__(self, rules: Any, llm: Any | None = None) -> None:
         self.rules = rules
         self.llm = llm
-        self.last_source = "rules"
+        self.last_source = PlanSource.RULES
         """Which parser gave the last plan: 'rules' or 'llm'."""
 
     def parse(self, text: str) -> Plan:
-        self.last_source = "rules"
+        self.last_source = PlanSource.RULES
         try:
             plan = self.rules.parse(text)
         except AdverbnavError:
@@ -41,12 +42,14 @@ class AutoParser:
             if plan is None:
                 raise
             return plan
-        if result.source != "llm":  # the LLM failed and its own fallback is the rules parser
+        if (
+            result.source is not PlanSource.LLM
+        ):  # the LLM failed and its own fallback is the rules parser
             if plan is None:
                 return result.plan
             return plan
         if plan is None or len(result.plan.warnings) < len(plan.warnings):
-            self.last_source = "llm"
+            self.last_source = PlanSource.LLM
             return result.plan
         return plan
 

@@ -18,6 +18,7 @@ import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 from adverbnav.errors import AdverbnavError, ConfigError
@@ -50,12 +51,20 @@ __all__ = [
     "LLMSettings",
     "LlamaCppBackend",
     "OpenAIChatBackend",
+    "PlanSource",
     "make_backend",
     "make_llm_parser",
     "messages_for",
     "parse_json_answer",
     "parse_paper_answer",
 ]
+
+
+class PlanSource(StrEnum):
+    """Which parser gave a plan: the LLM's answer, or the rules parser behind it."""
+
+    LLM = "llm"
+    RULES = "rules"
 
 
 class LLMFallbackWarning(UserWarning):
@@ -68,8 +77,8 @@ class LLMResult:
 
     plan: Plan
     """The plan used."""
-    source: str
-    """'llm' when the model's answer gave the plan, 'rules' when the rules parser did."""
+    source: PlanSource
+    """``LLM`` when the model's answer gave the plan, ``RULES`` when the rules parser did."""
     answers: tuple[str, ...] = field(default_factory=tuple)
     """The model's raw answers, first try first."""
     reason: str | None = None
@@ -149,7 +158,9 @@ class LLMParser:
     def parse_detailed(self, text: str) -> LLMResult:
         """Ask the model (twice at most); fall back to the rules parser, saying why."""
         if not text or not text.strip():
-            return LLMResult(plan=self.fallback.parse(text), source="rules", reason="empty text")
+            return LLMResult(
+                plan=self.fallback.parse(text), source=PlanSource.RULES, reason="empty text"
+            )
         check_speeds_said(
             text, self.lexicon.config
         )  # a bad number is the speaker's, not the model's
@@ -180,7 +191,7 @@ class LLMParser:
                 continue
             return LLMResult(
                 plan=plan,
-                source="llm",
+                source=PlanSource.LLM,
                 answers=tuple(answers),
                 seconds=time.perf_counter() - start,
             )
@@ -188,7 +199,11 @@ class LLMParser:
         self.on_fallback(f"the LLM gave no usable plan ({reason}); the rules parser takes over.")
         plan = self.fallback.parse(text)
         return LLMResult(
-            plan=plan, source="rules", answers=tuple(answers), reason=reason, seconds=seconds
+            plan=plan,
+            source=PlanSource.RULES,
+            answers=tuple(answers),
+            reason=reason,
+            seconds=seconds,
         )
 
     def parse(self, text: str) -> Plan:
