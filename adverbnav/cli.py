@@ -57,31 +57,6 @@ EXAMPLES = {
 """One example per command, shown at the end of its ``--help`` (a test parses each)."""
 
 
-def _instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
-    """(what was said, Plan) from --instruction TEXT or --audio FILE."""
-    from adverbnav.errors import InstructionError
-    from adverbnav.language.commands import checked_plan, open_parser, open_transcriber
-
-    if (args.instruction is None) == (args.audio is None):
-        raise InstructionError("Give exactly one of --instruction TEXT or --audio FILE.")
-    text = args.instruction
-    if args.audio is not None:
-        text = open_transcriber(args).transcribe(args.audio).text
-        print(f'heard: "{text}"', flush=True)
-    if not text or not text.strip():
-        raise InstructionError("The instruction is empty; say where and how to drive.")
-    parser = open_parser(args)
-    try:
-        plan = checked_plan(parser.parse(text), args)
-    finally:
-        parser.close()
-    if getattr(args, "confirm", False):
-        from adverbnav.language.confirm import confirm_plan
-
-        confirm_plan(plan)
-    return text, plan
-
-
 def _drive(args: argparse.Namespace, text: str, plan) -> int:
     from pathlib import Path
 
@@ -156,18 +131,22 @@ def _voice_lines(voice: dict | None) -> list[str]:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from adverbnav.language.commands import instruction_plan
+
     check_output_folder(args.out, "--out")
-    text, plan = _instruction_plan(args)
+    text, plan = instruction_plan(args)
     return _drive(args, text, plan)
 
 
 def _demo(args: argparse.Namespace) -> int:
     from importlib.resources import files
 
+    from adverbnav.language.commands import instruction_plan
+
     check_output_folder(args.out, "--out")
     args.audio = str(files("adverbnav").joinpath("data", DEMO_AUDIO))
     args.instruction = None
-    text, plan = _instruction_plan(args)
+    text, plan = instruction_plan(args)
     return _drive(args, text, plan)
 
 

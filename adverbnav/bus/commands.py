@@ -59,7 +59,7 @@ def _plan(args: argparse.Namespace):
         return Plan.from_json(path.read_text())
     if args.instruction is None and args.audio is None:
         return None
-    from adverbnav.cli import _instruction_plan
+    from adverbnav.language.commands import instruction_plan as _instruction_plan
 
     return _instruction_plan(args)[1]
 

@@ -167,6 +167,28 @@ def checked_plan(plan: Any, args: argparse.Namespace) -> Any:
     return plan
 
 
+def instruction_plan(args: argparse.Namespace) -> tuple[str, object]:
+    """(what was said, Plan) from --instruction TEXT or --audio FILE."""
+    if (args.instruction is None) == (args.audio is None):
+        raise InstructionError("Give exactly one of --instruction TEXT or --audio FILE.")
+    text = args.instruction
+    if args.audio is not None:
+        text = open_transcriber(args).transcribe(args.audio).text
+        print(f'heard: "{text}"', flush=True)
+    if not text or not text.strip():
+        raise InstructionError("The instruction is empty; say where and how to drive.")
+    parser = open_parser(args)
+    try:
+        plan = checked_plan(parser.parse(text), args)
+    finally:
+        parser.close()
+    if getattr(args, "confirm", False):
+        from adverbnav.language.confirm import confirm_plan
+
+        confirm_plan(plan)
+    return text, plan
+
+
 def _warn(message: str) -> None:
     print(f"adverbnav: warning: {message}", file=sys.stderr, flush=True)
 
