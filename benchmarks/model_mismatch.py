@@ -22,6 +22,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from reporting import write_json
 
 from adverbnav.sim.classes import MATERIALS
 
@@ -86,8 +87,7 @@ def main() -> None:
             roll = "-" if m["effective_rolling"] is None else f"{m['effective_rolling']:.2f}"
             print(f"  {name:14} {m['rows']:5d} {m['theta_mhe']:10.2f} {m['traction_table']:6.2f} "
                   f"{m['mu']:5.2f} {eff:>6} {m['rolling_table']:9.2f}/{roll:>8}")  # fmt: skip
-    if args.json:
-        args.json.write_text(json.dumps(out, indent=1), encoding="utf-8")
+    write_json(args.json, out)
 
 
 if __name__ == "__main__":

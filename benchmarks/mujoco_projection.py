@@ -15,11 +15,11 @@ with the ground plane low-passed from the IMU (``under``). The table gives the m
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from pathlib import Path
 
 import numpy as np
+from reporting import write_json
 
 from adverbnav.geometry.attitude import AttitudeProjector, GroundPlane
 from adverbnav.sim import SimConfig
@@ -137,8 +137,7 @@ def main() -> None:
         for name, r in report[world].items():
             print(f"{world:34} {name:24} {r['median_m']:9.3f} {r['p90_m']:7.3f} "
                   f"{r['median_range_pct']:8.1f} {r['frames']:7d}")  # fmt: skip
-    if args.json:
-        args.json.write_text(json.dumps(report, indent=1), encoding="utf-8")
+    write_json(args.json, report)
 
 
 if __name__ == "__main__":

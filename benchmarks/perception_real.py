@@ -15,11 +15,11 @@ same random worlds and poses and prints, through the eval-seg harness:
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
+from reporting import write_json
 
 from adverbnav.eval.harness import EvalSettings, run_evaluation
 from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, LSegMini, LSegMiniSettings
@@ -103,10 +103,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"{family:10s} {name:20s} {_cell(figures['road'][name]):>9s} "
                 f"{_cell(figures['grass'][name]):>9s} {_cell(miou):>6s}"
             )
-    if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(report, indent=1), encoding="utf-8")
-        print(f"wrote {args.json}")
+    write_json(args.json, report, announce=True)
     return 0
 
 

@@ -1,0 +1,280 @@
+"""The landmark part of the perception benchmark (``perception.py --landmarks``): recall when
+driving past landmarks, and false triggers when driving along roads without them.
+
+Imported by ``perception.py`` (run as ``python benchmarks/perception.py``, this folder is on the
+import path).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from adverbnav.perception.lseg_mini import LSegMini, LSegMiniSettings
+from adverbnav.sim.classes import CLASS_IDS, GROUPS, LANDMARKS
+
+__all__ = ["MIN_SCORES", "landmarks"]
+
+
+def _truth_scores(labels: np.ndarray, queries: list[str]) -> np.ndarray:
+    """One-hot scores of the true labels for ``queries`` (``road`` = the road group)."""
+    out = np.zeros((len(queries), *labels.shape), np.float32)
+    claimed = np.zeros(labels.shape, bool)
+    for q, name in enumerate(queries[:-1]):
+        ids = [CLASS_IDS[c] for c in GROUPS.get(name, [name])]
+        out[q] = np.isin(labels, ids) & ~claimed
+        claimed |= out[q] > 0
+    out[-1] = ~claimed
+    return out
+
+
+MIN_SCORES = (0.0, 0.55, 0.65, 0.75)
+"""Landmark score gates compared side by side (0 = off); the detector's default is one."""
+
+
+def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
+    """Share of the largest 8-connected blob of ``mask`` that ``truly`` covers."""
+    import cv2
+
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    if n < 2:
+        return 0.0
+    blob = labels == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    return float(truly[blob].mean())
+
+
+def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
+    """Queries of one drive and the landmark's index among them.
+
+    ``reference``: road, grass, LANDMARK, other (the reference's kind of label set);
+    ``navigator``: what the navigator asks on a leg "drive on the road until the LANDMARK" -
+    road, its hazards and obstacles (which claim rocks and cones, as they do when it drives),
+    the landmark, other.
+    """
+    if query_set == "reference":
+        return ["road", "grass", kind, "other"], 2
+    from adverbnav.navigator import GENERIC_TERRAIN, OTHER, NavigatorSettings
+
+    settings = NavigatorSettings()
+    queries = [GENERIC_TERRAIN, *settings.hazards, *settings.obstacles]
+    if kind not in queries:
+        queries.append(kind)
+    return [*queries, OTHER], queries.index(kind)
+
+
+def _heights(kind: str, variants: list[tuple[float, bool, bool]]) -> list[float | None]:
+    """The typical height each detector variant is told for ``kind`` (None where it is not)."""
+    from adverbnav.perception.landmarks import typical_height_m
+
+    height = typical_height_m(kind)
+    return [height if with_height else None for _, with_height, _ in variants]
+
+
+def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple[float, bool, bool]]) -> list:
+    """Per detector variant, the look-alike check bound to this frame (None where it is off).
+
+    Every variant sees the same class map and so the same blob: the check runs at most once
+    per frame."""
+    leads: list[float] = []
+
+    def check(blob: np.ndarray) -> float:
+        if not leads:
+            leads.append(lookalikes(image, blob))
+        return leads[0]
+
+    return [check if with_check else None for _, _, with_check in variants]
+
+
+def landmarks(
+    weights: Path,
+    n_passes: int,
+    seed: int,
+    drive_minutes: float,
+    truth: bool = False,
+    query_set: str = "navigator",
+) -> dict:
+    """Drive past landmarks (recall within 15 m) and along roads (false triggers).
+
+    A trigger on the road drive is false when no landmark of the queried kind stands within
+    25 m; it is a phantom when, besides, the kind covers fewer than 30 true pixels of the
+    frame (nothing of it in view). Apart from distance, a trigger is on a wrong object when
+    less than half of its blob is truly that landmark (a blue tent taken for a parked car),
+    whereas a real landmark farther than 25 m whose blob's bottom edge projects too near (a
+    pixel or two near the horizon is many metres) is false but not a wrong object. The same
+    frames feed one detector per score gate in :data:`MIN_SCORES`, one at the default gate
+    that is not told the landmark's typical height (so blobs are placed by their bottom edge
+    alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
+    default gate without the look-alike check (:class:`~adverbnav.perception.landmarks.
+    LookalikeCheck`, the detector of the previous release); the variants are compared on
+    identical drives, and the headline figures are the detector's defaults.
+
+    ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
+    to check the detector and this benchmark apart from the model. ``query_set``: see
+    :func:`_landmark_queries`.
+    """
+    from dataclasses import replace
+
+    from adverbnav.geometry.camera import Camera
+    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
+    from adverbnav.perception.lookalike import LookalikeCheck
+    from adverbnav.perception.postprocess import pool
+    from adverbnav.sim.random_world import random_scenario
+    from adverbnav.sim.render import Lighting, Renderer
+    from adverbnav.sim.world import World
+
+    default = LandmarkSettings()
+    checked = not truth
+    variants = [(g, True, checked) for g in sorted({*MIN_SCORES, default.min_score})]
+    variants.append((default.min_score, False, checked))
+    if checked:
+        variants.append((default.min_score, True, False))
+    headline = variants.index((default.min_score, True, checked))
+    settings = [replace(default, min_score=g) for g, _, _ in variants]
+    seg = LSegMini(LSegMiniSettings(weights=weights))
+    camera = Camera()
+    rng = np.random.default_rng(seed)
+    dt, speed_mps = 0.1, 2.0
+    hits = np.zeros(len(variants), int)
+    fired_far = np.zeros(len(variants), int)
+    estimates: list[list[tuple[float, float]]] = [[] for _ in variants]
+    per_kind: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
+    tries = 0
+    world_seed = seed
+    while tries < n_passes:
+        world_seed += 1
+        world = World(random_scenario(world_seed), max_tiles=400)
+        renderer = Renderer(world, camera)
+        marks = [o for o in world.objects if o.kind in LANDMARKS]
+        for mark in marks[:2]:
+            if tries >= n_passes:
+                break
+            heading = rng.uniform(-math.pi, math.pi)
+            lateral = (rng.uniform(2.0, 4.0) + mark.radius) * rng.choice([-1.0, 1.0])
+            ux, uy = math.cos(heading), math.sin(heading)
+            px, py = mark.x - lateral * uy, mark.y + lateral * ux  # closest point of approach
+            queries, index = _landmark_queries(mark.kind, query_set)
+            heights = _heights(mark.kind, variants)
+            lookalikes = LookalikeCheck(seg, mark.kind)
+            detectors = [LandmarkDetector(s) for s in settings]
+            light = Lighting.sample(rng, 1.0, 2.0, 0.0)
+            event_distance: list[float | None] = [None] * len(variants)
+            for step in range(int(40.0 / speed_mps / dt)):
+                along = -30.0 + step * speed_mps * dt
+                x, y = px + along * ux, py + along * uy
+                frame = renderer.render(x, y, heading, light, rng=rng)
+                scores = (
+                    _truth_scores(frame.labels, queries)
+                    if truth
+                    else seg.segment(frame.image, queries)
+                )
+                pooled = pool(scores, frame_shape=frame.image.shape[:2])
+                checks = _frame_checks(lookalikes, frame.image, variants)
+                for g, detector in enumerate(detectors):
+                    event = detector.update(
+                        pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g]
+                    )
+                    if event is not None and event_distance[g] is None:
+                        event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
+                        estimates[g].append((event_distance[g], event.distance_m))
+                if along > 2.0:
+                    break
+            tries += 1
+            per_kind[mark.kind][1] += 1
+            for g, distance in enumerate(event_distance):
+                if distance is not None:
+                    hits[g] += 1
+                    fired_far[g] += distance > 15.0
+            per_kind[mark.kind][0] += event_distance[headline] is not None
+    # false triggers: drive along roads with a query for a landmark kind that is not near
+    false = np.zeros(len(variants), int)
+    phantom = np.zeros(len(variants), int)
+    wrong = np.zeros(len(variants), int)
+    frames_driven = 0
+    steps_total = int(drive_minutes * 60 / dt)
+    while frames_driven < steps_total:
+        world_seed += 1
+        world = World(random_scenario(world_seed), max_tiles=400)
+        renderer = Renderer(world, camera)
+        road = max(world.roads.values(), key=lambda r: r.length)
+        light = Lighting.sample(rng, 1.0, 2.0, 0.0)
+        kind = str(rng.choice(LANDMARKS))
+        detectors = [LandmarkDetector(s) for s in settings]
+        queries, index = _landmark_queries(kind, query_set)
+        heights = _heights(kind, variants)
+        lookalikes = LookalikeCheck(seg, kind)
+        s = 0.0
+        while s < road.length and frames_driven < steps_total:
+            x, y, h = road.place(s, 0.0)
+            frame = renderer.render(x, y, h, light, rng=rng)
+            scores = (
+                _truth_scores(frame.labels, queries) if truth else seg.segment(frame.image, queries)
+            )
+            pooled = pool(scores, frame_shape=frame.image.shape[:2])
+            checks = _frame_checks(lookalikes, frame.image, variants)
+            for g, detector in enumerate(detectors):
+                event = detector.update(
+                    pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g]
+                )
+                if event is not None:
+                    near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
+                    false[g] += not near
+                    truly = frame.labels == CLASS_IDS[kind]
+                    phantom[g] += not near and int(truly.sum()) < 30
+                    wrong[g] += _blob_share(pooled.class_map == index, truly) < 0.5
+            s += speed_mps * dt
+            frames_driven += 1
+    minutes = frames_driven * dt / 60
+    table = []
+    for g, (gate, with_height, with_check) in enumerate(variants):
+        pairs = estimates[g]
+        table.append(
+            {
+                "min_score": gate,
+                "typical_height": with_height,
+                "lookalike_check": with_check,
+                "recall": float(hits[g] / max(tries, 1)),
+                "fired_beyond_15m": int(fired_far[g]),
+                "true_distance_at_event_median_m": (
+                    float(np.median([t for t, _ in pairs])) if pairs else None
+                ),
+                "distance_error_median_m": (
+                    float(np.median([abs(t - e) for t, e in pairs])) if pairs else None
+                ),
+                "false_triggers": int(false[g]),
+                "false_per_10_min": float(10 * false[g] / max(minutes, 1e-9)),
+                "phantom_triggers": int(phantom[g]),
+                "phantom_per_10_min": float(10 * phantom[g] / max(minutes, 1e-9)),
+                "wrong_object_triggers": int(wrong[g]),
+                "wrong_object_per_10_min": float(10 * wrong[g] / max(minutes, 1e-9)),
+            }
+        )
+    result = {
+        "query_set": query_set,
+        "queries_example": _landmark_queries("parked car", query_set)[0],
+        "passes": tries,
+        "minutes_driven": minutes,
+        **table[headline],
+        "per_kind": {k: {"hits": v[0], "passes": v[1]} for k, v in per_kind.items() if v[1]},
+        "by_min_score": table,
+    }
+    print(
+        f"\nlandmarks, {query_set} queries ({', '.join(result['queries_example'])}): "
+        f"{tries} drive-bys (recall within 15 m), {minutes:.1f} min of road driving "
+        "(false = no such landmark within 25 m; phantom = none in the frame at all; "
+        "wrong = the blob is mostly something else)"
+    )
+    print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'recall':>7s} {'>15 m':>6s} "
+          f"{'false':>6s} {'/10 min':>8s} {'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
+    for g, row in enumerate(table):
+        mark = "  <- default" if g == headline else ""
+        print(
+            f"  {row['min_score']:9.2f} {'yes' if row['typical_height'] else 'no':>6s} "
+            f"{'yes' if row['lookalike_check'] else 'no':>6s} "
+            f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
+            f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
+            f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "
+            f"{row['wrong_object_per_10_min']:8.2f}{mark}"
+        )
+    return result
