@@ -21,6 +21,7 @@ from adverbnav.inputs import (
     bounded_int,
     check_output_file,
     check_output_folder,
+    run_seconds,
     seed,
 )
 
@@ -218,8 +219,7 @@ def _drive_options(cmd: argparse.ArgumentParser, scenario: str | None) -> None:
     cmd.add_argument("--out", default="runs", help="folder for run folders (default: runs)")
     cmd.add_argument(
         "--max-time",
-        type=bounded_float(0.0, 86400.0, low_open=True),
-        default=None,
+        type=run_seconds,
         help="stop after this many simulated seconds (at most a day)",
     )
     cmd.add_argument("--no-video", action="store_true", help="skip the camera video")

@@ -29,6 +29,7 @@ __all__ = [
     "frame_size",
     "parse_frame_size",
     "parse_reason",
+    "run_seconds",
     "seed",
 ]
 
@@ -92,6 +93,10 @@ def bounded_float(
 
     parse.__name__ = "number"
     return parse
+
+
+run_seconds = bounded_float(0.0, 86400.0, low_open=True)
+"""The argparse type of a run's time limit (``--max-time``): seconds, more than 0, at most a day."""
 
 
 def parse_frame_size(text: str, option: str = "--size") -> tuple[int, int]:
