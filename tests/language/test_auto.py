@@ -3,7 +3,7 @@
 from adverbnav.language.auto import AutoParser
 from adverbnav.language.llm import LLMParser
 from adverbnav.language.rules import RulesParser
-from tests.language.test_llm import Replay
+from tests.language.llm_helpers import Replay
 
 
 def test_a_plan_without_warnings_never_asks_the_llm():
