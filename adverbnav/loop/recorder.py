@@ -14,6 +14,7 @@ import shutil
 import tempfile
 from dataclasses import asdict
 from datetime import UTC, datetime
+from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -30,7 +31,7 @@ from adverbnav.sim.env import SimEventKind
 if TYPE_CHECKING:
     from adverbnav.loop.runner import RunConfig
 
-__all__ = ["SETTLE_S", "TRAJECTORY_COLUMNS", "Recorder"]
+__all__ = ["SETTLE_S", "TRAJECTORY_COLUMNS", "Recorder", "RunStop"]
 
 TRAJECTORY_COLUMNS = (
     "t", "x", "y", "yaw", "v", "steer", "x_est", "y_est", "yaw_est", "v_est", "steer_est",
@@ -40,6 +41,20 @@ TRAJECTORY_COLUMNS = (
 
 SETTLE_S = 2.0
 """Time after a leg starts before its speed cap is held to (s): braking takes a moment."""
+
+
+class RunStop(StrEnum):
+    """Why a run ended short of its goal when neither the simulator nor the navigator failed
+    (a run's ``failure_cause`` is this, a simulator event kind, or the navigator's reason)."""
+
+    INTERRUPTED = "interrupted"
+    """Ctrl-C."""
+    TIME_LIMIT = "time limit"
+    """The run's ``max_time_s`` was used up."""
+    HELD_BY_VOICE = "held by voice"
+    """A spoken stop held the car and nothing more was to be said."""
+    TIMEOUT = "timeout"
+    """The loop ended (the simulator done) without the goal or the last landmark."""
 
 
 class Recorder:
@@ -90,7 +105,7 @@ class Recorder:
         self.step_count += 1
 
     def summary(
-        self, plan: Plan, sim: Any, nav: Navigator, interrupted: bool, stop_reason: str | None
+        self, plan: Plan, sim: Any, nav: Navigator, interrupted: bool, stop_reason: RunStop | None
     ) -> dict[str, Any]:
         rows = (
             np.array([r[:17] for r in self.rows], dtype=float) if self.rows else np.zeros((0, 17))
@@ -117,9 +132,9 @@ class Recorder:
         elif nav_failed:
             cause = nav.failure
         elif interrupted:
-            cause = "interrupted"
+            cause = RunStop.INTERRUPTED
         elif not (reached_goal or stopped_at_landmark):
-            cause = stop_reason or "timeout"
+            cause = stop_reason or RunStop.TIMEOUT
         else:
             cause = None
         per_leg = []

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from adverbnav.loop.recorder import SETTLE_S, TRAJECTORY_COLUMNS, Recorder
+from adverbnav.loop.recorder import SETTLE_S, TRAJECTORY_COLUMNS, Recorder, RunStop
 from adverbnav.messages import Status
 from adverbnav.navigator import Navigator, NavigatorSettings
 from adverbnav.perception.segmenter import Segmenter, TruthAware, create
@@ -126,10 +126,10 @@ def run_closed_loop(
             if sim.done or nav.finished:
                 break
             if _voice_done(voice, nav, obs.t):
-                stop_reason = "held by voice"
+                stop_reason = RunStop.HELD_BY_VOICE
                 break
         else:
-            stop_reason = "time limit"
+            stop_reason = RunStop.TIME_LIMIT
     except KeyboardInterrupt:
         interrupted = True
     except Exception:

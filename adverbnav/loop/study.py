@@ -115,6 +115,7 @@ def paper1(
     world: str = "raster",
 ) -> dict[str, Any]:
     """Drive the long loop for ``hours`` of simulated time; one run, restarted after a failure."""
+    from adverbnav.loop.recorder import RunStop
     from adverbnav.loop.runner import RunConfig, run_closed_loop
 
     if hours <= 0:
@@ -130,7 +131,7 @@ def paper1(
         on_done(summary)
         remaining -= max(summary["time_s"], 1.0)
         seed += 1
-    failures = [s for s in summaries if s["failure_cause"] not in (None, "time limit")]
+    failures = [s for s in summaries if s["failure_cause"] not in (None, RunStop.TIME_LIMIT)]
     distance = sum(s["distance_m"] for s in summaries)
     total_time = sum(s["time_s"] for s in summaries)
     lap = summaries[0].get("lap_length_m") or None
