@@ -27,7 +27,7 @@ import casadi as ca
 
 from adverbnav.lifeline import process_alive
 
-__all__ = ["compile_library", "compiler_path", "library_is_valid", "warn_once"]
+__all__ = ["compile_library", "compiler_path", "forget_warnings", "library_is_valid", "warn_once"]
 
 FLAGS = ("-O2", "-fPIC", "-shared")
 _BUILD_PREFIX = "adverbnav-build-"
@@ -43,6 +43,11 @@ def warn_once(message: str) -> None:
     if message not in _WARNED:
         _WARNED.add(message)
         print(f"adverbnav: warning: {message}", file=sys.stderr, flush=True)
+
+
+def forget_warnings() -> None:
+    """Let every warning of :func:`warn_once` be given again (a fresh process's state)."""
+    _WARNED.clear()
 
 
 def _digest(path: Path) -> str:

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = [
+    "CHUNK_PIXELS",
     "IGNORE",
     "N_BINS",
     "BinStats",
@@ -38,7 +39,7 @@ IGNORE = 255
 N_BINS = 10
 """Number of coverage bins: [0, 0.1), [0.1, 0.2), ..., [0.9, 1.0]."""
 
-_CHUNK_PIXELS = 1 << 23
+CHUNK_PIXELS = 1 << 23
 """Pixels compared per step of a batch (bounds the temporary boolean arrays)."""
 
 
@@ -99,7 +100,7 @@ def target_counts_batch(
         raise ValueError("target_counts_batch expects [N, H, W] label maps")
     n = pred.shape[0]
     per_image = int(np.prod(pred.shape[1:]))
-    step = max(1, _CHUNK_PIXELS // max(per_image, 1))
+    step = max(1, CHUNK_PIXELS // max(per_image, 1))
     table = np.empty((4, n), dtype=np.int64)
     for start in range(0, n, step):
         stop = min(n, start + step)

@@ -51,7 +51,7 @@ def test_a_truncated_or_garbage_library_is_rebuilt_not_loaded(tmp_path):
 def test_an_unusable_cache_gives_one_warning_line_and_no_library(tmp_path, capsys):
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    compile_cache._WARNED.clear()
+    compile_cache.forget_warnings()
     assert compile_library(_tiny(), "tiny", blocker / "cache") is None
     assert compile_library(_tiny(), "tiny", blocker / "cache") is None
     lines = capsys.readouterr().err.strip().splitlines()

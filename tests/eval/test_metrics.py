@@ -174,7 +174,7 @@ def test_batch_equals_one_by_one_across_chunk_edges(monkeypatch: pytest.MonkeyPa
     pred = rng.integers(0, 3, (13, 16, 20), dtype=np.uint8)
     truth = rng.integers(0, 3, (13, 16, 20), dtype=np.uint8)
     truth[truth == 2] = IGNORE
-    monkeypatch.setattr(metrics, "_CHUNK_PIXELS", 16 * 20 * 4)  # chunks of 4 masks
+    monkeypatch.setattr(metrics, "CHUNK_PIXELS", 16 * 20 * 4)  # chunks of 4 masks
     batch = target_counts_batch(pred, truth)
     for k in range(13):
         one = target_counts(pred[k], truth[k])

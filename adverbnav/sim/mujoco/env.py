@@ -125,7 +125,7 @@ class MujocoSim(Sim):
         m.dof_damping[ids["spin_v"]] = self.settings.car.brake_gain
         for _ in range(int(round(settle_s / m.opt.timestep))):
             mj.mj_step(m, d)
-        return self._render("rgb"), self._labels()
+        return self._render("rgb"), self.render_labels()
 
     # -- the API
     def reset(self) -> MujocoObservation:
@@ -286,7 +286,7 @@ class MujocoSim(Sim):
         z = float(self.data.qpos[self.scene.ids["free_q"] + 2])
         return MujocoTruth(
             self.plant.x.copy(), None, g.name, g.mu, g.traction, skidding, a_lat, slide,
-            self.plant.t, roll=roll, pitch=pitch, z=z, render=self._labels,
+            self.plant.t, roll=roll, pitch=pitch, z=z, render=self.render_labels,
         )  # fmt: skip
 
     def _render(self, kind: str) -> np.ndarray:
@@ -310,7 +310,8 @@ class MujocoSim(Sim):
         r.disable_segmentation_rendering()
         return out
 
-    def _labels(self) -> np.ndarray:
+    def render_labels(self) -> np.ndarray:
+        """Per-pixel class ids of what the camera sees now (a segmentation and a depth render)."""
         seg = self._render("seg")
         depth = self._render("depth")
         cid = self.scene.ids["camera"]

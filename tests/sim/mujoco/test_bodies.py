@@ -41,7 +41,7 @@ def test_each_kind_seen_from_every_side() -> None:
             sim.data.qpos[q : q + 3] = x, y, 0.0
             sim.data.qpos[q + 3 : q + 7] = math.cos(a / 2), 0, 0, math.sin(a / 2)
             mujoco.mj_forward(sim.model, sim.data)
-            labels = sim._labels()
+            labels = sim.render_labels()
             seen = int(np.sum(labels == CLASS_IDS[kind]))
             assert seen > 150, f"{kind} from side {side}: {seen} px"
             counts = np.bincount(labels.ravel(), minlength=256)
