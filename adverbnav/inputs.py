@@ -23,11 +23,13 @@ __all__ = [
     "MAX_WORKERS",
     "bounded_float",
     "bounded_int",
+    "check_input_file",
     "check_output_file",
     "check_output_folder",
     "frame_size",
     "parse_frame_size",
     "parse_reason",
+    "run_seconds",
     "seed",
 ]
 
@@ -93,6 +95,10 @@ def bounded_float(
     return parse
 
 
+run_seconds = bounded_float(0.0, 86400.0, low_open=True)
+"""The argparse type of a run's time limit (``--max-time``): seconds, more than 0, at most a day."""
+
+
 def parse_frame_size(text: str, option: str = "--size") -> tuple[int, int]:
     """'320x240' -> (320, 240); each side from ``MIN_SIDE`` to ``MAX_SIDE`` pixels."""
     w, sep, h = str(text).strip().lower().partition("x")
@@ -149,6 +155,23 @@ def check_output_file(path: str | Path, option: str) -> Path:
         raise ConfigError(f"{option} {out} is a folder; give a file name.")
     _writable_dir(out.parent, option, out)
     return out
+
+
+def check_input_file(
+    path: Path,
+    what: str,
+    max_bytes: int,
+    error: type[Exception],
+    missing: str,
+    too_large: str,
+) -> None:
+    """``path`` must be a file of at most ``max_bytes``; else ``error`` with one sentence,
+    "{what} '{path}' does not exist; {missing}." or "... is larger than N MiB; {too_large}."."""
+    if not path.is_file():
+        raise error(f"{what} '{path}' does not exist; {missing}.")
+    if path.stat().st_size > max_bytes:
+        size = f"{max_bytes >> 20} MiB" if max_bytes >= 1 << 20 else f"{max_bytes >> 10} KiB"
+        raise error(f"{what} '{path}' is larger than {size}; {too_large}.")
 
 
 def parse_reason(exc: BaseException) -> str:
