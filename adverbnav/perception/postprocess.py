@@ -18,6 +18,7 @@ pooling the same scores upsampled to the frame, and decides the same cells.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -133,6 +134,65 @@ def _expand(cells: np.ndarray, f: int, shape: tuple[int, int]) -> np.ndarray:
     return np.repeat(np.repeat(cells, f, axis=-2), f, axis=-1)[..., : shape[0], : shape[1]]
 
 
+@lru_cache(maxsize=32)
+def _cells_of(grid: tuple[int, int], f: int) -> np.ndarray:
+    """Flat index [gh, gw] into the f x f cells' grid of the cell that holds each grid cell."""
+    nx = -(-grid[1] // f)
+    index = (np.arange(grid[0]) // f)[:, None] * nx + (np.arange(grid[1]) // f)[None, :]
+    index.setflags(write=False)
+    return index
+
+
+def _argmax0(values: np.ndarray, peak: np.ndarray, last: bool) -> np.ndarray:
+    """Index (int16) along axis 0 of ``peak`` (= ``values.max(axis=0)``): the first or the last
+    one where ties are; numpy's argmax along a strided axis costs several times as much."""
+    q = values.shape[0]
+    at = np.equal(values, peak).view(np.int8)
+    rank = np.arange(q, dtype=np.int8) if last else np.arange(q - 1, -1, -1, dtype=np.int8)
+    best = np.multiply(at, rank[:, None, None]).max(axis=0).astype(np.int16)
+    return best if last else (q - 1) - best
+
+
+def _drop_max(values: np.ndarray, top: np.ndarray, fill: float) -> np.ndarray:
+    """``values`` with each cell's entry ``top`` replaced by ``fill`` (a copy)."""
+    out = values.copy()
+    cells = top.size
+    out.reshape(-1)[top.ravel().astype(np.intp) * cells + np.arange(cells)] = fill
+    return out
+
+
+def _block_sums(cells: np.ndarray, r: int) -> np.ndarray:
+    """``_aggregate(cells, r)`` as r x r strided slices added up: numpy's sum over two
+    strided axes of a small array costs ten times as much."""
+    if r == 1:
+        return cells
+    gh, gw = cells.shape[-2:]
+    ny, nx = -(-gh // r), -(-gw // r)
+    if (gh, gw) != (ny * r, nx * r):
+        padded = np.zeros((*cells.shape[:-2], ny * r, nx * r), dtype=cells.dtype)
+        padded[..., :gh, :gw] = cells
+        cells = padded
+    out = cells[..., 0::r, 0::r].copy()
+    for i in range(r):
+        for j in range(r):
+            if i or j:
+                out += cells[..., i::r, j::r]
+    return out
+
+
+def _level_sums(planes: np.ndarray, factors: tuple[int, ...]) -> list[np.ndarray]:
+    """Sums of ``planes`` over f x f cells for each factor (largest first), each coarser level
+    built from the next finer one where its factor is a multiple of that one's."""
+    out: list[np.ndarray] = []
+    finer, f_finer = planes, 1
+    for f in reversed(factors):
+        nested = f % f_finer == 0
+        finer = _block_sums(finer, f // f_finer) if nested else _block_sums(planes, f)
+        f_finer = f
+        out.append(finer)
+    return out[::-1]
+
+
 def pool(
     scores: np.ndarray,
     settings: PoolSettings | None = None,
@@ -141,8 +201,9 @@ def pool(
     """Class map, confidence and uncertain mask of scores ``[Q, h, w]`` (on the scores' grid).
 
     ``frame_shape`` (height, width of the frame the scores cover; default: the scores' own)
-    converts the cell sizes from frame pixels to score cells. Everything is computed on the
-    grid of the smallest cells (sums and per-cell winner votes aggregated upwards), then
+    converts the cell sizes from frame pixels to score cells. Everything is decided on the
+    grid of the smallest cells: the scores, the per-pixel winner votes and the pixel counts are
+    summed over those cells, each larger size from the next smaller one, and the result is
     expanded to the scores' grid once.
     """
     settings = settings or PoolSettings()
@@ -160,41 +221,54 @@ def pool(
             np.full((h, w), settings.kernels[0], np.int16),
         )
     gh, gw = -(-h // kmin), -(-w // kmin)
-    sums = _cell_sums(np.ascontiguousarray(s), kmin)
-    counts = _aggregate(np.ones((h, w), np.float32), kmin)
-    rows = np.arange(h) // kmin
-    cols = np.arange(w) // kmin
-    cell = (rows[:, None] * gw + cols[None, :]).ravel()
-    winner = s.argmax(axis=0).ravel()
-    votes = np.bincount(winner * (gh * gw) + cell, minlength=q * gh * gw)
-    votes = votes.reshape(q, gh, gw).astype(np.float32)
+    winner = _argmax0(s, s.max(axis=0), last=False)
+    planes = np.empty((2 * q + 1, gh, gw), dtype=np.float32)
+    if kmin == 1:
+        planes[:q] = s
+        np.equal(winner, np.arange(q)[:, None, None], out=planes[q : 2 * q], casting="unsafe")
+        planes[2 * q] = 1.0
+    else:
+        planes[:q] = _cell_sums(np.ascontiguousarray(s), kmin)
+        cell = ((np.arange(h) // kmin)[:, None] * gw + (np.arange(w) // kmin)[None, :]).ravel()
+        votes = np.bincount(
+            winner.ravel().astype(np.intp) * (gh * gw) + cell, minlength=q * gh * gw
+        )
+        planes[q : 2 * q] = votes.reshape(q, gh, gw)
+        planes[2 * q] = _aggregate(np.ones((h, w), np.float32), kmin)
+    factors = tuple(int(k) // kmin for k in settings.kernels)
     grid = (gh, gw)
     decided = np.zeros(grid, dtype=bool)
     class_grid = np.zeros(grid, dtype=np.int16)
     conf_grid = np.zeros(grid, dtype=np.float32)
     kernel_grid = np.zeros(grid, dtype=np.int16)
     uncertain_grid = np.zeros(grid, dtype=bool)
-    last = len(settings.kernels) - 1
-    for level, k in enumerate(settings.kernels):
-        f = int(k) // kmin
-        n = _aggregate(counts, f)
-        means = _aggregate(sums, f) / n
-        shares = _aggregate(votes, f) / n
-        order = np.argsort(means, axis=0)
-        top1 = np.take_along_axis(means, order[-1:], axis=0)[0]
-        top2 = np.take_along_axis(means, order[-2:-1], axis=0)[0]
-        np.put_along_axis(shares, order[-1:], 0.0, axis=0)
-        clear = (top1 - top2 >= settings.margin) & (shares.max(axis=0) < settings.minority)
-        take = np.ones_like(clear) if level == last else clear
-        fresh = _expand(take, f, grid) & ~decided
-        class_grid[fresh] = _expand(order[-1].astype(np.int16), f, grid)[fresh]
-        conf_grid[fresh] = _expand(top1, f, grid)[fresh]
-        kernel_grid[fresh] = k
+    last = len(factors) - 1
+    for level, (k, f, sums) in enumerate(
+        zip(settings.kernels, factors, _level_sums(planes, factors), strict=True)
+    ):
+        n = sums[2 * q]
+        means = sums[:q] / n
+        top1 = means.max(axis=0)
+        # the last of equal top scores wins, as the stable sort this replaced had it
+        top = _argmax0(means, top1, last=True)
+        margin = top1 - _drop_max(means, top, -np.inf).max(axis=0)
         if level == last:
-            uncertain_grid[fresh] = _expand(top1 - top2 < settings.margin, f, grid)[fresh]
+            clear = np.ones(top.shape, dtype=bool)
+        else:
+            shares = _drop_max(sums[q : 2 * q], top, 0.0).max(axis=0) / n
+            clear = (margin >= settings.margin) & (shares < settings.minority)
+        cells = _cells_of(grid, f)
+        fresh = clear.take(cells) & ~decided
+        np.copyto(class_grid, top.take(cells), where=fresh)
+        np.copyto(conf_grid, top1.take(cells), where=fresh)
+        np.copyto(kernel_grid, k, where=fresh)
+        if level == last:
+            np.copyto(uncertain_grid, (margin < settings.margin).take(cells), where=fresh)
         decided |= fresh
         if decided.all():
             break
+    if kmin == 1:
+        return PooledResult(class_grid, conf_grid, uncertain_grid, kernel_grid)
     return PooledResult(
         _expand(class_grid, kmin, (h, w)),
         _expand(conf_grid, kmin, (h, w)),

@@ -121,3 +121,25 @@ def test_pooling_on_a_coarse_grid_decides_what_pooling_its_pixels_decides():
     assert np.array_equal(spread(small.kernel), big.kernel // 4)  # in score cells
     with pytest.raises(ConfigError, match="cover"):
         pool(coarse, frame_shape=(240, 100))
+
+
+def test_level_sums_built_from_finer_levels_equal_direct_sums():
+    """Each cell size summed from the next finer one gives the sums taken over the grid
+    directly, also where cells stick out of the grid and where sizes do not nest."""
+    from adverbnav.perception import postprocess
+
+    rng = np.random.default_rng(4)
+    planes = rng.random((5, 57, 77), dtype=np.float32)
+    for factors in ((8, 4, 2, 1), (6, 3, 1), (12, 8, 4, 1)):
+        levels = postprocess._level_sums(planes, factors)
+        for f, sums in zip(factors, levels, strict=True):
+            np.testing.assert_allclose(sums, postprocess._aggregate(planes, f), rtol=2e-6)
+
+
+def test_equal_top_scores_go_to_the_later_query():
+    """A cell whose two best queries tie exactly takes the later one, and is uncertain."""
+    s = np.zeros((3, 60, 80), np.float32)
+    s[0], s[2] = 0.5, 0.5
+    result = pool(s, frame_shape=(240, 320))
+    assert (result.class_map == 2).all()
+    assert result.uncertain.all()
