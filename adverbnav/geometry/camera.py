@@ -252,7 +252,7 @@ class BirdsEyeGrid:
                 np.ascontiguousarray(s[q]), mapx, mapy, cv2.INTER_LINEAR,
                 dst=out[q], borderMode=cv2.BORDER_REPLICATE,
             )  # fmt: skip
-        out[:, self._hidden] = self.fill
+        np.copyto(out, np.float32(self.fill), where=self._hidden)
         return out
 
     def _maps(self, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:

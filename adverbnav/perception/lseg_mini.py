@@ -11,7 +11,8 @@ The trained network (image encoder, text projection and scale; built and trained
 :mod:`adverbnav.training`) is one ONNX file: inputs ``image`` (uint8 [1, 120, 160, 3]
 RGB) and ``text`` (float32 [Q, 384] MiniLM embeddings), output ``probs`` (float32
 [1, Q, 60, 80], softmax over Q). It runs cut in two (``lseg_head.py``): the image encoder in
-ONNX Runtime once per frame, the text head in numpy once per query set. The scores come back
+ONNX Runtime once per frame, the text projection in numpy once per query set, and the cosine
+and softmax in a small ONNX graph of their own per frame and query set. The scores come back
 on the network's 80x60 output grid, which covers the frame (the Segmenter contract): every
 consumer that needs pixels scales them, none pays for upsampling eight score planes.
 """
@@ -100,7 +101,7 @@ class LSegMini:
         try:
             import onnx
 
-            from adverbnav.perception.lseg_head import split
+            from adverbnav.perception.lseg_head import Scorer, split
 
             model = onnx.load(str(weights))
             names = {i.name for i in model.graph.input}
@@ -109,6 +110,7 @@ class LSegMini:
             self._session = ort.InferenceSession(
                 source, sess_options=options, providers=["CPUExecutionProvider"]
             )
+            self._scorer = None if parts is None else Scorer(parts[2])
         except Exception as exc:  # onnx and onnxruntime raise their own untyped errors
             raise ModelError(
                 f"The lseg-mini weights '{weights}' are not a readable ONNX model ({exc}); "
@@ -195,7 +197,7 @@ class LSegMini:
         unit = self._units.get(key)
         if unit is None:
             unit = self._units[key] = self._head.project(text)
-        return self._head.probs(self._pixels(small), unit)
+        return self._scorer(self._pixels(small), unit)
 
     def _pixels(self, small: np.ndarray) -> np.ndarray:
         """Unit pixel embeddings [D, h, w] of an input-sized frame; the last frame's are kept,

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import onnx
 import pytest
 import torch
 
 from adverbnav.errors import ConfigError, ModelError
+from adverbnav.perception.lseg_head import split
 from adverbnav.perception.lseg_mini import (
     DEFAULT_WEIGHTS,
     INPUT_HEIGHT,
@@ -50,6 +52,26 @@ def test_onnx_matches_the_torch_network(random_net):
     again = seg.segment(image, ["grass", "other"])  # the same frame: the encoder is not rerun
     assert np.abs(again - want[[1, 2]] / want[[1, 2]].sum(0)).max() < 2e-3
     assert seg.metadata["note"] == "test"
+
+
+def test_a_wider_network_with_context_blocks_runs_cut_and_matches_torch(tmp_path):
+    """Any ``train-seg`` export (here ``--width 1.5 --context 2``) is cut before the pixel
+    normalisation and scored by the small graph, with the probabilities of the whole graph."""
+    torch.manual_seed(1)
+    net = LSegNet(width=1.5, context=2).eval()
+    path = export_onnx(net, tmp_path / "wide.onnx")
+    _, output, head = split(onnx.load(str(path)))
+    assert head.pixel_eps is not None and output != "probs"  # cut before the normalisation
+    seg = LSegMini(LSegMiniSettings(weights=path, expand_synonyms=False))
+    queries = ["gravel road", "tall grass", "sky", "other"]
+    image = _image(seed=3)
+    with torch.no_grad():
+        text = torch.from_numpy(seg.text_features(queries))
+        logits = net(torch.from_numpy(image).permute(2, 0, 1)[None], text)
+        want = torch.softmax(logits, 1)[0].numpy()
+    got = seg.segment(image, queries)
+    assert got.shape == want.shape
+    assert np.abs(got - want).max() < 2e-3
 
 
 def test_segment_follows_the_protocol_at_any_frame_size(random_net):
