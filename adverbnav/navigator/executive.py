@@ -7,9 +7,11 @@ Each step (one camera frame, the measurements since the last frame):
     scores --bird's-eye grid--> preferred / blocked cells --rays--> goal + path + speed cap
     state, path, cap, traction --NMPC--> Command(accel, steer rate)
 
-The parts are small and separate: the queries (``queries.py``), the goal on the grid
-(``goal.py``), the speed cap (``speed.py``) and the landmark that ends a leg
-(``landmarks.py``); this module holds the leg state machine (:class:`Status`) and wires them.
+The parts are small and separate: the settings (``settings.py``), the state estimate
+(``estimate.py``), the queries (``queries.py``), the goal on the grid (``goal.py``), the way to
+drive this frame (``heading.py``), the leg's said turn (``turns.py``), the speed cap
+(``speed.py``) and the landmark that ends a leg (``landmarks.py``); this module holds the leg
+state machine (:class:`Status`) and wires them.
 A perception, estimation or control failure ends in a safe stop (brake, steering held),
 never an exception.
 
@@ -20,7 +22,6 @@ the Plan. It never imports the simulator.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,52 +29,26 @@ from adverbnav.control.mhe import Mhe, MheSettings
 from adverbnav.control.mpc import Mpc, MpcSettings
 from adverbnav.control.vehicle import NU, Vehicle
 from adverbnav.errors import reraise_interrupt
-from adverbnav.geometry.attitude import GroundPlane
 from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.messages import Command, EventKind, Measurement, NavEvent, NavStep, Status
 from adverbnav.navigator import goal, speed
-from adverbnav.navigator.goal import GoalSettings
-from adverbnav.navigator.landmarks import LandmarkTracker, TrackSettings
-from adverbnav.navigator.queries import fallback_terrains, leg_queries, preferred_terrain
-from adverbnav.navigator.speed import SpeedSettings
+from adverbnav.navigator.estimate import StateEstimate
+from adverbnav.navigator.heading import Heading
+from adverbnav.navigator.landmarks import LandmarkTracker, LookAhead
+from adverbnav.navigator.queries import (
+    fallback_terrains,
+    later_landmarks,
+    leg_queries,
+    preferred_terrain,
+    terrain_words,
+)
+from adverbnav.navigator.settings import NavigatorSettings
+from adverbnav.navigator.turns import TurnWatch
 from adverbnav.perception import postprocess
 from adverbnav.perception.segmenter import Segmenter
 from adverbnav.plan import Leg, Plan
 
 __all__ = ["Navigator", "NavigatorSettings"]
-
-
-@dataclass(frozen=True)
-class NavigatorSettings:
-    """How perception becomes a goal, a speed cap and leg switches."""
-
-    dt: float = 0.1
-    """Control period (s); one camera frame per step."""
-    hazards: tuple[str, ...] = ("drop", "water")
-    """Terrains always queried and never driven on, whatever the plan says."""
-    obstacles: tuple[str, ...] = ("rock", "orange cone", "barrier")
-    """Objects always queried and never driven into: named, they do not pass for road
-    (a grey rock on grey asphalt is 'other' only to a model that has seen it as such)."""
-    goal: GoalSettings = field(default_factory=GoalSettings)
-    """The bird's-eye grid and the goal on it."""
-    speed: SpeedSettings = field(default_factory=SpeedSettings)
-    """The speed cap."""
-    landmarks: TrackSettings = field(default_factory=TrackSettings)
-    """Sighting and placing the landmark that ends a leg."""
-    attitude_projection: bool = True
-    """Where the measurements carry an IMU attitude (roll, pitch), aim the bird's-eye grid
-    with it over the ground plane low-passed from it (``geometry.attitude``); without an
-    attitude the flat projection stays."""
-    terrain_confirm_frames: int = 5
-    """Frames in a row a new leg's terrain must be seen before the old one is left."""
-    control_failures_to_stop: int = 5
-    """Consecutive solver failures that end the run in a safe stop."""
-    stop_speed_mps: float = 0.05
-    """Speed under which a stop counts as done (m/s)."""
-    stop_margin_m: float = 1.5
-    """Distance short of the last landmark at which the car should stand (m)."""
-    fork_passed_frames: int = 10
-    """Frames in a row without a fork after one was seen: the leg's said turn is used up."""
 
 
 class Navigator:
@@ -111,8 +86,12 @@ class Navigator:
         self.fan = goal.RayFan(self.grid.visible, g)
         params = self.vehicle.params
         front = params.length - 0.5 * (params.length - params.wheelbase)
-        self._tracker_args = (camera, segmenter, front, s.landmarks, check_lookalikes)
-        self.landmarks = LandmarkTracker(*self._tracker_args)
+        tracker_args = (camera, segmenter, front, s.landmarks, check_lookalikes)
+        self.landmarks = LandmarkTracker(*tracker_args)
+        self.later = LookAhead(lambda: LandmarkTracker(*tracker_args))
+        self.estimate = StateEstimate(self.vehicle, self.mhe, s.dt, s.attitude_projection)
+        self.turns = TurnWatch(s.fork_passed_frames, g)
+        self.heading = Heading(self.fan, g, s.terrain_confirm_frames, self.turns)
         self.reset()
 
     def reset(self, initial_state: np.ndarray | None = None) -> None:
@@ -121,22 +100,16 @@ class Navigator:
         self.status = Status.DRIVING
         self.failure: str | None = None
         self._u = np.zeros(NU)
-        self._state = None if initial_state is None else np.asarray(initial_state, float).copy()
-        self._theta = 1.0
-        self._last_angle = 0.0
-        self._lost_since: float | None = None
         self._control_failures = 0
         self._odometer = 0.0
         self._fallback: list[str] = []
         self._passed: str | None = None
-        self._terrain_frames = 0
-        self._ground = GroundPlane("under")
-        self._attitude_seen = False
         self.landmarks.reset()
-        self._later: dict[str, LandmarkTracker] = {}
-        self._reset_turn()
+        self.later.reset()
+        self.turns.reset()
+        self.heading.reset()
         self.mpc.reset()
-        self.mhe.reset()
+        self.estimate.reset(initial_state)
 
     @property
     def leg(self) -> Leg:
@@ -155,33 +128,29 @@ class Navigator:
     def queries(self) -> list[str]:
         """Text queries for the current leg (see ``navigator.queries``)."""
         s = self.settings
-        later = self._later_landmarks()
+        later = later_landmarks(self.plan, self.leg_index)
         return leg_queries(self.leg, s.hazards, s.obstacles, self._passed, self._fallback, later)
-
-    def _later_landmarks(self) -> list[str]:
-        """The landmarks of the legs after this one, in order, each once (not this leg's)."""
-        names: list[str] = []
-        for leg in self.plan.legs[self.leg_index + 1 :]:
-            if leg.until and leg.until != self.leg.until and leg.until not in names:
-                names.append(leg.until)
-        return names
 
     def step(self, image: np.ndarray, measurements: list[Measurement], t: float) -> NavStep:
         """One control step on a camera frame and the measurements since the last one."""
         timings: dict[str, float] = {}
         events: list[NavEvent] = []
         clock = time.perf_counter()
-        self._estimate(measurements, t, events)
-        self._aim_grid(measurements)
+        failure = self.estimate.update(measurements, self._u, t)
+        if failure is not None:
+            events.append(NavEvent(t, EventKind.ESTIMATOR_FAILURE, failure, self.leg_index))
+        self.estimate.aim(self.grid, measurements)
         timings["mhe"] = _ms(clock)
-        self._odometer += abs(float(self._state[3])) * self.settings.dt
+        state = self.estimate.state
+        self._odometer += abs(float(state[3])) * self.settings.dt
         queries = self.queries()
         leg_now = self.leg_index
 
         clock = time.perf_counter()
         scores, error = self._segment(image, queries)
         if error is not None:
-            return self._fail(error, t, queries, _unseen(image), events, timings)
+            unseen = np.full(np.asarray(image).shape[:2], -1, np.int16)  # nothing was seen
+            return self._fail(error, t, queries, unseen, events, timings)
         timings["segment"] = _ms(clock)
 
         clock = time.perf_counter()
@@ -210,18 +179,20 @@ class Navigator:
             if error is not None:
                 return self._fail(error, t, queries, pooled.class_map, events, timings)
             cells = self.grid.project(scores)
-        angle, reach = self._direction(cells, queries)
-        if self._fork_event is not None:
-            events.append(NavEvent(t, EventKind.FORK, self._fork_event, self.leg_index))
-            self._fork_event = None
+        angle, reach = self.heading.choose(
+            cells, self.leg, queries, self._fallback, float(state[3])
+        )
+        note = self.turns.take_note()
+        if note is not None:
+            events.append(NavEvent(t, EventKind.FORK, note, self.leg_index))
         lower = pooled.uncertain[int(0.55 * pooled.uncertain.shape[0]) :]
         uncertain_share = float(lower.mean()) if lower.size else 0.0
-        lost_for = self._lost_for(reach, t, events)
+        lost_for = self.heading.lost_for(reach, t, terrain_words(self.leg), self.leg_index, events)
         if speed.lost_too_long(lost_for, self.settings.speed):
-            detail = f"'{self._terrain_words()}' not seen for {lost_for:.1f} s: safe stop"
+            detail = f"'{terrain_words(self.leg)}' not seen for {lost_for:.1f} s: safe stop"
             reason = "preferred terrain lost"
             return self._fail(reason, t, queries, pooled.class_map, events, timings, detail)
-        self._last_angle = angle
+        self.heading.last_angle = angle
         g = self.settings.goal
         distance = speed.goal_distance(reach, g.min_reach_m, g.max_goal_m)
         cap = speed.speed_cap(
@@ -230,8 +201,8 @@ class Navigator:
         goal_vehicle = speed.goal_point(angle, distance)
 
         clock = time.perf_counter()
-        path_world = goal.arc_path(self._state, angle, goal_vehicle)
-        solution = self.mpc.step(self._state, path_world, cap, self._theta)
+        path_world = goal.arc_path(state, angle, goal_vehicle)
+        solution = self.mpc.step(state, path_world, cap, self.estimate.theta)
         timings["mpc"] = _ms(clock)
         if solution.ok:
             self._control_failures = 0
@@ -258,7 +229,7 @@ class Navigator:
         if self.status is not Status.HELD:
             return False
         self.status = Status.DRIVING
-        self._lost_since = None
+        self.heading.lost_since = None
         return True
 
     def brake_command(self) -> Command:
@@ -286,98 +257,6 @@ class Navigator:
         if scores.shape[0] != len(queries) or not np.all(np.isfinite(scores)):
             return np.zeros(0), "perception returned invalid scores"
         return scores, None
-
-    def _direction(self, cells: np.ndarray, queries: list[str]) -> tuple[float, float]:
-        """(angle, reach) of the goal on the preferred terrain, or on the previous leg's
-        terrain while the new one is not (yet, or no longer) in steady view."""
-        g = self.settings.goal
-        speed_now = max(float(self._state[3]), 0.0)
-        terrain = preferred_terrain(self.leg)
-        preferred = goal.wins(cells, list(range(len(terrain))))
-        angles = self.fan.angles
-        reaches = self.fan.reaches(preferred)
-        turn = self._pending_turn(reaches, speed_now)
-        angle, reach = goal.choose_direction(reaches, angles, self._last_angle, speed_now, g, turn)
-        seen = reach >= g.min_reach_m
-        self._terrain_frames = self._terrain_frames + 1 if seen else 0
-        if self._fallback and self._terrain_frames < self.settings.terrain_confirm_frames:
-            fallback = [queries.index(f) for f in self._fallback]
-            old = goal.wins(cells, fallback + list(range(len(terrain))))
-            old_angle, old_reach = goal.choose_direction(
-                self.fan.reaches(old), angles, self._last_angle, speed_now, g, turn
-            )
-            if old_reach >= g.min_reach_m or not seen:
-                angle, reach = old_angle, old_reach
-        return angle, reach
-
-    def _pending_turn(self, reaches: np.ndarray, speed_now: float) -> str | None:
-        """The leg's said turn while it is still to be taken: it holds from the first frame
-        that sees the leg's next fork until ``fork_passed_frames`` frames in a row see none."""
-        if self.leg.turn is None or self._turn_done:
-            return None
-        if goal.fork_branches(reaches, speed_now, self.settings.goal):
-            if not self._at_fork:
-                self._fork_event = f"took the {self.leg.turn} branch at the fork (as said)"
-            self._at_fork = True
-            self._no_fork_frames = 0
-        elif self._at_fork:
-            self._no_fork_frames += 1
-            if self._no_fork_frames >= self.settings.fork_passed_frames:
-                self._turn_done = True
-        return self.leg.turn
-
-    def _reset_turn(self) -> None:
-        self._turn_done = False
-        self._at_fork = False
-        self._no_fork_frames = 0
-        self._fork_event: str | None = None
-
-    def _lost_for(self, reach: float, t: float, events: list[NavEvent]) -> float | None:
-        """How long the preferred terrain has been out of view (s); None while it is in view."""
-        words = self._terrain_words()
-        if reach >= self.settings.goal.min_reach_m:
-            if self._lost_since is not None:
-                self._lost_since = None
-                detail = f"'{words}' back in view"
-                events.append(NavEvent(t, EventKind.TERRAIN_FOUND, detail, self.leg_index))
-            return None
-        if self._lost_since is None:
-            self._lost_since = t
-            detail = f"'{words}' not in view"
-            events.append(NavEvent(t, EventKind.TERRAIN_LOST, detail, self.leg_index))
-        return t - self._lost_since
-
-    # ------------------------------------------------------------------ estimation
-    def _estimate(self, measurements: list[Measurement], t: float, events: list[NavEvent]) -> None:
-        merged = _merge(measurements, t)
-        if self._state is None:
-            if merged.x is None or merged.y is None or merged.yaw is None:
-                self._state = np.zeros(5)
-            else:
-                self._state = np.array([merged.x, merged.y, merged.yaw, merged.speed or 0.0, 0.0])
-        estimate = self.mhe.step(merged, self._u, self.settings.dt)
-        if estimate.ok and np.all(np.isfinite(estimate.state)):
-            self._state = np.asarray(estimate.state, dtype=float)
-            self._theta = float(np.clip(estimate.theta, 0.2, 1.5))
-        else:
-            events.append(NavEvent(t, EventKind.ESTIMATOR_FAILURE, estimate.status, self.leg_index))
-            self._state = self.vehicle.step(self._state, self._u, self._theta, self.settings.dt)
-
-    def _aim_grid(self, measurements: list[Measurement]) -> None:
-        """Feed the IMU attitudes to the ground-plane estimate and re-aim the grid with the
-        newest one (the body pitches on its springs; the flat projection takes that for
-        distance)."""
-        if not self.settings.attitude_projection:
-            return
-        yaw = float(self._state[2])
-        latest = None
-        for m in measurements:
-            if m.roll is not None and m.pitch is not None:
-                self._ground.update(m.t, m.roll, m.pitch, yaw)
-                latest = m
-        if latest is not None:
-            self.grid.set_attitude(latest.roll, latest.pitch, self._ground.normal(yaw))
-            self._attitude_seen = True
 
     # ------------------------------------------------------------------ legs
     def _check_landmark(
@@ -408,7 +287,7 @@ class Navigator:
                 self._next_leg(t, events)
             return
         braking = speed.braking_distance(
-            float(self._state[3]), self.vehicle.params.max_brake, self._theta
+            float(self.estimate.state[3]), self.vehicle.params.max_brake, self.estimate.theta
         )
         if remaining <= braking + self.settings.stop_margin_m:
             self.status = Status.STOPPING
@@ -425,24 +304,23 @@ class Navigator:
         """While this leg's landmark is unsighted, watch for the later legs' landmarks; one
         sighted first means this leg's landmark was missed (or never there): skip to its leg,
         so a route that names a landmark in passing still stops at its last one."""
-        for name in self._later_landmarks():
-            tracker = self._later.setdefault(name, LandmarkTracker(*self._tracker_args))
-            seen = tracker.update(image, pooled, queries.index(name), name, self._odometer)
-            if seen is None:
-                continue
-            target = next(
-                j for j in range(self.leg_index + 1, len(self.plan.legs))
-                if self.plan.legs[j].until == name
-            )  # fmt: skip
-            missed = self.leg.until
-            detail = (
-                f"'{name}' (leg {target + 1}) seen before '{missed}' (leg {self.leg_index + 1}): "
-                f"skipping to leg {target + 1}"
-            )
-            self._next_leg(t, events, to=target, tracker=tracker)
-            events.append(NavEvent(t, EventKind.SKIP_AHEAD, detail, self.leg_index))
-            events.append(NavEvent(t, EventKind.LANDMARK, name, self.leg_index, seen.distance_m))
+        names = later_landmarks(self.plan, self.leg_index)
+        found = self.later.watch(image, pooled, queries, names, self._odometer)
+        if found is None:
             return
+        name, tracker, seen = found
+        target = next(
+            j for j in range(self.leg_index + 1, len(self.plan.legs))
+            if self.plan.legs[j].until == name
+        )  # fmt: skip
+        missed = self.leg.until
+        detail = (
+            f"'{name}' (leg {target + 1}) seen before '{missed}' (leg {self.leg_index + 1}): "
+            f"skipping to leg {target + 1}"
+        )
+        self._next_leg(t, events, to=target, tracker=tracker)
+        events.append(NavEvent(t, EventKind.SKIP_AHEAD, detail, self.leg_index))
+        events.append(NavEvent(t, EventKind.LANDMARK, name, self.leg_index, seen.distance_m))
 
     def _next_leg(
         self,
@@ -454,16 +332,15 @@ class Navigator:
         """Switch to leg ``to`` (default: the next); ``tracker`` has already sighted its landmark."""
         previous = preferred_terrain(self.leg)
         self._passed = self.leg.until
-        self._terrain_frames = 0
         self.leg_index = self.leg_index + 1 if to is None else to
         self._fallback = fallback_terrains(previous, self.leg)
         if tracker is None:
             self.landmarks.reset()
         else:
             self.landmarks = tracker
-        self._later = {n: k for n, k in self._later.items() if n in self._later_landmarks()}
-        self._reset_turn()
-        self._lost_since = None
+        self.later.keep(later_landmarks(self.plan, self.leg_index))
+        self.turns.reset()
+        self.heading.new_leg()
         detail = self.leg.readback(self.leg_index + 1)
         events.append(NavEvent(t, EventKind.LEG_SWITCH, detail, self.leg_index))
 
@@ -479,8 +356,8 @@ class Navigator:
     ) -> NavStep:
         command = Command(float(self._u[0]), float(self._u[1]))
         return NavStep(
-            command=command, leg=self.leg_index, speed_cap=cap, state=self._state.copy(),
-            theta=self._theta, goal_world=goal_world, class_map=class_map, queries=queries,
+            command=command, leg=self.leg_index, speed_cap=cap, state=self.estimate.state.copy(),
+            theta=self.estimate.theta, goal_world=goal_world, class_map=class_map, queries=queries,
             status=self.status, failure=self.failure, events=events, timings_ms=timings,
         )  # fmt: skip
 
@@ -494,7 +371,8 @@ class Navigator:
     ) -> NavStep:
         """Brake with the steering held; ``STOPPED`` once standing still."""
         params = self.vehicle.params
-        speed_now = float(self._state[3]) if self._state is not None else 0.0
+        state = self.estimate.state
+        speed_now = float(state[3]) if state is not None else 0.0
         self._u = np.array([-min(params.max_brake, max(speed_now, 0.0) / self.settings.dt), 0.0])
         if abs(speed_now) < self.settings.stop_speed_mps and self.status is Status.STOPPING:
             self.status = Status.STOPPED
@@ -517,25 +395,6 @@ class Navigator:
         detail = detail or reason + ": safe stop"
         events.append(NavEvent(t, EventKind.FAILURE, detail, self.leg_index))
         return self._stop_step(t, queries, class_map, events, timings)
-
-    def _terrain_words(self) -> str:
-        return " or ".join(self.leg.terrain) or preferred_terrain(self.leg)[0]
-
-
-def _unseen(image: np.ndarray) -> np.ndarray:
-    """A class map of the frame's size with every pixel uncertain (-1): nothing was seen."""
-    return np.full(np.asarray(image).shape[:2], -1, np.int16)
-
-
-def _merge(measurements: list[Measurement], t: float) -> Measurement:
-    """The newest value of each field among the measurements since the last step."""
-    fields = {"x": None, "y": None, "yaw": None, "speed": None}
-    for m in measurements:
-        for name in fields:
-            value = getattr(m, name)
-            if value is not None:
-                fields[name] = value
-    return Measurement(t=t, **fields)
 
 
 def _ms(start: float) -> float:

@@ -13,11 +13,14 @@ along the distance driven (the odometer) and says when the car is level with it.
   the frame refine the place: it is the median of the last ``sightings`` of them.
 - Level means the forward coordinate, not the range: a landmark 5 m ahead and 5 m to the side
   is passed after 5 m.
+- While a leg's landmark is unsighted, the later legs' landmarks are watched too
+  (:class:`LookAhead`): one of them seen first ends the legs before its own.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -34,7 +37,7 @@ from adverbnav.perception.lookalike import LookalikeCheck
 from adverbnav.perception.postprocess import PooledResult
 from adverbnav.perception.segmenter import Segmenter
 
-__all__ = ["LandmarkTracker", "TrackSettings"]
+__all__ = ["LandmarkTracker", "LookAhead", "TrackSettings"]
 
 
 @dataclass(frozen=True)
@@ -142,3 +145,39 @@ class LandmarkTracker:
         if self._lookalikes is None or self._lookalikes.landmark != landmark:
             self._lookalikes = LookalikeCheck(self.segmenter, landmark)
         return self._lookalikes
+
+
+class LookAhead:
+    """Trackers of the later legs' landmarks, watched while the current leg's is unsighted:
+    one sighted first means the current leg's landmark was missed (or never there)."""
+
+    def __init__(self, make: Callable[[], LandmarkTracker]) -> None:
+        self._make = make
+        self.trackers: dict[str, LandmarkTracker] = {}
+
+    def reset(self) -> None:
+        """Forget every later landmark (a new run)."""
+        self.trackers = {}
+
+    def watch(
+        self,
+        image: np.ndarray,
+        pooled: PooledResult,
+        queries: list[str],
+        names: list[str],
+        odometer: float,
+    ) -> tuple[str, LandmarkTracker, LandmarkEvent] | None:
+        """Add one frame for each of ``names`` (in order); (name, its tracker, the sighting)
+        of the first one sighted, else None."""
+        for name in names:
+            tracker = self.trackers.get(name)
+            if tracker is None:
+                tracker = self.trackers[name] = self._make()
+            seen = tracker.update(image, pooled, queries.index(name), name, odometer)
+            if seen is not None:
+                return name, tracker, seen
+        return None
+
+    def keep(self, names: list[str]) -> None:
+        """Drop the trackers of landmarks no longer ahead."""
+        self.trackers = {n: k for n, k in self.trackers.items() if n in names}

@@ -15,9 +15,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from adverbnav.plan import Leg
+from adverbnav.plan import Leg, Plan
 
-__all__ = ["GENERIC_TERRAIN", "OTHER", "fallback_terrains", "leg_queries", "preferred_terrain"]
+__all__ = [
+    "GENERIC_TERRAIN",
+    "OTHER",
+    "fallback_terrains",
+    "later_landmarks",
+    "leg_queries",
+    "preferred_terrain",
+    "terrain_words",
+]
 
 GENERIC_TERRAIN = "road"
 OTHER = "other"
@@ -54,3 +62,18 @@ def fallback_terrains(previous: Sequence[str], leg: Leg) -> list[str]:
     """The previous leg's terrains the new ``leg`` neither prefers nor avoids."""
     new = preferred_terrain(leg)
     return [f for f in previous if f not in new and f not in leg.avoid]
+
+
+def later_landmarks(plan: Plan, leg_index: int) -> list[str]:
+    """The landmarks of the legs after ``leg_index``, in order, each once (not its own)."""
+    own = plan.legs[leg_index].until
+    names: list[str] = []
+    for leg in plan.legs[leg_index + 1 :]:
+        if leg.until and leg.until != own and leg.until not in names:
+            names.append(leg.until)
+    return names
+
+
+def terrain_words(leg: Leg) -> str:
+    """The leg's preferred terrain as said ("a or b"), for messages."""
+    return " or ".join(leg.terrain) or preferred_terrain(leg)[0]
