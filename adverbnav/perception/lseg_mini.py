@@ -65,6 +65,10 @@ class LSegMiniSettings:
     """The ONNX file written by ``adverbnav train-seg``."""
     threads: int = 2
     """ONNX Runtime intra-op threads (CPU cores used per frame)."""
+    spin: bool = False
+    """Let ONNX Runtime's worker threads spin-wait for work instead of sleeping. Off: on cores
+    shared with other work a spinning thread takes the CPU from everything else (on the busy
+    2-core machine the whole closed-loop step took twice as long with it on)."""
     expand_synonyms: bool = True
     """Blend each query's embedding with the names it expands to in the shipped lexicon
     (:mod:`adverbnav.perception.synonyms`), to get past words MiniLM does not relate."""
@@ -98,6 +102,8 @@ class LSegMini:
         options.inter_op_num_threads = 1
         options.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
         options.log_severity_level = 3
+        if not self.settings.spin:
+            options.add_session_config_entry("session.intra_op.allow_spinning", "0")
         try:
             import onnx
 
