@@ -22,6 +22,7 @@ the Plan. It never imports the simulator.
 from __future__ import annotations
 
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -92,6 +93,7 @@ class Navigator:
         self.estimate = StateEstimate(self.vehicle, self.mhe, s.dt, s.attitude_projection)
         self.turns = TurnWatch(s.fork_passed_frames, g)
         self.heading = Heading(self.fan, g, s.terrain_confirm_frames, self.turns)
+        self._worker = ThreadPoolExecutor(1, thread_name_prefix="segmenter")
         self.reset()
 
     def reset(self, initial_state: np.ndarray | None = None) -> None:
@@ -135,6 +137,9 @@ class Navigator:
         """One control step on a camera frame and the measurements since the last one."""
         timings: dict[str, float] = {}
         events: list[NavEvent] = []
+        queries = self.queries()
+        leg_now = self.leg_index
+        segmented = self._worker.submit(self._segment, image, queries, timings)  # beside the MHE
         clock = time.perf_counter()
         failure = self.estimate.update(measurements, self._u, t)
         if failure is not None:
@@ -143,15 +148,10 @@ class Navigator:
         timings["mhe"] = _ms(clock)
         state = self.estimate.state
         self._odometer += abs(float(state[3])) * self.settings.dt
-        queries = self.queries()
-        leg_now = self.leg_index
-
-        clock = time.perf_counter()
-        scores, error = self._segment(image, queries)
+        scores, error = segmented.result()
         if error is not None:
             unseen = np.full(np.asarray(image).shape[:2], -1, np.int16)  # nothing was seen
             return self._fail(error, t, queries, unseen, events, timings)
-        timings["segment"] = _ms(clock)
 
         clock = time.perf_counter()
         pooled = postprocess.pool(scores, frame_shape=np.asarray(image).shape[:2])
@@ -175,18 +175,16 @@ class Navigator:
 
         if leg_now != self.leg_index:  # this frame was segmented for the previous leg
             queries = self.queries()
-            scores, error = self._segment(image, queries)
+            scores, error = self._segment(image, queries, {})
             if error is not None:
                 return self._fail(error, t, queries, pooled.class_map, events, timings)
             cells = self.grid.project(scores)
-        angle, reach = self.heading.choose(
-            cells, self.leg, queries, self._fallback, float(state[3])
-        )
+        speed_now = float(state[3])
+        angle, reach = self.heading.choose(cells, self.leg, queries, self._fallback, speed_now)
         note = self.turns.take_note()
         if note is not None:
             events.append(NavEvent(t, EventKind.FORK, note, self.leg_index))
-        lower = pooled.uncertain[int(0.55 * pooled.uncertain.shape[0]) :]
-        uncertain_share = float(lower.mean()) if lower.size else 0.0
+        uncertain_share = speed.near_uncertainty(pooled.uncertain)
         lost_for = self.heading.lost_for(reach, t, terrain_words(self.leg), self.leg_index, events)
         if speed.lost_too_long(lost_for, self.settings.speed):
             detail = f"'{terrain_words(self.leg)}' not seen for {lost_for:.1f} s: safe stop"
@@ -247,13 +245,18 @@ class Navigator:
         self._fallback = []
 
     # ------------------------------------------------------------------ perception
-    def _segment(self, image: np.ndarray, queries: list[str]) -> tuple[np.ndarray, str | None]:
-        """(scores, None), or (empty, the reason) when the segmenter fails or answers badly."""
+    def _segment(
+        self, image: np.ndarray, queries: list[str], timings: dict[str, float]
+    ) -> tuple[np.ndarray, str | None]:
+        """(scores, None), or (empty, the reason) when the segmenter fails or answers badly;
+        the time it took goes to ``timings['segment']``."""
+        clock = time.perf_counter()
         try:
             scores = self.segmenter.segment(image, queries)
         except Exception as error:  # a backend failing must end in a safe stop, not a crash
             reraise_interrupt(error)
             return np.zeros(0), f"perception failed: {error}"
+        timings["segment"] = _ms(clock)
         if scores.shape[0] != len(queries) or not np.all(np.isfinite(scores)):
             return np.zeros(0), "perception returned invalid scores"
         return scores, None

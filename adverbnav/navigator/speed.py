@@ -19,6 +19,7 @@ __all__ = [
     "goal_distance",
     "goal_point",
     "lost_too_long",
+    "near_uncertainty",
     "speed_cap",
 ]
 
@@ -39,6 +40,13 @@ class SpeedSettings:
     """Preferred terrain unseen this long: safe stop (s)."""
     lost_factor: float = 0.5
     """Factor on the cap while the preferred terrain is lost."""
+
+
+def near_uncertainty(uncertain: np.ndarray) -> float:
+    """Share of the uncertain cells in the lower 45 % of a frame's class map (the ground near
+    the car), which the cap compares with ``uncertain_share``."""
+    lower = uncertain[int(0.55 * uncertain.shape[0]) :]
+    return float(lower.mean()) if lower.size else 0.0
 
 
 def goal_distance(reach: float, min_m: float, max_m: float) -> float:

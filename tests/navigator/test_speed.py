@@ -13,6 +13,7 @@ from adverbnav.navigator.speed import (
     goal_distance,
     goal_point,
     lost_too_long,
+    near_uncertainty,
     speed_cap,
 )
 
@@ -46,3 +47,11 @@ def test_goal_geometry_and_braking():
     assert braking_distance(2.0, 4.0, 1.0) == pytest.approx(0.5)
     assert braking_distance(2.0, 4.0, 0.5) == pytest.approx(1.0)  # slippery: twice as far
     assert braking_distance(-1.0, 4.0, 1.0) == 0.0
+
+
+def test_near_uncertainty_counts_only_the_lower_part_of_the_frame():
+    uncertain = np.zeros((60, 80), bool)
+    uncertain[:33] = True  # the far field and the sky
+    assert near_uncertainty(uncertain) == 0.0
+    uncertain[45:] = True
+    assert near_uncertainty(uncertain) == pytest.approx(15 / 27)
