@@ -6,7 +6,8 @@
 Drives the paper's instruction in the scenario and times each stage of every step: the
 simulator (render + plant), segmentation, post-processing, the landmark (with its look-alike
 check), the bird's-eye grid, the MHE and the NMPC; ``step_median_ms`` is the whole step
-(simulator + navigator). Target: <= 13 ms on 2 cores, half the previous release's.
+(simulator + navigator). Target: <= 13 ms on 2 cores, half the previous release's. The
+segmenter runs on a worker thread beside the MHE, so those two stages overlap.
 
 ``--previous DIR``: a checkout of the previous release (``git worktree add DIR 2b8ba0a``).
 Its own ``benchmarks/loop.py`` and this one then run in turn, ``--rounds`` times each, as

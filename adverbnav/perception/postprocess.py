@@ -89,14 +89,21 @@ def block_means(scores: np.ndarray, k: int) -> np.ndarray:
     return sums / n
 
 
-def _aggregate(cells: np.ndarray, f: int) -> np.ndarray:
-    """Sum [..., gh, gw] over f x f blocks -> [..., ceil(gh/f), ceil(gw/f)] (zero padding)."""
+def _padded(cells: np.ndarray, f: int) -> np.ndarray:
+    """[..., gh, gw] zero-padded to whole f x f blocks (``cells`` itself where they fit)."""
     gh, gw = cells.shape[-2:]
     ny, nx = -(-gh // f), -(-gw // f)
-    if (gh, gw) != (ny * f, nx * f):
-        padded = np.zeros((*cells.shape[:-2], ny * f, nx * f), dtype=cells.dtype)
-        padded[..., :gh, :gw] = cells
-        cells = padded
+    if (gh, gw) == (ny * f, nx * f):
+        return cells
+    padded = np.zeros((*cells.shape[:-2], ny * f, nx * f), dtype=cells.dtype)
+    padded[..., :gh, :gw] = cells
+    return padded
+
+
+def _aggregate(cells: np.ndarray, f: int) -> np.ndarray:
+    """Sum [..., gh, gw] over f x f blocks -> [..., ceil(gh/f), ceil(gw/f)] (zero padding)."""
+    cells = _padded(cells, f)
+    ny, nx = cells.shape[-2] // f, cells.shape[-1] // f
     return cells.reshape(*cells.shape[:-2], ny, f, nx, f).sum(axis=(-3, -1))
 
 
@@ -166,12 +173,7 @@ def _block_sums(cells: np.ndarray, r: int) -> np.ndarray:
     strided axes of a small array costs ten times as much."""
     if r == 1:
         return cells
-    gh, gw = cells.shape[-2:]
-    ny, nx = -(-gh // r), -(-gw // r)
-    if (gh, gw) != (ny * r, nx * r):
-        padded = np.zeros((*cells.shape[:-2], ny * r, nx * r), dtype=cells.dtype)
-        padded[..., :gh, :gw] = cells
-        cells = padded
+    cells = _padded(cells, r)
     out = cells[..., 0::r, 0::r].copy()
     for i in range(r):
         for j in range(r):
