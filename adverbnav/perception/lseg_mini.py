@@ -11,7 +11,8 @@ The trained network (image encoder, text projection and scale; built and trained
 :mod:`adverbnav.training`) is one ONNX file: inputs ``image`` (uint8 [1, 120, 160, 3]
 RGB) and ``text`` (float32 [Q, 384] MiniLM embeddings), output ``probs`` (float32
 [1, Q, 60, 80], softmax over Q). It runs cut in two (``lseg_head.py``): the image encoder in
-ONNX Runtime once per frame, the text head in numpy once per query set. The scores come back
+ONNX Runtime once per frame, the text projection in numpy once per query set, and the cosine
+and softmax in a small ONNX graph of their own per frame and query set. The scores come back
 on the network's 80x60 output grid, which covers the frame (the Segmenter contract): every
 consumer that needs pixels scales them, none pays for upsampling eight score planes.
 """
@@ -64,6 +65,10 @@ class LSegMiniSettings:
     """The ONNX file written by ``adverbnav train-seg``."""
     threads: int = 2
     """ONNX Runtime intra-op threads (CPU cores used per frame)."""
+    spin: bool = False
+    """Let ONNX Runtime's worker threads spin-wait for work instead of sleeping. Off: on cores
+    shared with other work a spinning thread takes the CPU from everything else (on the busy
+    2-core machine the whole closed-loop step took twice as long with it on)."""
     expand_synonyms: bool = True
     """Blend each query's embedding with the names it expands to in the shipped lexicon
     (:mod:`adverbnav.perception.synonyms`), to get past words MiniLM does not relate."""
@@ -97,10 +102,12 @@ class LSegMini:
         options.inter_op_num_threads = 1
         options.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
         options.log_severity_level = 3
+        if not self.settings.spin:
+            options.add_session_config_entry("session.intra_op.allow_spinning", "0")
         try:
             import onnx
 
-            from adverbnav.perception.lseg_head import split
+            from adverbnav.perception.lseg_head import Scorer, split
 
             model = onnx.load(str(weights))
             names = {i.name for i in model.graph.input}
@@ -109,6 +116,7 @@ class LSegMini:
             self._session = ort.InferenceSession(
                 source, sess_options=options, providers=["CPUExecutionProvider"]
             )
+            self._scorer = None if parts is None else Scorer(parts[2])
         except Exception as exc:  # onnx and onnxruntime raise their own untyped errors
             raise ModelError(
                 f"The lseg-mini weights '{weights}' are not a readable ONNX model ({exc}); "
@@ -195,7 +203,7 @@ class LSegMini:
         unit = self._units.get(key)
         if unit is None:
             unit = self._units[key] = self._head.project(text)
-        return self._head.probs(self._pixels(small), unit)
+        return self._scorer(self._pixels(small), unit)
 
     def _pixels(self, small: np.ndarray) -> np.ndarray:
         """Unit pixel embeddings [D, h, w] of an input-sized frame; the last frame's are kept,
