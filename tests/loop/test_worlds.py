@@ -60,3 +60,17 @@ def test_study_paper2_in_mujoco(tmp_path):
     row = json.loads(table.read_text())["full"]
     assert row["runs"] == 1 and row["seeds"] == [1000]
     assert row["success_rate"] == 1.0, row
+
+
+@pytest.mark.slow
+@pytest.mark.usefixtures("gl")
+def test_demo_in_mujoco_drives_the_spoken_instruction_and_writes_the_video(tmp_path):
+    out = _cli("demo", "--world", "mujoco", "--max-time", "10", "--out", str(tmp_path))
+    assert out.returncode == 1, out.stdout + out.stderr  # stopped by --max-time, not failed
+    assert "heard:" in out.stdout and "Leg 3: sandy road" in out.stdout
+    assert "failed (time limit)" in out.stdout, out.stdout
+    folder = Path(out.stdout.strip().splitlines()[-1].removeprefix("Run folder: "))
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["world"] == "mujoco" and summary["scenario"] == "paper_study2"
+    assert summary["legs_completed"] >= 1  # the parked car sighted and passed in 3-D
+    assert (folder / "video.mp4").stat().st_size > 10_000
