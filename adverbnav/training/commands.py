@@ -123,14 +123,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--data",
         action="append",
         metavar="SPEC",
-        help="frame source, repeat to mix: sim (--n-images frames, the default), sim:N, or a "
-        "labelled data set folder:DIR, rugd:DIR, rellis:DIR, goose:DIR (every image; "
-        "KIND:DIR@N for N of them)",
+        help="frame source, repeat to mix: sim (--n-images frames, the default), sim:N, "
+        "mujoco[:N] (frames of the MuJoCo world), or a labelled data set folder:DIR, rugd:DIR, "
+        "rellis:DIR, goose:DIR (every image; KIND:DIR@N for N of them)",
     )
     cmd.add_argument(
         "--textures",
         default="train",
-        help="ground texture families of simulator frames, comma-separated: train (default), "
+        help="ground texture families of raster sim frames, comma-separated: train (default), "
         "heldout, dir:PATH (photographs in PATH/<material>/)",
     )
     cmd.add_argument(

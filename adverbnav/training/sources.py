@@ -3,6 +3,9 @@
     sim            frames of random simulator worlds (``adverbnav.sim.dataset``), rendered here;
                    ``textures`` picks their ground texture families, ``views`` their cameras
                    (``varied``: no positional shortcut, see ``VARIED_VIEWS``)
+    mujoco         frames of the same random worlds with hills, rendered in the MuJoCo world
+                   (``adverbnav.sim.mujoco.dataset``); ``views`` applies, the ground texture
+                   is the MuJoCo world's own (its ``train`` family)
     folder:DIR     a folder of images and label PNGs (``adverbnav.eval.datasets`` layout)
     rugd:DIR, rellis:DIR, goose:DIR
                    the real off-road data sets, read by the same readers as ``eval-seg``
@@ -15,7 +18,7 @@ add as negatives (the simulator's terrains and landmarks).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import cv2
@@ -32,6 +35,7 @@ __all__ = [
     "DatasetFrames",
     "FrameSet",
     "FrameSource",
+    "SIM_WORLDS",
     "SimFrames",
     "data_parts",
     "dataset_config",
@@ -40,6 +44,9 @@ __all__ = [
 
 SHARD_WORLDS = 10
 """Worlds per shard when the simulator renders on several workers."""
+
+SIM_WORLDS = ("sim", "mujoco")
+"""Source specs that render frames here: the raster simulator and the MuJoCo world."""
 
 
 @dataclass
@@ -103,16 +110,28 @@ def dataset_config(frames_per_world: int, textures: tuple[str, ...], views: str)
     return DatasetConfig(frames_per_world=frames_per_world, textures=tuple(textures), **extra)
 
 
-def _render(job: tuple) -> tuple[np.ndarray, np.ndarray]:
-    """``n`` simulator frames of one seed at the network input size (runs in a worker)."""
+def _frames(world: str, n: int, seed: int, size: tuple[int, int], config: object):
+    """The frame generator of ``world`` (``sim``: raster, ``mujoco``) for one seed."""
+    if world == "mujoco":
+        from adverbnav.sim.mujoco.dataset import MujocoDatasetConfig
+        from adverbnav.sim.mujoco.dataset import generate_frames as mujoco_frames
+
+        sizes = MujocoDatasetConfig().base.world_size_m
+        config = MujocoDatasetConfig(base=replace(config, world_size_m=sizes))
+        return mujoco_frames(n, seed, size, config)
     from adverbnav.sim.dataset import generate_frames
 
-    n, seed, size, frames_per_world, textures, views = job
+    return generate_frames(n, seed, size, config)
+
+
+def _render(job: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` simulator frames of one seed at the network input size (runs in a worker)."""
+    n, seed, size, frames_per_world, textures, views, world = job
     images = np.empty((n, INPUT_HEIGHT, INPUT_WIDTH, 3), dtype=np.uint8)
     labels = np.empty((n, INPUT_HEIGHT, INPUT_WIDTH), dtype=np.uint8)
     count = 0
     config = dataset_config(frames_per_world, textures, views)
-    for i, frame in enumerate(generate_frames(n, seed, size, config)):
+    for i, frame in enumerate(_frames(world, n, seed, size, config)):
         images[i], labels[i] = _shrink(frame.image, frame.labels)
         count = i + 1
     if count != n:
@@ -126,6 +145,8 @@ class SimFrames:
     On one worker the frames are one seeded stream (as the shipped weights were trained); on
     several (``workers`` > 1, local processes or Ray) they are shards of ``SHARD_WORLDS``
     worlds, each seeded from (seed, shard), so the frames do not depend on the worker count.
+    ``world`` is ``sim`` (the raster simulator) or ``mujoco`` (the MuJoCo world: the same
+    worlds' generator with hills, solid objects and a sun; ``textures`` does not apply).
     """
 
     def __init__(
@@ -136,7 +157,11 @@ class SimFrames:
         executor: str = "local",
         textures: tuple[str, ...] = ("train",),
         views: str = "default",
+        world: str = "sim",
     ) -> None:
+        if world not in SIM_WORLDS:
+            raise DatasetError(f"Unknown simulator '{world}'; use one of: {', '.join(SIM_WORLDS)}.")
+        self.world = world
         self.size = (int(size[0]), int(size[1]))
         self.frames_per_world = frames_per_world
         self.workers = workers
@@ -148,7 +173,7 @@ class SimFrames:
     def frames(self, n: int, seed: int, progress: Callable[[int], None] | None = None) -> FrameSet:
         from adverbnav.sim.classes import CLASSES, GROUPS, LANDMARKS, TERRAIN_MATERIALS
 
-        look = (self.textures, self.views)
+        look = (self.textures, self.views, self.world)
         if self.workers == 1:
             jobs = [(n, seed, self.size, self.frames_per_world, *look)]
         else:
@@ -244,27 +269,30 @@ def open_source(
 ) -> FrameSource:
     """The frame source ``spec`` names (see the module doc; counts are ``data_parts``'
     business); ``size`` ... ``views`` apply to the simulator, ``repeat`` to data sets."""
-    if spec == "sim":
-        return SimFrames(size, frames_per_world, workers, executor, textures, views)
-    if spec.startswith("sim:"):
-        raise DatasetError(f"Give '{spec}' to data_parts, which reads the count of sim:N.")
+    if spec in SIM_WORLDS:
+        return SimFrames(size, frames_per_world, workers, executor, textures, views, world=spec)
+    if spec.split(":", 1)[0] in SIM_WORLDS:
+        kind = spec.split(":", 1)[0]
+        raise DatasetError(f"Give '{spec}' to data_parts, which reads the count of {kind}:N.")
     return DatasetFrames(spec, repeat)
 
 
 def data_parts(specs: str | tuple[str, ...], n_images: int) -> list[tuple[str, int | None]]:
-    """(source spec, frame count) per ``--data`` entry: ``sim`` is ``n_images`` frames,
-    ``sim:N`` N frames, ``KIND:DIR`` every image of the data set (None), ``KIND:DIR@N`` N of
+    """(source spec, frame count) per ``--data`` entry: ``sim`` (or ``mujoco``) is ``n_images``
+    frames, ``sim:N`` (``mujoco:N``) N frames, ``KIND:DIR`` every image of the data set (None), ``KIND:DIR@N`` N of
     its images (drawn again when it has fewer), so the entries set the shares of the mix."""
     parts: list[tuple[str, int | None]] = []
     for spec in (specs,) if isinstance(specs, str) else specs:
         spec = spec.strip()
-        if spec == "sim":
-            parts.append(("sim", n_images))
-        elif spec.startswith("sim:"):
-            count = spec[4:]
+        kind, colon, count = spec.partition(":")
+        if spec in SIM_WORLDS:
+            parts.append((spec, n_images))
+        elif colon and kind in SIM_WORLDS:
             if not count.isdigit() or int(count) < 1:
-                raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. sim:20000.")
-            parts.append(("sim", int(count)))
+                raise DatasetError(
+                    f"'{spec}' needs a positive number of frames, e.g. {kind}:20000."
+                )
+            parts.append((kind, int(count)))
         else:
             base, at, count = spec.rpartition("@")
             if at and count.isdigit() and int(count) >= 1:

@@ -89,8 +89,9 @@ class TrainSettings:
     """Share of images whose label set also names every landmark they do not show, so a blue
     tent learns to be ``other`` when only ``parked car`` is asked for."""
     data: str | tuple[str, ...] = "sim"
-    """Frame sources (``training.sources.data_parts``): ``sim``, ``sim:N``, a labelled data
-    set ``KIND:DIR`` (every image) or ``KIND:DIR@N``; several are mixed in those shares."""
+    """Frame sources (``training.sources.data_parts``): ``sim``, ``sim:N``, ``mujoco:N`` (the
+    MuJoCo world), a labelled data set ``KIND:DIR`` (every image) or ``KIND:DIR@N``; several
+    are mixed in those shares."""
     textures: tuple[str, ...] = ("train",)
     """Ground texture families of simulator frames (``sim.textures``: ``train``, ``heldout``,
     ``dir:PATH``); each world takes one at random."""
