@@ -10,6 +10,15 @@ whose true point (from the depth render) lies 1.5-10 m ahead is projected three 
 ``AttitudeProjector`` with the noisy IMU attitude and a level ground plane, and the same
 with the ground plane low-passed from the IMU (``under``). The table gives the median and
 90th percentile of the horizontal error (m) and the median distance error (% of range).
+
+A second table places the landmark sightings the same three ways: in every frame, the largest
+blob of each object class in view (parked car, tree, bush; the segmentation render, at least
+60 px, not cut by the frame's sides or bottom) is placed by ``perception.landmarks.find_blob``
+with the navigator's camera (flat), and with ``AimedCamera`` on the IMU attitude over a level
+or the low-passed ground plane (what the navigator now does); the truth is the median world
+point (depth render) of the blob's bottom-row pixels that lie within 0.1 m of the terrain
+(the object's base; blobs whose base is not seen are left out), 1.5-25 m ahead, in two range
+bins: near enough to refine a landmark's place (10 m) and first sightings.
 """
 
 from __future__ import annotations
@@ -21,8 +30,10 @@ from pathlib import Path
 
 import numpy as np
 
-from adverbnav.geometry.attitude import AttitudeProjector, GroundPlane
+from adverbnav.geometry.attitude import AimedCamera, AttitudeProjector, GroundPlane
+from adverbnav.perception.landmarks import find_blob
 from adverbnav.sim import SimConfig
+from adverbnav.sim.classes import CLASSES, LANDMARKS, OBSTACLES
 from adverbnav.sim.world import load_scenario
 
 WORLDS = {
@@ -42,20 +53,67 @@ WORLDS = {
 }
 
 
-def _errors(sim, proj, plane, imu, heading, rng_px) -> dict[str, np.ndarray]:
+BINS = {"1.5-10 m": 10.0, "10-25 m": 25.0}
+"""Range bins of the sightings: near enough to refine a landmark's place, and first sightings."""
+BASE_M = 0.1
+"""A blob's bottom-row pixel counts as the object's base when within this of the terrain (m)."""
+
+
+def _frame(sim):
+    """(segmentation render, true heading-frame forward and left of every pixel's world point,
+    its height above the terrain)."""
     from adverbnav.sim.mujoco.labels import ground_points
 
     d = sim.data
     cid = sim.scene.ids["camera"]
     depth = sim._render("depth")
     seg = sim._render("seg")
-    ground = (seg[..., 1] == 5) & (sim.scene.geom_class[np.maximum(seg[..., 0], 0)] == 255)
     pts = ground_points(depth, d.cam_xpos[cid], d.cam_xmat[cid], sim._fovy)
     x, y, yaw = sim.truth.state[:3]
     c, s = math.cos(yaw), math.sin(yaw)
     rel = pts[..., :2] - (x, y)
-    fwd = rel[..., 0] * c + rel[..., 1] * s
-    left = -rel[..., 0] * s + rel[..., 1] * c
+    above = pts[..., 2] - sim.scene.ground.height_at(pts[..., 0], pts[..., 1])
+    return seg, rel[..., 0] * c + rel[..., 1] * s, -rel[..., 0] * s + rel[..., 1] * c, above
+
+
+def _sightings(sim, seg, fwd, left, above, plane, imu, heading) -> dict[str, np.ndarray]:
+    """Horizontal and range error of each object class's sighting, per range bin and projection
+    (only blobs whose bottom row shows the object where it meets the ground)."""
+    cls = np.where(seg[..., 1] == 5, sim.scene.geom_class[np.maximum(seg[..., 0], 0)], 0)
+    objects = [int(c) for c in np.unique(cls) if CLASSES.get(int(c)) in (*LANDMARKS, *OBSTACLES)]
+    cams = {
+        "flat (car plane)": sim.camera,
+        "IMU, level ground": AimedCamera(sim.camera, imu.roll, imu.pitch),
+        "IMU, ground low-passed": AimedCamera(
+            sim.camera, imu.roll, imu.pitch, plane.normal(heading)
+        ),
+    }
+    out: dict[str, list] = {f"{b}: {name}": [] for b in BINS for name in cams}
+    h, w = cls.shape
+    for c in objects:
+        first = find_blob(cls, c)
+        bottom = int(first.bottom[1] - 0.5)
+        if first.pixels < 60 or first.at_side or bottom >= h - 1:
+            continue
+        on = np.flatnonzero((cls[bottom] == c) & (above[bottom] < BASE_M))
+        if not len(on):
+            continue  # the base is hidden (or the blob's bottom is a body above the ground)
+        truth = np.array([np.median(fwd[bottom, on]), np.median(left[bottom, on])])
+        r = float(np.hypot(*truth))
+        if not (truth[0] > 1.5 and r < 25.0):
+            continue
+        near = next(b for b, top in BINS.items() if r <= top)
+        for name, cam in cams.items():
+            e = np.array(find_blob(cls, c, cam).ground)
+            err = float(np.hypot(*(e - truth))) if np.all(np.isfinite(e)) else 25.0
+            rel = abs(float(np.hypot(*e)) - r) / r if np.all(np.isfinite(e)) else 1.0
+            out[f"{near}: {name}"].append((err, rel))
+    return {k: np.array(v).reshape(-1, 2) for k, v in out.items()}
+
+
+def _errors(sim, proj, plane, imu, heading, rng_px, frame) -> dict[str, np.ndarray]:
+    seg, fwd, left, _ = frame
+    ground = (seg[..., 1] == 5) & (sim.scene.geom_class[np.maximum(seg[..., 0], 0)] == 255)
     rng = np.hypot(fwd, left)
     sel = ground & (fwd > 1.5) & (rng < 10.0)
     vv, uu = np.nonzero(sel)
@@ -108,16 +166,22 @@ def run(world: str, elevation: dict, steps: int) -> dict:
         if sim.done:
             break
         if k >= 10 and obs.imu:
-            for name, e in _errors(sim, proj, plane, obs.imu[-1], heading, rng_px).items():
+            frame = _frame(sim)
+            imu = obs.imu[-1]
+            for name, e in _errors(sim, proj, plane, imu, heading, rng_px, frame).items():
                 acc.setdefault(name, []).append(e)
+            for name, e in _sightings(sim, *frame, plane, imu, heading).items():
+                acc.setdefault(f"landmark {name}", []).append(e)
     res = {}
     for name, parts in acc.items():
         e = np.vstack(parts)
+        if not len(e):
+            continue
         res[name] = {
             "median_m": float(np.median(e[:, 0])),
             "p90_m": float(np.percentile(e[:, 0], 90)),
             "median_range_pct": float(100 * np.median(e[:, 1])),
-            "frames": len(parts),
+            "frames": len(parts) if not name.startswith("landmark") else len(e),
         }
     sim.close()
     return res
@@ -129,14 +193,17 @@ def main() -> None:
     ap.add_argument("--json", type=Path)
     args = ap.parse_args()
     report = {}
-    print(
-        f"{'world':34} {'projection':24} {'median m':>9} {'p90 m':>7} {'range %':>8} {'frames':>7}"
-    )
     for world, elev in WORLDS.items():
         report[world] = run(world, elev, args.steps)
-        for name, r in report[world].items():
-            print(f"{world:34} {name:24} {r['median_m']:9.3f} {r['p90_m']:7.3f} "
-                  f"{r['median_range_pct']:8.1f} {r['frames']:7d}")  # fmt: skip
+    for what, count in (("ground pixels", "frames"), ("landmark sightings", "blobs")):
+        print(f"\n{what}\n{'world':42} {'projection':34} {'median m':>9} {'p90 m':>7} "
+              f"{'range %':>8} {count:>7}")  # fmt: skip
+        for world, rows in report.items():
+            for name, r in rows.items():
+                if name.startswith("landmark ") != (what == "landmark sightings"):
+                    continue
+                print(f"{world:42} {name.removeprefix('landmark '):34} {r['median_m']:9.3f} "
+                      f"{r['p90_m']:7.3f} {r['median_range_pct']:8.1f} {r['frames']:7d}")  # fmt: skip
     if args.json:
         args.json.write_text(json.dumps(report, indent=1), encoding="utf-8")
 

@@ -7,7 +7,8 @@ slope ahead differs from the slope under the car. ``AttitudeProjector`` takes th
 and pitch (attitude against gravity) and a ground-plane estimate (the roll and pitch of the
 ground ahead, against gravity) and returns where the ray meets that plane, in horizontal
 coordinates of the heading frame (x forward, y left, origin under the rear axle), which is
-what a planar map and the GNSS frame measure.
+what a planar map and the GNSS frame measure. ``AimedCamera`` is the same projection behind
+the ``Camera`` interface, for code that takes a camera (the landmark sightings).
 
 Ground-plane estimates, from the same IMU stream (``GroundPlane``):
 - ``level``: the ground ahead is level (right on flat worlds, wrong by the slope on hills);
@@ -25,7 +26,7 @@ import numpy as np
 
 from adverbnav.geometry.camera import Camera
 
-__all__ = ["AttitudeProjector", "GroundPlane", "level_from_body"]
+__all__ = ["AimedCamera", "AttitudeProjector", "GroundPlane", "level_from_body"]
 
 
 def level_from_body(roll: float, pitch: float) -> np.ndarray:
@@ -122,3 +123,34 @@ class AttitudeProjector:
         proj = cam[front] @ self.camera.K.T
         out[front] = proj[:, :2] / proj[:, 2:3]
         return out
+
+
+class AimedCamera(Camera):
+    """``camera`` as the IMU puts it: a body at ``roll``/``pitch`` over a ground plane with unit
+    ``normal`` (heading frame; None: level), so that ``pixel_to_ground`` and ``ground_to_pixel``
+    are ``AttitudeProjector``'s and ``rays``/``position`` are in the heading-aligned level
+    frame (a landmark placed by its top edge then rises from level ground)."""
+
+    def __init__(
+        self, camera: Camera, roll: float, pitch: float, normal: np.ndarray | None = None
+    ) -> None:
+        super().__init__(camera.config)
+        self.base = camera
+        self.roll, self.pitch = float(roll), float(pitch)
+        self.normal = None if normal is None else np.asarray(normal, dtype=float)
+        R = level_from_body(self.roll, self.pitch)
+        self.R_vc = R @ camera.R_vc
+        self.R_cv = self.R_vc.T
+        self.position = R @ camera.position
+
+    def pixel_to_ground(self, u: np.ndarray | float, v: np.ndarray | float) -> np.ndarray:
+        """Horizontal heading-frame points (N, 2) where the pixels' rays meet the ground plane."""
+        return AttitudeProjector(self.base).pixel_to_ground(
+            u, v, self.roll, self.pitch, self.normal
+        )
+
+    def ground_to_pixel(self, points: np.ndarray) -> np.ndarray:
+        """Pixels (N, 2) of horizontal heading-frame points (N, 2) on the ground plane."""
+        return AttitudeProjector(self.base).ground_to_pixel(
+            points, self.roll, self.pitch, self.normal
+        )

@@ -28,7 +28,7 @@ from adverbnav.control.mhe import Mhe, MheSettings
 from adverbnav.control.mpc import Mpc, MpcSettings
 from adverbnav.control.vehicle import NU, Vehicle
 from adverbnav.errors import reraise_interrupt
-from adverbnav.geometry.attitude import GroundPlane
+from adverbnav.geometry.attitude import AimedCamera, GroundPlane
 from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.messages import Command, EventKind, Measurement, NavEvent, NavStep, Status
 from adverbnav.navigator import goal, speed
@@ -364,9 +364,9 @@ class Navigator:
             self._state = self.vehicle.step(self._state, self._u, self._theta, self.settings.dt)
 
     def _aim_grid(self, measurements: list[Measurement]) -> None:
-        """Feed the IMU attitudes to the ground-plane estimate and re-aim the grid with the
-        newest one (the body pitches on its springs; the flat projection takes that for
-        distance)."""
+        """Feed the IMU attitudes to the ground-plane estimate and re-aim the grid and the
+        landmark sightings with the newest one (the body pitches on its springs; the flat
+        projection takes that for distance)."""
         if not self.settings.attitude_projection:
             return
         yaw = float(self._state[2])
@@ -376,7 +376,11 @@ class Navigator:
                 self._ground.update(m.t, m.roll, m.pitch, yaw)
                 latest = m
         if latest is not None:
-            self.grid.set_attitude(latest.roll, latest.pitch, self._ground.normal(yaw))
+            normal = self._ground.normal(yaw)
+            self.grid.set_attitude(latest.roll, latest.pitch, normal)
+            aimed = AimedCamera(self.camera, latest.roll, latest.pitch, normal)
+            for tracker in (self.landmarks, *self._later.values()):
+                tracker.camera = aimed
             self._attitude_seen = True
 
     # ------------------------------------------------------------------ legs

@@ -86,3 +86,61 @@ def test_ground_to_pixel_inverts_pixel_to_ground_and_the_grid_can_be_re_aimed() 
     np.testing.assert_allclose(grid._mapx, flat[0], atol=1e-3)
     np.testing.assert_allclose(grid._mapy, flat[1], atol=1e-3)
     np.testing.assert_array_equal(grid.visible, flat[2])
+
+
+@pytest.mark.parametrize("pitch_deg", [3.0, -3.0])
+def test_a_landmark_sighted_by_a_pitched_camera_is_placed_by_the_aimed_camera(pitch_deg) -> None:
+    """A body pitched 3 deg nose down (braking) or up (accelerating) on level ground: the true
+    camera (built independently from a re-mounted calibration) looks 3 deg lower or higher. The flat projection puts a
+    landmark 8 m ahead beyond the horizon or at a third of its distance; the camera aimed by
+    the IMU's pitch puts it where it stands."""
+    from dataclasses import replace
+
+    from adverbnav.geometry.attitude import AimedCamera
+    from adverbnav.perception.landmarks import find_blob
+
+    calibrated = Camera(Camera().config.resized(1280, 960))
+    # the body turns about the rear axle: the optical centre moves with it
+    forward, _, height = level_from_body(0.0, math.radians(pitch_deg)) @ calibrated.position
+    true = Camera(
+        replace(calibrated.config, pitch_deg=calibrated.config.pitch_deg + pitch_deg,
+                forward_m=float(forward), height_m=float(height))
+    )  # fmt: skip
+    base = np.array([8.0, 1.0])  # the landmark's bottom edge, vehicle frame (m)
+    u, v = true.ground_to_pixel(base)[0]
+    class_map = np.zeros((960, 1280), np.uint8)
+    bottom = int(round(v - 0.5))
+    class_map[bottom - 80 : bottom + 1, int(u) - 30 : int(u) + 31] = 3
+    aimed_camera = AimedCamera(calibrated, 0.0, math.radians(pitch_deg))
+    flat = find_blob(class_map, 3, calibrated)
+    aimed = find_blob(class_map, 3, aimed_camera)
+    if pitch_deg > 0:
+        assert flat.distance_m > 20.0  # nose down: the base looks farther (here: no ground)
+    else:
+        assert flat.distance_m < 4.0  # nose up: the base looks nearer
+    assert np.hypot(*(np.array(aimed.ground) - base)) < 0.25
+    assert aimed.distance_m == pytest.approx(np.hypot(*base), abs=0.25)
+
+
+def test_the_aimed_camera_is_the_projector_behind_the_camera_interface() -> None:
+    from adverbnav.geometry.attitude import AimedCamera
+
+    cam = Camera()
+    u, v = _pixels(cam)
+    roll, pitch = 0.05, -0.1
+    normal = level_from_body(0.02, -0.08)[:, 2]
+    aimed = AimedCamera(cam, roll, pitch, normal)
+    proj = AttitudeProjector(cam)
+    got = aimed.pixel_to_ground(u, v)
+    np.testing.assert_allclose(got, proj.pixel_to_ground(u, v, roll, pitch, normal))
+    ok = np.isfinite(got[:, 0])
+    np.testing.assert_allclose(
+        aimed.ground_to_pixel(got[ok]), np.column_stack([u, v])[ok], atol=1e-6
+    )
+    # its rays are the body's rays levelled, from the levelled optical centre
+    R = level_from_body(roll, pitch)
+    np.testing.assert_allclose(aimed.rays(u, v), cam.rays(u, v) @ R.T, atol=1e-12)
+    np.testing.assert_allclose(aimed.position, R @ cam.position)
+    np.testing.assert_allclose(
+        AimedCamera(cam, 0.0, 0.0).pixel_to_ground(u, v), cam.pixel_to_ground(u, v), atol=1e-9
+    )
