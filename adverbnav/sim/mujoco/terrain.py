@@ -4,7 +4,13 @@ All three come from the scenario's ``World`` (the same roads, areas and patches 
 simulator) and its ``elevation``. The texture and the material map share one grid, so the
 terrain label under any ground point is the material the texture shows there; the heightfield
 is coarser: 0.25 m per sample, or 1/320 of the world's side on worlds over 80 m (the
-software GL draws every triangle of it), and just its corners on flat ground.
+software GL draws every triangle of it), and just its corners on flat ground without a drop.
+
+The drop is carved into the heightfield: every sample at least ``sqrt(2)`` spacings inside
+the drop material sinks ``DROP_DEPTH_M``, so no heightfield cell that holds any other ground
+moves (a road between drops keeps its whole width) and the cliff stands one to two spacings
+beyond the drop's edge, where the raster world's check has already ended the run (the car's
+centre in the drop); a car that gets past it falls.
 """
 
 from __future__ import annotations
@@ -15,7 +21,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from adverbnav.sim.classes import CLASSES
+from adverbnav.sim.classes import CLASS_IDS, CLASSES
 from adverbnav.sim.elevation import height_grid
 from adverbnav.sim.textures import TEXTURE_SIZE
 from adverbnav.sim.world import RESOLUTION, World
@@ -28,6 +34,8 @@ MAX_HFIELD = 320
 """Largest side of the heightfield (samples): llvmpipe draws every triangle of it."""
 HFIELD_RES = 0.25
 """Finest heightfield spacing (m)."""
+DROP_DEPTH_M = 3.0
+"""How far the ground inside the drop sinks below its surroundings (m)."""
 
 
 @dataclass(frozen=True)
@@ -116,13 +124,31 @@ def build_ground(world: World) -> Ground:
     mx, my = int(math.ceil(sx / res)), int(math.ceil(sy / res))
     materials = world.rasterize(x0, y0, res, mx, my)
     rgb = _texture(world, materials, x0, y0, res)
-    if world.scenario.elevation.flat:
+    drop = materials == CLASS_IDS["drop"]
+    if world.scenario.elevation.flat and not drop.any():
         nx = ny = 2
     else:
         hres = max(HFIELD_RES, max(sx, sy) / MAX_HFIELD)
         nx, ny = int(math.ceil(sx / hres)) + 1, int(math.ceil(sy / hres)) + 1
-    heights = height_grid(world, np.linspace(x0, x1, nx), np.linspace(y0, y1, ny))
-    return Ground(x0, y0, sx, sy, heights.astype(np.float64), materials, res, rgb)
+    xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
+    heights = height_grid(world, xs, ys).astype(np.float64)
+    if drop.any():
+        spacing = max(sx / (nx - 1), sy / (ny - 1))
+        heights -= DROP_DEPTH_M * _deep_in_drop(drop, xs - x0, ys - y0, res, spacing)
+    return Ground(x0, y0, sx, sy, heights, materials, res, rgb)
+
+
+def _deep_in_drop(
+    drop: np.ndarray, xs: np.ndarray, ys: np.ndarray, res: float, spacing: float
+) -> np.ndarray:
+    """(ny, nx) bool: heightfield samples (offsets ``xs``, ``ys`` from the grid origin, m) at
+    least ``sqrt(2) spacing`` from any ground that is not the drop (the map ``drop`` has
+    ``res`` m cells), so that sinking them tilts only cells wholly inside the drop."""
+    inside = cv2.distanceTransform(np.pad(drop, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    my, mx = drop.shape
+    c = np.clip(np.floor(xs / res).astype(int), 0, mx - 1)
+    r = np.clip(np.floor(ys / res).astype(int), 0, my - 1)
+    return inside[np.ix_(r, c)] * res >= math.sqrt(2.0) * spacing + res
 
 
 def _texture(world: World, mat: np.ndarray, x0: float, y0: float, res: float) -> np.ndarray:

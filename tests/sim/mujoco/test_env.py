@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -166,3 +167,61 @@ def test_collision_and_misuse() -> None:
     assert "rock" in events[-1].cause
     with pytest.raises(RuntimeError, match="over"):
         sim.step([0.0, 0.0])
+
+
+def _cliff_scenario():
+    """A road whose rounded end meets a drop (x >= 12 m), beside grass."""
+    return parse_scenario(
+        {
+            "name": "mj_cliff",
+            "bounds": [-10.0, -15.0, 30.0, 15.0],
+            "background": {"material": "grass"},
+            "areas": [{"material": "drop", "polygon": [[12, -15], [30, -15], [30, 15], [12, 15]]}],
+            "roads": [
+                {
+                    "id": "r",
+                    "material": "asphalt road",
+                    "width_m": 4.0,
+                    "start": [-5.0, 0.0, 0.0],
+                    "segments": [{"straight": 15.0}],
+                }
+            ],  # fmt: skip
+            "start": {"at": [0.0, 0.0]},
+            "time_limit_s": 60,
+        }
+    )
+
+
+def test_the_drop_is_a_cliff_and_driving_into_it_ends_the_run() -> None:
+    from adverbnav.sim.elevation import height_grid
+    from adverbnav.sim.mujoco.terrain import DROP_DEPTH_M
+
+    sim = _sim(_cliff_scenario())
+    ground = sim.scene.ground
+    # a cliff: full depth a metre past the edge, the ground before it untouched
+    assert float(ground.height_at(13.0, 0.0)) == pytest.approx(-DROP_DEPTH_M, abs=1e-6)
+    assert float(ground.height_at(11.9, 0.0)) == 0.0 and float(ground.height_at(12.0, 5.0)) == 0.0
+    s, _ = _drive(sim, [[1.5, 0.0]] * 100)
+    ev = [e for e in sim.events if e.terminal]
+    assert ev and ev[-1].kind == "off_traversable" and "drop" in ev[-1].cause, ev
+    assert 11.8 < ev[-1].position[0] < 12.3  # the centre at the edge, before the cliff
+    # a car set down in the drop rests at its bottom (the physics has the cliff too)
+    sim.view(16.0, 0.0, 0.0, 0.5)
+    assert sim.data.qpos[sim.scene.ids["free_q"] + 2] < -DROP_DEPTH_M + 0.3
+    # no heightfield cell that holds other ground moves, on the mountain road between drops
+    from adverbnav.sim.mujoco.terrain import build_ground
+    from adverbnav.sim.world import World, load_scenario
+
+    world = World(load_scenario("paper_study2"))
+    carved = build_ground(world)
+    ny, nx = carved.heights.shape
+    xs = np.linspace(carved.x0, carved.x0 + carved.size_x, nx)
+    ys = np.linspace(carved.y0, carved.y0 + carved.size_y, ny)
+    flat = replace(carved, heights=height_grid(world, xs, ys).astype(np.float64))
+    drop = carved.materials == CLASS_IDS["drop"]
+    rows, cols = np.nonzero(~drop)
+    pick = np.random.default_rng(0).choice(len(rows), 50_000, replace=False)
+    px = carved.x0 + (cols[pick] + 0.5) * carved.res
+    py = carved.y0 + (rows[pick] + 0.5) * carved.res
+    np.testing.assert_allclose(carved.height_at(px, py), flat.height_at(px, py), atol=1e-9)
+    assert (carved.heights < flat.heights - 1.0).sum() > 1000  # and the drops are carved
