@@ -1,12 +1,15 @@
 """Perception transfer: lseg-mini's terrain mIoU on MuJoCo frames beside raster frames.
 
-    python benchmarks/mujoco_perception.py [--n 120] [--seed 1000] [--frames-per-world 12] [--json F]
+    python benchmarks/mujoco_perception.py [--n 120] [--seed 1000] [--frames-per-world 12]
+        [--weights FILE.onnx] [--json F]
 
 Both worlds' frames come from random worlds of the same seed (the MuJoCo ones with random
 hills, so the ground tilts), scored with ``benchmarks/perception.py``'s ``terrain_miou`` (10
 terrain materials by their trained names + ``other``, argmax). Beside the model, a trivial
 baseline: every pixel called the most common terrain material of the frames. Road/other
-Dice comes from ``adverbnav eval-seg --dataset mujoco:N`` (docs/mujoco.md).
+Dice comes from ``adverbnav eval-seg --dataset mujoco:N`` (docs/mujoco.md). ``--weights``
+scores another lseg-mini file (e.g. one trained with ``--data mujoco:N``) instead of the
+shipped one.
 """
 
 from __future__ import annotations
@@ -48,6 +51,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=120)
     ap.add_argument("--seed", type=int, default=1000)
     ap.add_argument("--frames-per-world", type=int, default=12)
+    ap.add_argument("--weights", type=Path, help="lseg-mini ONNX file (default: the shipped one)")
     ap.add_argument("--json", type=Path)
     args = ap.parse_args()
     bench = _perception_module()
@@ -56,7 +60,7 @@ def main() -> None:
     from adverbnav.sim.mujoco.dataset import MujocoDatasetConfig
     from adverbnav.sim.mujoco.dataset import generate_frames as mujoco_frames
 
-    seg = LSegMini(LSegMiniSettings(weights=bench.DEFAULT_WEIGHTS))
+    seg = LSegMini(LSegMiniSettings(weights=args.weights or bench.DEFAULT_WEIGHTS))
     base = DatasetConfig(frames_per_world=args.frames_per_world)
     worlds = {
         "raster": lambda: list(raster_frames(args.n, args.seed, (320, 240), base)),

@@ -10,6 +10,7 @@ The scenario key ``elevation`` (optional; flat when absent, so older scenarios l
                 hillside: {side: left, slope_deg: 25, width_m: 30}}] # terrain beside it climbs / falls
       bumps:  [{along: {road: main, s_m: 30}, height_m: 0.08, length_m: 0.8}]       # cosine hump
       ramps:  [{along: {road: main, s_m: 50}, height_m: 0.3, length_m: 3, flat_m: 4}] # up, top, down
+      drop_depth_m: 3                                               # MuJoCo: the drop as a cliff
 
 Heights are metres above z = 0 at each world point; a road feature acts within its road's
 width plus ``blend_m`` and fades out beyond it, and a hillside keeps the road bed itself level
@@ -94,6 +95,9 @@ class Elevation(_Spec):
     roads: list[RoadProfile] = []
     bumps: list[Bump] = []
     ramps: list[Bump] = []
+    drop_depth_m: float = Field(default=0.0, ge=0.0, le=50.0)
+    """How deep the MuJoCo world carves the drop material into its heightfield (m; 0: the drop
+    is painted on the ground, as the raster world shows it). Not a slope: ``flat`` ignores it."""
 
     @property
     def flat(self) -> bool:

@@ -4,13 +4,14 @@ All three come from the scenario's ``World`` (the same roads, areas and patches 
 simulator) and its ``elevation``. The texture and the material map share one grid, so the
 terrain label under any ground point is the material the texture shows there; the heightfield
 is coarser: 0.25 m per sample, or 1/320 of the world's side on worlds over 80 m (the
-software GL draws every triangle of it), and just its corners on flat ground without a drop.
+software GL draws every triangle of it), and just its corners on flat ground without a carve.
 
-The drop is carved into the heightfield: every sample at least ``sqrt(2)`` spacings inside
-the drop material sinks ``DROP_DEPTH_M``, so no heightfield cell that holds any other ground
-moves (a road between drops keeps its whole width) and the cliff stands one to two spacings
+Where the scenario's ``elevation.drop_depth_m`` is set, the drop is carved into the
+heightfield: every sample at least ``sqrt(2)`` spacings (and one material cell) inside the
+drop material sinks that deep, so no heightfield cell that holds any other ground moves (a
+road between drops keeps its whole width) and the cliff's edge stands within two spacings
 beyond the drop's edge, where the raster world's check has already ended the run (the car's
-centre in the drop); a car that gets past it falls.
+centre in the drop); a car that gets past it falls. Unset, the drop is painted on the ground.
 """
 
 from __future__ import annotations
@@ -34,8 +35,6 @@ MAX_HFIELD = 320
 """Largest side of the heightfield (samples): llvmpipe draws every triangle of it."""
 HFIELD_RES = 0.25
 """Finest heightfield spacing (m)."""
-DROP_DEPTH_M = 3.0
-"""How far the ground inside the drop sinks below its surroundings (m)."""
 
 
 @dataclass(frozen=True)
@@ -124,17 +123,19 @@ def build_ground(world: World) -> Ground:
     mx, my = int(math.ceil(sx / res)), int(math.ceil(sy / res))
     materials = world.rasterize(x0, y0, res, mx, my)
     rgb = _texture(world, materials, x0, y0, res)
+    depth = world.scenario.elevation.drop_depth_m
     drop = materials == CLASS_IDS["drop"]
-    if world.scenario.elevation.flat and not drop.any():
+    carve = depth > 0.0 and bool(drop.any())
+    if world.scenario.elevation.flat and not carve:
         nx = ny = 2
     else:
         hres = max(HFIELD_RES, max(sx, sy) / MAX_HFIELD)
         nx, ny = int(math.ceil(sx / hres)) + 1, int(math.ceil(sy / hres)) + 1
     xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
     heights = height_grid(world, xs, ys).astype(np.float64)
-    if drop.any():
+    if carve:
         spacing = max(sx / (nx - 1), sy / (ny - 1))
-        heights -= DROP_DEPTH_M * _deep_in_drop(drop, xs - x0, ys - y0, res, spacing)
+        heights -= depth * _deep_in_drop(drop, xs - x0, ys - y0, res, spacing)
     return Ground(x0, y0, sx, sy, heights, materials, res, rgb)
 
 

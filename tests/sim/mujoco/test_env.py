@@ -188,18 +188,22 @@ def _cliff_scenario():
             ],  # fmt: skip
             "start": {"at": [0.0, 0.0]},
             "time_limit_s": 60,
+            "elevation": {"drop_depth_m": DEPTH},
         }
     )
 
 
+DEPTH = 3.0
+"""How deep the test worlds carve their drop (m)."""
+
+
 def test_the_drop_is_a_cliff_and_driving_into_it_ends_the_run() -> None:
     from adverbnav.sim.elevation import height_grid
-    from adverbnav.sim.mujoco.terrain import DROP_DEPTH_M
 
     sim = _sim(_cliff_scenario())
     ground = sim.scene.ground
     # a cliff: full depth a metre past the edge, the ground before it untouched
-    assert float(ground.height_at(13.0, 0.0)) == pytest.approx(-DROP_DEPTH_M, abs=1e-6)
+    assert float(ground.height_at(13.0, 0.0)) == pytest.approx(-DEPTH, abs=1e-6)
     assert float(ground.height_at(11.9, 0.0)) == 0.0 and float(ground.height_at(12.0, 5.0)) == 0.0
     s, _ = _drive(sim, [[1.5, 0.0]] * 100)
     ev = [e for e in sim.events if e.terminal]
@@ -207,12 +211,17 @@ def test_the_drop_is_a_cliff_and_driving_into_it_ends_the_run() -> None:
     assert 11.8 < ev[-1].position[0] < 12.3  # the centre at the edge, before the cliff
     # a car set down in the drop rests at its bottom (the physics has the cliff too)
     sim.view(16.0, 0.0, 0.0, 0.5)
-    assert sim.data.qpos[sim.scene.ids["free_q"] + 2] < -DROP_DEPTH_M + 0.3
+    assert sim.data.qpos[sim.scene.ids["free_q"] + 2] < -DEPTH + 0.3
     # no heightfield cell that holds other ground moves, on the mountain road between drops
     from adverbnav.sim.mujoco.terrain import build_ground
     from adverbnav.sim.world import World, load_scenario
 
-    world = World(load_scenario("paper_study2"))
+    plain = load_scenario("paper_study2")
+    assert build_ground(World(plain)).heights.shape == (2, 2)  # unset: the drop is painted
+    sc = plain.model_copy(
+        update={"elevation": plain.elevation.model_copy(update={"drop_depth_m": DEPTH})}
+    )
+    world = World(sc)
     carved = build_ground(world)
     ny, nx = carved.heights.shape
     xs = np.linspace(carved.x0, carved.x0 + carved.size_x, nx)
