@@ -35,7 +35,7 @@ def test_mujoco_source_gives_the_eval_frames_at_the_input_size() -> None:
     assert part.images.shape == (2, 120, 160, 3) and part.labels.shape == (2, 120, 160)
     assert part.class_names == {int(k): str(v) for k, v in CLASSES.items()}
     assert part.negatives["terrain"] and "road" in part.groups
-    # the same seeded frames as ``eval-seg --dataset mujoco:2 --seed 5``, shrunk
+    # the first frames of ``eval-seg --dataset mujoco:2 --seed 5`` (one world), shrunk
     for k, frame in enumerate(generate_frames(2, 5)):
         image, labels = _shrink(frame.image, frame.labels)
         np.testing.assert_array_equal(part.labels[k], labels)
