@@ -30,12 +30,12 @@ from adverbnav.perception.lseg_mini import INPUT_HEIGHT, INPUT_WIDTH
 
 __all__ = [
     "SHARD_WORLDS",
+    "SIM_WORLDS",
     "VARIED_VIEWS",
     "VIEWS",
     "DatasetFrames",
     "FrameSet",
     "FrameSource",
-    "SIM_WORLDS",
     "SimFrames",
     "data_parts",
     "dataset_config",
