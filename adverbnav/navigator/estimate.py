@@ -7,8 +7,8 @@ and the failure is reported, so a bad solve never stops the car by itself. The f
 measurement with a position and heading starts the state (else the origin).
 
 The IMU attitudes, where the measurements carry them, feed a low-passed estimate of the ground
-plane, and the bird's-eye grid is re-aimed with the newest attitude over it (the body pitches
-on its springs; the flat projection would take that for distance).
+plane, and the bird's-eye grid and the landmark sightings are re-aimed with the newest attitude
+over it (the body pitches on its springs; the flat projection would take that for distance).
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ import numpy as np
 
 from adverbnav.control.mhe import Mhe
 from adverbnav.control.vehicle import Vehicle
-from adverbnav.geometry.attitude import GroundPlane
-from adverbnav.geometry.camera import BirdsEyeGrid
+from adverbnav.geometry.attitude import AimedCamera, GroundPlane
+from adverbnav.geometry.camera import BirdsEyeGrid, Camera
 from adverbnav.messages import Measurement
 
 __all__ = ["StateEstimate", "merge"]
@@ -62,19 +62,25 @@ class StateEstimate:
         self.state = self.vehicle.step(self.state, u, self.theta, self.dt)
         return estimate.status
 
-    def aim(self, grid: BirdsEyeGrid, measurements: list[Measurement]) -> None:
-        """Feed the IMU attitudes to the ground-plane estimate and re-aim ``grid`` with the
-        newest one (nothing where the measurements carry none, or ``attitude`` is off)."""
+    def aim(
+        self, grid: BirdsEyeGrid, camera: Camera, measurements: list[Measurement]
+    ) -> AimedCamera | None:
+        """Feed the IMU attitudes to the ground-plane estimate, re-aim ``grid`` with the newest
+        one and return ``camera`` aimed the same way, for the landmark sightings (None where
+        the measurements carry no attitude, or ``attitude`` is off)."""
         if not self.attitude:
-            return
+            return None
         yaw = float(self.state[2])
         latest = None
         for m in measurements:
             if m.roll is not None and m.pitch is not None:
                 self._ground.update(m.t, m.roll, m.pitch, yaw)
                 latest = m
-        if latest is not None:
-            grid.set_attitude(latest.roll, latest.pitch, self._ground.normal(yaw))
+        if latest is None:
+            return None
+        normal = self._ground.normal(yaw)
+        grid.set_attitude(latest.roll, latest.pitch, normal)
+        return AimedCamera(camera, latest.roll, latest.pitch, normal)
 
 
 def merge(measurements: list[Measurement], t: float) -> Measurement:

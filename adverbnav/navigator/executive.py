@@ -144,7 +144,10 @@ class Navigator:
         failure = self.estimate.update(measurements, self._u, t)
         if failure is not None:
             events.append(NavEvent(t, EventKind.ESTIMATOR_FAILURE, failure, self.leg_index))
-        self.estimate.aim(self.grid, measurements)
+        aimed = self.estimate.aim(self.grid, self.camera, measurements)
+        if aimed is not None:
+            for tracker in (self.landmarks, *self.later.trackers.values()):
+                tracker.camera = aimed
         timings["mhe"] = _ms(clock)
         state = self.estimate.state
         self._odometer += abs(float(state[3])) * self.settings.dt

@@ -4,7 +4,14 @@ All three come from the scenario's ``World`` (the same roads, areas and patches 
 simulator) and its ``elevation``. The texture and the material map share one grid, so the
 terrain label under any ground point is the material the texture shows there; the heightfield
 is coarser: 0.25 m per sample, or 1/320 of the world's side on worlds over 80 m (the
-software GL draws every triangle of it), and just its corners on flat ground.
+software GL draws every triangle of it), and just its corners on flat ground without a carve.
+
+Where the scenario's ``elevation.drop_depth_m`` is set, the drop is carved into the
+heightfield: every sample at least ``sqrt(2)`` spacings (and one material cell) inside the
+drop material sinks that deep, so no heightfield cell that holds any other ground moves (a
+road between drops keeps its whole width) and the cliff's edge stands within two spacings
+beyond the drop's edge, where the raster world's check has already ended the run (the car's
+centre in the drop); a car that gets past it falls. Unset, the drop is painted on the ground.
 """
 
 from __future__ import annotations
@@ -15,7 +22,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from adverbnav.sim.classes import CLASSES
+from adverbnav.sim.classes import CLASS_IDS, CLASSES
 from adverbnav.sim.elevation import height_grid
 from adverbnav.sim.textures import TEXTURE_SIZE
 from adverbnav.sim.world import RESOLUTION, World
@@ -116,13 +123,33 @@ def build_ground(world: World) -> Ground:
     mx, my = int(math.ceil(sx / res)), int(math.ceil(sy / res))
     materials = world.rasterize(x0, y0, res, mx, my)
     rgb = _texture(world, materials, x0, y0, res)
-    if world.scenario.elevation.flat:
+    depth = world.scenario.elevation.drop_depth_m
+    drop = materials == CLASS_IDS["drop"]
+    carve = depth > 0.0 and bool(drop.any())
+    if world.scenario.elevation.flat and not carve:
         nx = ny = 2
     else:
         hres = max(HFIELD_RES, max(sx, sy) / MAX_HFIELD)
         nx, ny = int(math.ceil(sx / hres)) + 1, int(math.ceil(sy / hres)) + 1
-    heights = height_grid(world, np.linspace(x0, x1, nx), np.linspace(y0, y1, ny))
-    return Ground(x0, y0, sx, sy, heights.astype(np.float64), materials, res, rgb)
+    xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
+    heights = height_grid(world, xs, ys).astype(np.float64)
+    if carve:
+        spacing = max(sx / (nx - 1), sy / (ny - 1))
+        heights -= depth * _deep_in_drop(drop, xs - x0, ys - y0, res, spacing)
+    return Ground(x0, y0, sx, sy, heights, materials, res, rgb)
+
+
+def _deep_in_drop(
+    drop: np.ndarray, xs: np.ndarray, ys: np.ndarray, res: float, spacing: float
+) -> np.ndarray:
+    """(ny, nx) bool: heightfield samples (offsets ``xs``, ``ys`` from the grid origin, m) at
+    least ``sqrt(2) spacing`` from any ground that is not the drop (the map ``drop`` has
+    ``res`` m cells), so that sinking them tilts only cells wholly inside the drop."""
+    inside = cv2.distanceTransform(np.pad(drop, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    my, mx = drop.shape
+    c = np.clip(np.floor(xs / res).astype(int), 0, mx - 1)
+    r = np.clip(np.floor(ys / res).astype(int), 0, my - 1)
+    return inside[np.ix_(r, c)] * res >= math.sqrt(2.0) * spacing + res
 
 
 def _texture(world: World, mat: np.ndarray, x0: float, y0: float, res: float) -> np.ndarray:
