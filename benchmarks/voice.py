@@ -14,7 +14,11 @@ engine and wind noise beneath, clips placed at known times. Parts:
 The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
 result time on the stop clips is printed beside the keyword latency.
 
+``--set unseen`` runs the same parts on the held-out clips of ``tests/data/voice/unseen/``
+(other voices, rates, pitches, chatter and amendments; never tuned on).
+
     python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
+    python benchmarks/voice.py --set unseen    # the held-out set
     python benchmarks/voice.py --parts stop --minutes 2 --json out.json
 """
 
@@ -36,19 +40,20 @@ from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
 from adverbnav.voice.listener import Listener, ListenerSettings
 from adverbnav.voice.noise import car_noise, mix_at_snr
 
-DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
+VOICE_DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
+SETS = {"main": VOICE_DATA, "unseen": VOICE_DATA / "unseen"}
 DT = 0.1
 NOISE_RMS = 0.005
 
 
-def _clips(kind: str) -> list[dict]:
+def _clips(data: Path, kind: str) -> list[dict]:
     return [
-        c for c in json.loads((DATA / "manifest.json").read_text())["clips"] if c["set"] == kind
+        c for c in json.loads((data / "manifest.json").read_text())["clips"] if c["set"] == kind
     ]
 
 
-def _read(clip: dict) -> np.ndarray:
-    return sf.read(str(DATA / clip["file"]), dtype="float32")[0]
+def _read(data: Path, clip: dict) -> np.ndarray:
+    return sf.read(str(data / clip["file"]), dtype="float32")[0]
 
 
 def _stream(listener: Listener, schedule: AudioSchedule, end: float, collect: list) -> None:
@@ -61,11 +66,11 @@ def _stream(listener: Listener, schedule: AudioSchedule, end: float, collect: li
         listener.due(t1)
 
 
-def stop_part(seed: int) -> dict:
+def stop_part(data: Path, seed: int) -> dict:
     rng = np.random.default_rng(seed)
     placed, meta, t = [], [], 1.0
-    for clip in _clips("stop"):
-        speech = _read(clip)
+    for clip in _clips(data, "stop"):
+        speech = _read(data, clip)
         for noisy in (False, True):
             audio = mix_at_snr(speech, car_noise(speech.size, rng), 10.0) if noisy else speech
             placed.append(SaidClip(t, Path(clip["file"]), audio, clip["speech_end_s"]))
@@ -108,9 +113,9 @@ def stop_part(seed: int) -> dict:
     }  # fmt: skip
 
 
-def false_part(minutes: float, seed: int) -> dict:
+def false_part(data: Path, minutes: float, seed: int) -> dict:
     rng = np.random.default_rng(seed)
-    talk = [_read(c) for c in _clips("chatter")]
+    talk = [_read(data, c) for c in _clips(data, "chatter")]
     placed, t, total = [], 0.5, minutes * 60.0
     while t < total:
         speech = talk[int(rng.integers(len(talk)))]
@@ -137,15 +142,15 @@ def false_part(minutes: float, seed: int) -> dict:
     return out
 
 
-def amend_part(seed: int) -> dict:
+def amend_part(data: Path, seed: int) -> dict:
     rows = []
-    for clip in _clips("amendment"):
+    for clip in _clips(data, "amendment"):
         editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
         if clip["expect"]["kind"] == "cancel":
             editor.amend("slower")
         before = editor.history[-1][0] if clip["expect"]["kind"] == "cancel" else editor.plan
         listener = Listener(editor, ListenerSettings())
-        placed = [SaidClip(0.5, Path(clip["file"]), _read(clip), clip["speech_end_s"])]
+        placed = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
         end = 0.5 + clip["speech_end_s"]
         hits: list = []
         _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), end + 1.0, hits)
@@ -176,14 +181,17 @@ def amend_part(seed: int) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--parts", default="stop,false,amend")
+    ap.add_argument("--set", choices=sorted(SETS), default="main", help="which clips")
     ap.add_argument("--minutes", type=float, default=10.0, help="talk and noise for 'false'")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", help="write the results here")
     args = ap.parse_args()
+    data = SETS[args.set]
     parts = args.parts.split(",")
+    print(f"set: {args.set} ({data.relative_to(VOICE_DATA.parents[2])})\n")
     results: dict = {}
     if "stop" in parts:
-        r = results["stop"] = stop_part(args.seed)
+        r = results["stop"] = stop_part(data, args.seed)
         print("| stop clips | spotted | brake <= 0.3 s | median | p95 | Whisper channel median |")
         print("|---|---|---|---|---|---|")
         print(f"| {r['clips']} | {r['spotted']} | {r['within_0.3s']} ({r['share_within']:.0%}) | "
@@ -196,7 +204,7 @@ def main() -> None:
         ]
         print(f"missed or late: {', '.join(missed) or '-'}; extra hits: {r['extra_hits']}\n")
     if "false" in parts:
-        r = results["false"] = false_part(args.minutes, args.seed)
+        r = results["false"] = false_part(data, args.minutes, args.seed)
         print("| stream | minutes | false stops | words | listener time / audio time |")
         print("|---|---|---|---|---|")
         for name, row in r.items():
@@ -205,7 +213,7 @@ def main() -> None:
             )
         print()
     if "amend" in parts:
-        r = results["amend"] = amend_part(args.seed)
+        r = results["amend"] = amend_part(data, args.seed)
         print("| amendments | right | unsafe | within 2.5 s | median | max |")
         print("|---|---|---|---|---|---|")
         print(f"| {r['clips']} | {r['right']} ({r['right'] / r['clips']:.0%}) | {r['unsafe']} | "

@@ -9,13 +9,19 @@ resume, amendment, chatter), where the speech ends in the clip, and for amendmen
 careful listener would change in the plan. The chatter holds no safety word but words that
 sound near them (shop, top, hold, weight, what).
 
+``--set unseen`` writes a second, held-out set to ``tests/data/voice/unseen/`` (FLAC, its own
+manifest): other voices, variants, speaking rates and pitches, other chatter and 30 other
+amendments. It is measured, never tuned on: thresholds and rules are set on the main set.
+
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
 
-    python scripts/make_voice_audio.py
+    python scripts/make_voice_audio.py                # the main (tuning) set
+    python scripts/make_voice_audio.py --set unseen   # the held-out set
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import tempfile
@@ -115,10 +121,93 @@ CHATTER = [
 ]
 
 
-def _say(text: str, voice: str) -> np.ndarray:
+# The held-out set: (voice+variant, words per minute, pitch 0-99), none of them in VOICES.
+UNSEEN_VOICES = (
+    ("en-gb-x-rp", 160, 45),
+    ("en-gb-x-gbcwmd", 175, 50),
+    ("en-us+m4", 200, 40),
+    ("en-gb+f4", 150, 65),
+    ("en-029+Andy", 185, 50),
+    ("en-us+klatt", 170, 55),
+    ("en-gb-scotland+f1", 190, 70),
+    ("en-us-nyc+m2", 140, 35),
+)
+UNSEEN_STOPS = [("stop", i) for i in range(8)] + [
+    (w, (i * 3 + k + 1) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
+]
+UNSEEN_RESUMES = [
+    (w, (i + 3) % 8)
+    for i, w in enumerate(("carry on", "continue", "go on", "keep going", "go ahead", "resume"))
+]
+UNSEEN_AMENDMENTS = [
+    ("go slower", {"kind": "speed", "speed_max": 2.9}),
+    ("slow down a bit", {"kind": "speed", "speed_max": 2.9}),
+    ("a little slower please", {"kind": "speed", "speed_max": 2.9}),
+    ("drive at half speed", {"kind": "speed", "speed": 1.5}),
+    ("go very slowly", {"kind": "speed", "speed": 0.75}),
+    ("slowly now", {"kind": "speed", "speed": 1.5}),
+    ("go at one metre per second", {"kind": "speed", "speed": 1.0}),
+    ("a little faster", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("speed up", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("go quicker", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("take the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
+    ("switch to the gravel road", {"kind": "terrain", "terrain": "gravel road"}),
+    ("drive on the dirt road", {"kind": "terrain", "terrain": "dirt road"}),
+    ("use the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    ("stay off the grass", {"kind": "terrain", "avoid": "grass"}),
+    ("keep off the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("avoid the gravel", {"kind": "terrain", "avoid": "gravel"}),
+    ("stop at the yellow flag", {"kind": "landmark", "stop_at": "yellow flag"}),
+    ("stop when you reach the old bridge", {"kind": "landmark", "stop_at": "old bridge"}),
+    ("park by the green car", {"kind": "landmark", "stop_at": "green car"}),
+    (
+        "take the right road at the fork",
+        {"kind": "landmark", "then_terrain": "road", "turn": "right", "at": "fork"},
+    ),
+    (
+        "after the statue take the dirt road",
+        {"kind": "landmark", "then_terrain": "dirt road", "at": "statue"},
+    ),
+    (
+        "at the gate take the gravel road",
+        {"kind": "landmark", "then_terrain": "gravel road", "at": "gate"},
+    ),
+    (
+        "new plan: follow the sandy road until the blue tent",
+        {"kind": "instruction", "terrain": "sandy road", "stop_at": "blue tent"},
+    ),
+    (
+        "drive slowly on the grass until you see the tree",
+        {"kind": "instruction", "terrain": "grass", "speed": 1.5, "stop_at": "tree"},
+    ),
+    (
+        "take the asphalt road quickly until the water tower",
+        {"kind": "instruction", "terrain": "asphalt road", "speed": 3.0, "stop_at": "water tower"},
+    ),
+    ("undo that", {"kind": "cancel"}),
+    ("scratch that", {"kind": "cancel"}),
+    ("I wonder what is for dinner", {"kind": "rejected"}),
+    ("slower, no, faster", {"kind": "rejected"}),
+]
+UNSEEN_CHATTER = [
+    "The stopwatch on the shelf needs a new battery.",
+    "We ate salted fish at the little harbour cafe.",
+    "Whoever left the gate open should close it again.",
+    "The waiter brought the water in a tall glass.",
+    "He spotted the hotel on top of the hill.",
+    "My sister lost a lot of weight over the summer.",
+    "The horse wore a leather halter at the show.",
+    "Hold on to your hat when the wind picks up.",
+    "It was late in the afternoon when the post arrived.",
+    "What a lovely shade of blue for the kitchen walls.",
+]
+
+
+def _say(text: str, voice: str, wpm: int = 175, pitch: int = 50) -> np.ndarray:
     with tempfile.TemporaryDirectory() as tmp:
         wav = Path(tmp) / "clip.wav"
-        subprocess.run(["espeak-ng", "-v", voice, "-w", str(wav), text], check=True)
+        cmd = ["espeak-ng", "-v", voice, "-s", str(wpm), "-p", str(pitch), "-w", str(wav), text]
+        subprocess.run(cmd, check=True)
         samples, rate = sf.read(str(wav), dtype="float32")
     g = int(np.gcd(rate, RATE))
     return resample_poly(samples, RATE // g, rate // g).astype(np.float32)
@@ -135,37 +224,73 @@ def _trim(samples: np.ndarray) -> tuple[np.ndarray, float]:
     return clip.astype(np.float32), (last - start) / RATE
 
 
-def main() -> None:
-    OUT.mkdir(parents=True, exist_ok=True)
-    for old in OUT.glob("*.wav"):
+def _write(out: Path, jobs: list, suffix: str) -> None:
+    """Speak every job into ``out`` and write its manifest."""
+    out.mkdir(parents=True, exist_ok=True)
+    for old in out.glob(f"*{suffix}"):
         old.unlink()
     entries = []
-    jobs = (
-        [("stop", f"stop_{i:02d}", w, v, None) for i, (w, v) in enumerate(STOPS)]
-        + [("resume", f"resume_{i:02d}", w, v, None) for i, (w, v) in enumerate(RESUMES)]
-        + [
-            ("amendment", f"amend_{i:02d}", t, VOICES[i % len(VOICES)], exp)
-            for i, (t, exp) in enumerate(AMENDMENTS)
-        ]
-        + [
-            ("chatter", f"chat_{i:02d}", t, VOICES[(i * 5) % len(VOICES)], None)
-            for i, t in enumerate(CHATTER)
-        ]
-    )
-    for kind, name, text, voice, expect in jobs:
-        clip, end_s = _trim(_say(text, voice))
-        sf.write(str(OUT / f"{name}.wav"), clip, RATE, subtype="PCM_16")
+    for kind, name, text, (voice, wpm, pitch), expect in jobs:
+        clip, end_s = _trim(_say(text, voice, wpm, pitch))
+        sf.write(str(out / f"{name}{suffix}"), clip, RATE, subtype="PCM_16")
         entry = {
-            "file": f"{name}.wav",
+            "file": f"{name}{suffix}",
             "set": kind,
             "text": text,
-            "voice": voice,
+            "voice": voice if (wpm, pitch) == (175, 50) else f"{voice} s{wpm} p{pitch}",
             "speech_end_s": round(end_s, 3),
         }
         if expect is not None:
             entry["expect"] = expect
         entries.append(entry)
-    (OUT / "manifest.json").write_text(json.dumps({"clips": entries}, indent=1) + "\n")
+    (out / "manifest.json").write_text(json.dumps({"clips": entries}, indent=1) + "\n")
+
+
+def _main_jobs() -> list:
+    def v(name: str) -> tuple[str, int, int]:
+        return (name, 175, 50)
+
+    return (
+        [("stop", f"stop_{i:02d}", w, v(x), None) for i, (w, x) in enumerate(STOPS)]
+        + [("resume", f"resume_{i:02d}", w, v(x), None) for i, (w, x) in enumerate(RESUMES)]
+        + [
+            ("amendment", f"amend_{i:02d}", t, v(VOICES[i % len(VOICES)]), exp)
+            for i, (t, exp) in enumerate(AMENDMENTS)
+        ]
+        + [
+            ("chatter", f"chat_{i:02d}", t, v(VOICES[(i * 5) % len(VOICES)]), None)
+            for i, t in enumerate(CHATTER)
+        ]
+    )
+
+
+def _unseen_jobs() -> list:
+    voices = UNSEEN_VOICES
+    return (
+        [("stop", f"stop_{i:02d}", w, voices[k], None) for i, (w, k) in enumerate(UNSEEN_STOPS)]
+        + [
+            ("resume", f"resume_{i:02d}", w, voices[k], None)
+            for i, (w, k) in enumerate(UNSEEN_RESUMES)
+        ]
+        + [
+            ("amendment", f"amend_{i:02d}", t, voices[(i * 3) % 8], exp)
+            for i, (t, exp) in enumerate(UNSEEN_AMENDMENTS)
+        ]
+        + [
+            ("chatter", f"chat_{i:02d}", t, voices[(i * 5 + 2) % 8], None)
+            for i, t in enumerate(UNSEEN_CHATTER)
+        ]
+    )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--set", choices=("main", "unseen"), default="main")
+    args = ap.parse_args()
+    if args.set == "main":
+        _write(OUT, _main_jobs(), ".wav")
+    else:
+        _write(OUT / "unseen", _unseen_jobs(), ".flac")
 
 
 if __name__ == "__main__":
