@@ -56,14 +56,24 @@ def _read(data: Path, clip: dict) -> np.ndarray:
     return sf.read(str(data / clip["file"]), dtype="float32")[0]
 
 
-def _stream(listener: Listener, schedule: AudioSchedule, end: float, collect: list) -> None:
+def _stream(
+    listener: Listener,
+    schedule: AudioSchedule,
+    end: float,
+    collect: list,
+    heard: list | None = None,
+) -> None:
+    """Feed the stream up to ``end`` (s): keyword hits into ``collect``, Whisper results that
+    fall due meanwhile into ``heard``."""
     t = 0.0
     n = int(math.ceil(end / CHUNK_S))
     for i in range(n):
         t1 = (i + 1) * CHUNK_S
         collect.extend(listener.feed(schedule.chunk(t, t1), t1))
         t = t1
-        listener.due(t1)
+        due = listener.due(t1)
+        if heard is not None:
+            heard.extend(due)
 
 
 def stop_part(data: Path, seed: int) -> dict:
@@ -153,9 +163,10 @@ def amend_part(data: Path, seed: int) -> dict:
         placed = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
         end = 0.5 + clip["speech_end_s"]
         hits: list = []
-        _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), end + 1.0, hits)
+        done: list = []
+        _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), end + 1.0, hits, done)
         listener.flush(end + 1.0)
-        done = listener.due(end + 30.0)
+        done += listener.due(end + 30.0)
         listener.close()
         result = done[0] if done else None
         amendment = result.amendment if result else None
