@@ -4,8 +4,8 @@ The listener gets audio exactly as in ``run --say``: a stream of 20 ms chunks wi
 engine and wind noise beneath, clips placed at known times. Parts:
 
 - **stop**: 40 clips (20 safety words in 8 espeak-ng voices, clean and mixed with car noise at
-  10 dB SNR). Latency = end of the word -> the control step that sends the brake (the next
-  0.1 s tick after the hit plus its processing).
+  10 dB SNR). Latency = end of the word -> the brake command: the simulator substep (10 ms)
+  in which the hit, its processing included, is over, as ``run --say`` applies it.
 - **false**: ``--minutes`` of background talk without a safety word (the chatter clips in a
   seeded random order and gaps, some with noise), and as long of noise only: keyword stops.
 - **amend**: the 30 spoken amendments through Whisper and the plan editor, each against the
@@ -25,6 +25,7 @@ result time on the stop clips is printed beside the keyword latency.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import time
@@ -34,6 +35,7 @@ import numpy as np
 import soundfile as sf
 
 from adverbnav.language.rules import RulesParser
+from adverbnav.sim.plant import PlantConfig
 from adverbnav.voice.amend import PlanEditor
 from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
 from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
@@ -42,7 +44,8 @@ from adverbnav.voice.noise import car_noise, mix_at_snr
 
 VOICE_DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
 SETS = {"main": VOICE_DATA, "unseen": VOICE_DATA / "unseen"}
-DT = 0.1
+SUBSTEP = PlantConfig().substep_s
+"""A stop brakes from the simulator substep its hit is processed in (``VoiceLoop.step_sim``)."""
 NOISE_RMS = 0.005
 
 
@@ -76,7 +79,7 @@ def _stream(
             heard.extend(due)
 
 
-def stop_part(data: Path, seed: int) -> dict:
+def stop_part(data: Path, seed: int, settings: ListenerSettings | None = None) -> dict:
     rng = np.random.default_rng(seed)
     placed, meta, t = [], [], 1.0
     for clip in _clips(data, "stop"):
@@ -88,7 +91,8 @@ def stop_part(data: Path, seed: int) -> dict:
                 {"word": clip["text"], "voice": clip["voice"], "snr": 10 if noisy else None}
             )
             t += 4.0
-    listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), ListenerSettings())
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    listener = Listener(editor, settings or ListenerSettings())
     hits: list = []
     _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), t + 3.0, hits)
     listener.flush(t + 3.0)
@@ -101,7 +105,7 @@ def stop_part(data: Path, seed: int) -> dict:
         mine = [h for h in hits if clip.t <= h.t < clip.t + 3.0]
         if mine:
             ready = mine[0].t + mine[0].processing_s
-            command = math.ceil(ready / DT - 1e-9) * DT
+            command = math.ceil(ready / SUBSTEP - 1e-6) * SUBSTEP
             info = {**info, "latency_s": command - end, "spotted": mine[0].word}
         else:
             info = {**info, "latency_s": None}
@@ -123,7 +127,9 @@ def stop_part(data: Path, seed: int) -> dict:
     }  # fmt: skip
 
 
-def false_part(data: Path, minutes: float, seed: int) -> dict:
+def false_part(
+    data: Path, minutes: float, seed: int, settings: ListenerSettings | None = None
+) -> dict:
     rng = np.random.default_rng(seed)
     talk = [_read(data, c) for c in _clips(data, "chatter")]
     placed, t, total = [], 0.5, minutes * 60.0
@@ -135,8 +141,8 @@ def false_part(data: Path, minutes: float, seed: int) -> dict:
         t += speech.size / 16_000 + float(rng.uniform(0.3, 2.5))
     out = {}
     for name, clips in (("talk", placed), ("noise", [])):
-        settings = ListenerSettings(whisper=False)
-        listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), settings)
+        keywords_only = dataclasses.replace(settings or ListenerSettings(), whisper=False)
+        listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), keywords_only)
         hits: list = []
         began = time.perf_counter()
         _stream(

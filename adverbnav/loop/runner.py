@@ -132,14 +132,20 @@ def run_closed_loop(
         for _ in range(steps):
             if oracle:
                 seg.provide_truth(sim.truth.labels, names, GROUPS)
+            speed = float(recorder.rows[-1][4]) if recorder.rows else 0.0
             if voice is not None:
-                voice.before_step(nav, obs.t, float(recorder.rows[-1][4]) if recorder.rows else 0.0)
+                voice.before_step(nav, obs.t, speed)
             started = time.perf_counter()
             step = nav.step(obs.image, obs.measurements, obs.t)
             nav_ms = (time.perf_counter() - started) * 1e3
             for watcher in watchers:
                 watcher.observe(obs, step, nav)
-            obs, sim_events = sim.step(step.command.array(), config.dt)
+            if voice is not None:  # a stop heard inside the period brakes from that instant
+                obs, sim_events = voice.step_sim(
+                    sim, nav, step.command.array(), obs.t, config.dt, speed
+                )
+            else:
+                obs, sim_events = sim.step(step.command.array(), config.dt)
             recorder.record(obs, sim, step, sim_events, nav_ms, nav.plan.legs[step.leg].speed)
             bar.advance(task)
             if sim.done or nav.finished:

@@ -5,9 +5,10 @@ waits for Whisper. pocketsphinx (the en-us acoustic model and dictionary inside 
 searches for each word with its own detection threshold, from the start of a speech run (the
 listener hands over a short pre-roll) for ``search_s``. A spotted word only brakes when it was
 said as a command: alone, the speech run short (``max_command_s``) and followed by a short
-pause (``pause_s``). Keyphrase spotting on its own fires on the first word of much ordinary
-talk; the pause rule keeps sentences ("the shop on the way home") from stopping the car and
-costs about ``pause_s`` of latency.
+pause (``pause_for(word)``: that long with the VAD's probability under its ``quiet`` level).
+Keyphrase spotting on its own fires on the first word of much ordinary talk; the pause rule
+keeps sentences ("the shop on the way home") from stopping the car and costs about the
+pause of latency.
 """
 
 from __future__ import annotations
@@ -37,8 +38,15 @@ class KeywordSettings:
     """How long after a speech run starts the words are searched for (s)."""
     max_command_s: float = 0.7
     """A speech run longer than this is talk, not a command (s)."""
-    pause_s: float = 0.1
-    """Silence after the word that confirms it was said alone (s)."""
+    pause_s: float = 0.09
+    """Silence after the word that confirms it was said alone (s): three 32 ms VAD windows."""
+    word_pause_s: dict[str, float] = field(default_factory=lambda: {"whoa": 0.15})
+    """A longer pause for a word that the start of ordinary sentences sounds like: the spotter
+    hears "whoa" in "hold the ...", whose gap after "hold" lasts up to 0.14 s (s)."""
+
+    def pause_for(self, word: str) -> float:
+        """The pause that confirms ``word`` (s)."""
+        return self.word_pause_s.get(word, self.pause_s)
 
 
 def _decoder(keywords: dict[str, float]) -> Any:

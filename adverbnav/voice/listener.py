@@ -175,11 +175,12 @@ class Listener:
         word, ks = self._candidate, self.settings.keywords
         if word is None or self._speech_start is None:
             return
-        silence = self._vad.silence_s if self._vad.in_speech else ks.pause_s
+        pause = ks.pause_for(word)
+        silence = self._vad.quiet_s if self._vad.in_speech else pause
         spoken = self._t - silence - self._speech_start
         if spoken > ks.max_command_s:
             self._candidate = None
-        elif silence >= ks.pause_s:
+        elif silence >= pause - 1e-9:
             self._candidate = None
             hits.append(self._hit(word, began))
 

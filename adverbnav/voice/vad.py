@@ -35,6 +35,10 @@ class VadSettings:
     """Silence this long ends a speech run (s)."""
     min_speech_s: float = 0.15
     """Runs shorter than this are dropped as clicks (s)."""
+    quiet: float = 0.5
+    """Probability below which a window counts as a pause after a spoken command
+    (``StreamingVad.quiet_s``): car noise keeps the probability at 0.3-0.6 after a word, so
+    the ``off`` threshold would find the pause only once the noise dies down."""
 
 
 @dataclass(frozen=True)
@@ -74,6 +78,11 @@ class StreamingVad:
         """Silence since the speech run last had speech (s); 0 outside a run."""
         return self._silence_s if self.in_speech else 0.0
 
+    @property
+    def quiet_s(self) -> float:
+        """Time since the speech run last had a window at or above ``quiet`` (s); 0 outside."""
+        return self._quiet_s if self.in_speech else 0.0
+
     def reset(self) -> None:
         self._h = np.zeros((1, 1, 128), np.float32)
         self._c = np.zeros((1, 1, 128), np.float32)
@@ -83,6 +92,7 @@ class StreamingVad:
         self.in_speech = False
         self._start_t = 0.0
         self._silence_s = 0.0
+        self._quiet_s = 0.0
         self.last_prob = 0.0
 
     def _prob(self, window: np.ndarray) -> float:
@@ -105,9 +115,11 @@ class StreamingVad:
             p = self.last_prob = self._prob(window)
             if not self.in_speech and p >= s.on:
                 self.in_speech, self._start_t, self._silence_s = True, t - WINDOW / SAMPLE_RATE, 0.0
+                self._quiet_s = 0.0
                 edges.append(SpeechEdge("start", self._start_t))
             elif self.in_speech:
                 self._silence_s = self._silence_s + WINDOW / SAMPLE_RATE if p < s.off else 0.0
+                self._quiet_s = self._quiet_s + WINDOW / SAMPLE_RATE if p < s.quiet else 0.0
                 if self._silence_s >= s.min_silence_s:
                     self.in_speech = False
                     end = t - self._silence_s

@@ -23,6 +23,8 @@ def test_a_spoken_stop_holds_the_car_within_its_braking_distance(tmp_path):
     result = run_closed_loop(plan, config, tmp_path)
     stops = result.summary["voice"]["stops"]
     assert len(stops) == 1 and stops[0]["latency_s"] <= 0.3
+    ready = stops[0]["heard_t"] + stops[0]["processing_s"]
+    assert ready <= stops[0]["command_t"] < ready + 0.0101  # the substep after, not the next tick
     assert result.summary["voice"]["held_at_end"]
     rows = (result.folder / "trajectory.csv").read_text().splitlines()[1:]
     t_v_x = [(float(r.split(",")[0]), float(r.split(",")[4]), float(r.split(",")[1])) for r in rows]
