@@ -158,14 +158,14 @@ def false_part(
     return out
 
 
-def amend_part(data: Path, seed: int) -> dict:
+def amend_part(data: Path, seed: int, settings: ListenerSettings | None = None) -> dict:
     rows = []
     for clip in _clips(data, "amendment"):
         editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
         if clip["expect"]["kind"] == "cancel":
             editor.amend("slower")
         before = editor.history[-1][0] if clip["expect"]["kind"] == "cancel" else editor.plan
-        listener = Listener(editor, ListenerSettings())
+        listener = Listener(editor, settings or ListenerSettings())
         placed = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
         end = 0.5 + clip["speech_end_s"]
         hits: list = []

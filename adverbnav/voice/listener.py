@@ -6,7 +6,7 @@ a transcript with a safety word in it, or one that says nothing usable, keeps th
 
     audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
                                       --(whole run, on its end)----> Whisper worker thread
-                                                                     --> PlanEditor --> result
+                                                      --> reread --> PlanEditor --> result
 
 ``feed(chunk, t_end)`` takes audio as it arrives (``t_end``: stream time of the chunk's last
 sample, in simulated or wall seconds) and returns at once with the keyword hits; it never waits
@@ -33,6 +33,7 @@ from adverbnav.errors import AdverbnavError
 from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
 from adverbnav.voice.amend import STOP_WORDS, Amendment, PlanEditor
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
+from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
 
 __all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceEvent"]
@@ -236,7 +237,7 @@ class Listener:
         if not said:
             return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
         with self._lock:
-            amendment = self.editor.amend(text)
+            amendment = self.editor.amend(reread(text))
         if amendment.kind == "stop":
             action = "stop"
         elif amendment.kind == "resume":

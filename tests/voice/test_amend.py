@@ -9,8 +9,13 @@ from adverbnav.language.rules import RulesParser
 from adverbnav.voice.amend import PlanEditor, check_amendment
 from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
 
-MANIFEST = Path(__file__).parents[1] / "data" / "voice" / "manifest.json"
-AMENDMENTS = [c for c in json.loads(MANIFEST.read_text())["clips"] if c["set"] == "amendment"]
+DATA = Path(__file__).parents[1] / "data" / "voice"
+AMENDMENTS = [
+    c
+    for manifest in (DATA / "manifest.json", DATA / "unseen" / "manifest.json")
+    for c in json.loads(manifest.read_text())["clips"]
+    if c["set"] == "amendment"
+]
 
 
 def _editor_after_one_change() -> tuple[PlanEditor, object]:
