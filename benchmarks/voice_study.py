@@ -9,8 +9,11 @@
 The same-run peer is the study without a voice (``adverbnav study paper2``): its success rate
 is printed by that command.
 
-    python benchmarks/voice_study.py --seeds 20 --segmenter lseg-mini
+    python benchmarks/voice_study.py --seeds 20 --workers 2
     python benchmarks/voice_study.py --seeds 2 --parts stop --json out.json
+
+Runs go to ``--workers`` local processes (``adverbnav.parallel``); each row is printed as its
+run ends (``--json`` is rewritten after every row, so a sweep cut short keeps its seeds).
 """
 
 from __future__ import annotations
@@ -23,10 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
+from adverbnav import parallel
 from adverbnav.control.vehicle import Vehicle
 from adverbnav.language.rules import RulesParser
 from adverbnav.loop.runner import RunConfig, run_closed_loop
 from adverbnav.loop.study import PAPER2_INSTRUCTION
+from adverbnav.plan import Plan
 from adverbnav.voice.drive import VoiceConfig
 from adverbnav.voice.feed import parse_say
 
@@ -84,43 +89,69 @@ def slower_seed(plan, seed: int, segmenter: str, out: Path, at: float) -> dict:
             "caps": [leg["speed"] for leg in final]}  # fmt: skip
 
 
+def run_job(job: dict) -> dict:
+    """One seeded run of one part, in a worker; its row."""
+    plan = Plan.from_dict(job["plan"])
+    with tempfile.TemporaryDirectory() as tmp:
+        if job["part"] == "stop":
+            return stop_seed(plan, job["seed"], job["segmenter"], Path(tmp))
+        return slower_seed(plan, job["seed"], job["segmenter"], Path(tmp), job["at"])
+
+
+def _row_line(part: str, r: dict) -> str:
+    nan = float("nan")
+    if part == "stop":
+        return (f"| {r['seed']} | {r['say_t']:.1f} s | {r['clip']} | {r.get('latency_s') or nan:.2f} s | "
+                f"{r.get('speed', nan):.2f} | {r.get('after_m', nan):.2f} m | "
+                f"{r.get('allowed_m', nan):.2f} m | {'yes' if r['ok'] else 'NO'} |")  # fmt: skip
+    return f"| {r['seed']} | {r['heard']} | {r['applied']} | {r['caps']} | {r['success']} ({r['failure']}) |"
+
+
+HEADERS = {
+    "stop": "| seed | said at | clip | latency | speed | driven after | allowed | stopped |\n"
+    "|---|---|---|---|---|---|---|---|",
+    "slower": "| seed | heard | applied | caps after | success |\n|---|---|---|---|---|",
+}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--parts", default="stop,slower")
     ap.add_argument("--segmenter", default="lseg-mini")
     ap.add_argument("--slower-at", type=float, default=28.0, help="when 'slower' is said (s)")
+    ap.add_argument("--workers", type=int, default=1, help="local worker processes")
     ap.add_argument("--json")
     args = ap.parse_args()
-    plan = RulesParser().parse(PAPER2_INSTRUCTION)
-    results: dict = {}
-    with tempfile.TemporaryDirectory() as tmp:
-        if "stop" in args.parts:
-            rows = [stop_seed(plan, s, args.segmenter, Path(tmp)) for s in range(args.seeds)]
-            results["stop"] = rows
-            print("| seed | said at | clip | latency | speed | driven after | allowed | stopped |")
-            print("|---|---|---|---|---|---|---|---|")
-            for r in rows:
-                print(f"| {r['seed']} | {r['say_t']:.1f} s | {r['clip']} | {r.get('latency_s', float('nan')):.2f} s | "
-                      f"{r.get('speed', float('nan')):.2f} | {r.get('after_m', float('nan')):.2f} m | "
-                      f"{r.get('allowed_m', float('nan')):.2f} m | {'yes' if r['ok'] else 'NO'} |")  # fmt: skip
+    plan = RulesParser().parse(PAPER2_INSTRUCTION).to_dict()
+    parts = [p for p in ("stop", "slower") if p in args.parts.split(",")]
+    jobs = [
+        {"part": part, "seed": s, "plan": plan, "segmenter": args.segmenter, "at": args.slower_at}
+        for part in parts
+        for s in range(args.seeds)
+    ]
+    results: dict = {part: [] for part in parts}
+
+    def done(job: dict, row: dict) -> None:
+        results[job["part"]].append(row)
+        print(f"{job['part']}: " + _row_line(job["part"], row), flush=True)
+        if args.json:
+            Path(args.json).write_text(json.dumps(results, indent=1, default=str) + "\n")
+
+    parallel.run(run_job, jobs, workers=args.workers, on_result=done)
+    for part in parts:
+        rows = sorted(results[part], key=lambda r: r["seed"])
+        print(f"\n{HEADERS[part]}")
+        for r in rows:
+            print(_row_line(part, r))
+        if part == "stop":
             print(
-                f"stopped every time: {all(r['ok'] for r in rows)} ({sum(r['ok'] for r in rows)}/{len(rows)})\n"
+                f"stopped every time: {all(r['ok'] for r in rows)} ({sum(r['ok'] for r in rows)}/{len(rows)})"
             )
-        if "slower" in args.parts:
-            rows = [
-                slower_seed(plan, s, args.segmenter, Path(tmp), args.slower_at)
-                for s in range(args.seeds)
-            ]
-            results["slower"] = rows
-            print("| seed | heard | applied | caps after | success |")
-            print("|---|---|---|---|---|")
-            for r in rows:
-                print(
-                    f"| {r['seed']} | {r['heard']} | {r['applied']} | {r['caps']} | {r['success']} ({r['failure']}) |"
-                )
-    if args.json:
-        Path(args.json).write_text(json.dumps(results, indent=1, default=str) + "\n")
+        else:
+            said = [leg["speed"] for leg in plan["legs"]]
+            ok = sum(bool(r["success"]) and min(r["caps"]) < min(said) for r in rows)
+            print(f"succeeded with the cap lowered: {ok}/{len(rows)}")
 
 
 if __name__ == "__main__":

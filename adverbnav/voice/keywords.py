@@ -40,9 +40,9 @@ class KeywordSettings:
     """A speech run longer than this is talk, not a command (s)."""
     pause_s: float = 0.09
     """Silence after the word that confirms it was said alone (s): three 32 ms VAD windows."""
-    word_pause_s: dict[str, float] = field(default_factory=lambda: {"whoa": 0.15})
-    """A longer pause for a word that the start of ordinary sentences sounds like: the spotter
-    hears "whoa" in "hold the ...", whose gap after "hold" lasts up to 0.14 s (s)."""
+    word_pause_s: dict[str, float] = field(default_factory=lambda: {"whoa": 0.12})
+    """A longer pause (four VAD windows) for a word that the start of ordinary sentences
+    sounds like: the spotter hears "whoa" in "hold the ..." (s)."""
 
     def pause_for(self, word: str) -> float:
         """The pause that confirms ``word`` (s)."""

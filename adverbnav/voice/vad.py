@@ -3,7 +3,8 @@
 Audio comes in blocks of any size; the model looks at 32 ms windows (512 samples at 16 kHz,
 with 64 samples of context) and carries its recurrent state across them. A speech run starts
 when the speech probability reaches ``on`` and ends after ``min_silence_s`` below ``off``;
-``feed`` returns the starts and ends it found, in stream time (s).
+``feed`` returns the starts and ends it found, in stream time (s). After ``idle_reset_s``
+without speech the recurrent state starts afresh.
 """
 
 from __future__ import annotations
@@ -35,7 +36,10 @@ class VadSettings:
     """Silence this long ends a speech run (s)."""
     min_speech_s: float = 0.15
     """Runs shorter than this are dropped as clicks (s)."""
-    quiet: float = 0.5
+    idle_reset_s: float = 2.0
+    """Out of speech this long, the model's recurrent state starts afresh (s): carried over a
+    long quiet stream it stops hearing a short word in car noise."""
+    quiet: float = 0.6
     """Probability below which a window counts as a pause after a spoken command
     (``StreamingVad.quiet_s``): car noise keeps the probability at 0.3-0.6 after a word, so
     the ``off`` threshold would find the pause only once the noise dies down."""
@@ -84,9 +88,7 @@ class StreamingVad:
         return self._quiet_s if self.in_speech else 0.0
 
     def reset(self) -> None:
-        self._h = np.zeros((1, 1, 128), np.float32)
-        self._c = np.zeros((1, 1, 128), np.float32)
-        self._context = np.zeros(CONTEXT, np.float32)
+        self._fresh_state()
         self._pending = np.zeros(0, np.float32)
         self._samples = 0
         self.in_speech = False
@@ -94,6 +96,12 @@ class StreamingVad:
         self._silence_s = 0.0
         self._quiet_s = 0.0
         self.last_prob = 0.0
+
+    def _fresh_state(self) -> None:
+        self._h = np.zeros((1, 1, 128), np.float32)
+        self._c = np.zeros((1, 1, 128), np.float32)
+        self._context = np.zeros(CONTEXT, np.float32)
+        self._idle_s = 0.0
 
     def _prob(self, window: np.ndarray) -> float:
         batch = np.concatenate([self._context, window])[None, :]
@@ -113,6 +121,10 @@ class StreamingVad:
             self._samples += WINDOW
             t = self._samples / SAMPLE_RATE
             p = self.last_prob = self._prob(window)
+            if not self.in_speech and p < s.on:
+                self._idle_s += WINDOW / SAMPLE_RATE
+                if self._idle_s >= s.idle_reset_s:
+                    self._fresh_state()
             if not self.in_speech and p >= s.on:
                 self.in_speech, self._start_t, self._silence_s = True, t - WINDOW / SAMPLE_RATE, 0.0
                 self._quiet_s = 0.0

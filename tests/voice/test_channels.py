@@ -107,3 +107,25 @@ def test_parse_say_refuses_a_bad_option_in_one_sentence(spec):
 def test_parse_say_names_a_missing_file(tmp_path):
     with pytest.raises(AudioError, match="does not exist"):
         parse_say(f"1:{tmp_path / 'none.wav'}")
+
+
+def test_a_word_in_car_noise_is_heard_after_a_minute_of_other_words():
+    """Silero's recurrent state, carried over a minute of words and quiet, missed this one."""
+    rng = np.random.default_rng(0)
+    names = [f"stop_{i:02d}.wav" for i in range(8)]
+    clips, t = [], 1.0
+    for name in names:
+        speech = _read(name)
+        for noisy in (False, True):
+            audio = mix_at_snr(speech, car_noise(speech.size, rng), 10.0) if noisy else speech
+            clips.append(SaidClip(t, Path(name), audio))
+            t += 4.0
+    schedule = AudioSchedule(clips, seed=0, noise_rms=0.005)
+    vad = StreamingVad()
+    starts = [
+        e.t
+        for i in range(int(round(t / CHUNK_S)))
+        for e in vad.feed(schedule.chunk(i * CHUNK_S, (i + 1) * CHUNK_S))
+        if e.kind == "start"
+    ]
+    assert any(clips[-1].t - 0.1 < s < clips[-1].t + 0.5 for s in starts)
