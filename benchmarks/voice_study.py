@@ -127,9 +127,9 @@ def main() -> None:
     parts = [p for p in ("stop", "slower") if p in args.parts.split(",")]
     jobs = [
         {"part": part, "seed": s, "plan": plan, "segmenter": args.segmenter, "at": args.slower_at}
-        for part in parts
         for s in range(args.seeds)
-    ]
+        for part in parts
+    ]  # seeds interleaved, so a sweep cut short has seeds of both parts
     results: dict = {part: [] for part in parts}
 
     def done(job: dict, row: dict) -> None:
