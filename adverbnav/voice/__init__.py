@@ -2,9 +2,12 @@
 
     microphone / --say clips --chunks--> Listener --VAD--> speech runs
         --> KeywordSpotter (pocketsphinx, first part of a run) --> stop (brake now, plan kept)
-        --> Whisper (worker thread, whole run) --> PlanEditor.amend --> new plan / resume / none
+        --> Whisper (worker thread, whole run) --> reread --> PlanEditor.amend
+            --> new plan / resume / none
 
 Modules: ``noise`` (engine, wind and pink noise), ``vad`` (streaming Silero VAD), ``keywords``
-(safety-word spotting), ``amend`` (text heard while driving -> plan edits, with the safety
-check), ``listener`` (the two channels and their events), ``feed`` (clips at simulated times).
+(safety-word spotting), ``reread`` (Whisper's near misses back to amendment phrases),
+``amend`` (text heard while driving -> plan edits, with the safety check), ``listener`` (the
+two channels and their events), ``feed`` (clips at simulated times), ``drive`` (the listener
+inside a run: a stop brakes from the simulator substep it is heard in).
 """
