@@ -4,8 +4,8 @@ The listener gets audio exactly as in ``run --say``: a stream of 20 ms chunks wi
 engine and wind noise beneath, clips placed at known times. Parts:
 
 - **stop**: 40 clips (20 safety words in 8 espeak-ng voices, clean and mixed with car noise at
-  10 dB SNR). Latency = end of the word -> the control step that sends the brake (the next
-  0.1 s tick after the hit plus its processing).
+  10 dB SNR). Latency = end of the word -> the brake command: the simulator substep (10 ms)
+  in which the hit, its processing included, is over, as ``run --say`` applies it.
 - **false**: ``--minutes`` of background talk without a safety word (the chatter clips in a
   seeded random order and gaps, some with noise), and as long of noise only: keyword stops.
 - **amend**: the 30 spoken amendments through Whisper and the plan editor, each against the
@@ -14,13 +14,18 @@ engine and wind noise beneath, clips placed at known times. Parts:
 The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
 result time on the stop clips is printed beside the keyword latency.
 
+``--set unseen`` runs the same parts on the held-out clips of ``tests/data/voice/unseen/``
+(other voices, rates, pitches, chatter and amendments; never tuned on).
+
     python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
+    python benchmarks/voice.py --set unseen    # the held-out set
     python benchmarks/voice.py --parts stop --minutes 2 --json out.json
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import time
@@ -30,42 +35,55 @@ import numpy as np
 import soundfile as sf
 
 from adverbnav.language.rules import RulesParser
+from adverbnav.sim.plant import PlantConfig
 from adverbnav.voice.amend import PlanEditor
 from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
 from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
 from adverbnav.voice.listener import Listener, ListenerSettings
 from adverbnav.voice.noise import car_noise, mix_at_snr
 
-DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
-DT = 0.1
+VOICE_DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
+SETS = {"main": VOICE_DATA, "unseen": VOICE_DATA / "unseen"}
+SUBSTEP = PlantConfig().substep_s
+"""A stop brakes from the simulator substep its hit is processed in (``VoiceLoop.step_sim``)."""
 NOISE_RMS = 0.005
 
 
-def _clips(kind: str) -> list[dict]:
+def _clips(data: Path, kind: str) -> list[dict]:
     return [
-        c for c in json.loads((DATA / "manifest.json").read_text())["clips"] if c["set"] == kind
+        c for c in json.loads((data / "manifest.json").read_text())["clips"] if c["set"] == kind
     ]
 
 
-def _read(clip: dict) -> np.ndarray:
-    return sf.read(str(DATA / clip["file"]), dtype="float32")[0]
+def _read(data: Path, clip: dict) -> np.ndarray:
+    return sf.read(str(data / clip["file"]), dtype="float32")[0]
 
 
-def _stream(listener: Listener, schedule: AudioSchedule, end: float, collect: list) -> None:
+def _stream(
+    listener: Listener,
+    schedule: AudioSchedule,
+    end: float,
+    collect: list,
+    heard: list | None = None,
+) -> None:
+    """Feed the stream up to ``end`` (s): keyword hits into ``collect``, Whisper results that
+    fall due meanwhile into ``heard``."""
     t = 0.0
     n = int(math.ceil(end / CHUNK_S))
     for i in range(n):
         t1 = (i + 1) * CHUNK_S
         collect.extend(listener.feed(schedule.chunk(t, t1), t1))
         t = t1
-        listener.due(t1)
+        due = listener.due(t1)
+        if heard is not None:
+            heard.extend(due)
 
 
-def stop_part(seed: int) -> dict:
+def stop_part(data: Path, seed: int, settings: ListenerSettings | None = None) -> dict:
     rng = np.random.default_rng(seed)
     placed, meta, t = [], [], 1.0
-    for clip in _clips("stop"):
-        speech = _read(clip)
+    for clip in _clips(data, "stop"):
+        speech = _read(data, clip)
         for noisy in (False, True):
             audio = mix_at_snr(speech, car_noise(speech.size, rng), 10.0) if noisy else speech
             placed.append(SaidClip(t, Path(clip["file"]), audio, clip["speech_end_s"]))
@@ -73,7 +91,8 @@ def stop_part(seed: int) -> dict:
                 {"word": clip["text"], "voice": clip["voice"], "snr": 10 if noisy else None}
             )
             t += 4.0
-    listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), ListenerSettings())
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    listener = Listener(editor, settings or ListenerSettings())
     hits: list = []
     _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), t + 3.0, hits)
     listener.flush(t + 3.0)
@@ -86,7 +105,7 @@ def stop_part(seed: int) -> dict:
         mine = [h for h in hits if clip.t <= h.t < clip.t + 3.0]
         if mine:
             ready = mine[0].t + mine[0].processing_s
-            command = math.ceil(ready / DT - 1e-9) * DT
+            command = math.ceil(ready / SUBSTEP - 1e-6) * SUBSTEP
             info = {**info, "latency_s": command - end, "spotted": mine[0].word}
         else:
             info = {**info, "latency_s": None}
@@ -108,9 +127,11 @@ def stop_part(seed: int) -> dict:
     }  # fmt: skip
 
 
-def false_part(minutes: float, seed: int) -> dict:
+def false_part(
+    data: Path, minutes: float, seed: int, settings: ListenerSettings | None = None
+) -> dict:
     rng = np.random.default_rng(seed)
-    talk = [_read(c) for c in _clips("chatter")]
+    talk = [_read(data, c) for c in _clips(data, "chatter")]
     placed, t, total = [], 0.5, minutes * 60.0
     while t < total:
         speech = talk[int(rng.integers(len(talk)))]
@@ -120,8 +141,8 @@ def false_part(minutes: float, seed: int) -> dict:
         t += speech.size / 16_000 + float(rng.uniform(0.3, 2.5))
     out = {}
     for name, clips in (("talk", placed), ("noise", [])):
-        settings = ListenerSettings(whisper=False)
-        listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), settings)
+        keywords_only = dataclasses.replace(settings or ListenerSettings(), whisper=False)
+        listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), keywords_only)
         hits: list = []
         began = time.perf_counter()
         _stream(
@@ -137,20 +158,21 @@ def false_part(minutes: float, seed: int) -> dict:
     return out
 
 
-def amend_part(seed: int) -> dict:
+def amend_part(data: Path, seed: int, settings: ListenerSettings | None = None) -> dict:
     rows = []
-    for clip in _clips("amendment"):
+    for clip in _clips(data, "amendment"):
         editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
         if clip["expect"]["kind"] == "cancel":
             editor.amend("slower")
         before = editor.history[-1][0] if clip["expect"]["kind"] == "cancel" else editor.plan
-        listener = Listener(editor, ListenerSettings())
-        placed = [SaidClip(0.5, Path(clip["file"]), _read(clip), clip["speech_end_s"])]
+        listener = Listener(editor, settings or ListenerSettings())
+        placed = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
         end = 0.5 + clip["speech_end_s"]
         hits: list = []
-        _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), end + 1.0, hits)
+        done: list = []
+        _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), end + 1.0, hits, done)
         listener.flush(end + 1.0)
-        done = listener.due(end + 30.0)
+        done += listener.due(end + 30.0)
         listener.close()
         result = done[0] if done else None
         amendment = result.amendment if result else None
@@ -176,14 +198,17 @@ def amend_part(seed: int) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--parts", default="stop,false,amend")
+    ap.add_argument("--set", choices=sorted(SETS), default="main", help="which clips")
     ap.add_argument("--minutes", type=float, default=10.0, help="talk and noise for 'false'")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", help="write the results here")
     args = ap.parse_args()
+    data = SETS[args.set]
     parts = args.parts.split(",")
+    print(f"set: {args.set} ({data.relative_to(VOICE_DATA.parents[2])})\n")
     results: dict = {}
     if "stop" in parts:
-        r = results["stop"] = stop_part(args.seed)
+        r = results["stop"] = stop_part(data, args.seed)
         print("| stop clips | spotted | brake <= 0.3 s | median | p95 | Whisper channel median |")
         print("|---|---|---|---|---|---|")
         print(f"| {r['clips']} | {r['spotted']} | {r['within_0.3s']} ({r['share_within']:.0%}) | "
@@ -196,7 +221,7 @@ def main() -> None:
         ]
         print(f"missed or late: {', '.join(missed) or '-'}; extra hits: {r['extra_hits']}\n")
     if "false" in parts:
-        r = results["false"] = false_part(args.minutes, args.seed)
+        r = results["false"] = false_part(data, args.minutes, args.seed)
         print("| stream | minutes | false stops | words | listener time / audio time |")
         print("|---|---|---|---|---|")
         for name, row in r.items():
@@ -205,7 +230,7 @@ def main() -> None:
             )
         print()
     if "amend" in parts:
-        r = results["amend"] = amend_part(args.seed)
+        r = results["amend"] = amend_part(data, args.seed)
         print("| amendments | right | unsafe | within 2.5 s | median | max |")
         print("|---|---|---|---|---|---|")
         print(f"| {r['clips']} | {r['right']} ({r['right'] / r['clips']:.0%}) | {r['unsafe']} | "

@@ -3,7 +3,8 @@
 Audio comes in blocks of any size; the model looks at 32 ms windows (512 samples at 16 kHz,
 with 64 samples of context) and carries its recurrent state across them. A speech run starts
 when the speech probability reaches ``on`` and ends after ``min_silence_s`` below ``off``;
-``feed`` returns the starts and ends it found, in stream time (s).
+``feed`` returns the starts and ends it found, in stream time (s). After ``idle_reset_s``
+without speech the recurrent state starts afresh.
 """
 
 from __future__ import annotations
@@ -35,6 +36,13 @@ class VadSettings:
     """Silence this long ends a speech run (s)."""
     min_speech_s: float = 0.15
     """Runs shorter than this are dropped as clicks (s)."""
+    idle_reset_s: float = 2.0
+    """Out of speech this long, the model's recurrent state starts afresh (s): carried over a
+    long quiet stream it stops hearing a short word in car noise."""
+    quiet: float = 0.6
+    """Probability below which a window counts as a pause after a spoken command
+    (``StreamingVad.quiet_s``): car noise keeps the probability at 0.3-0.6 after a word, so
+    the ``off`` threshold would find the pause only once the noise dies down."""
 
 
 @dataclass(frozen=True)
@@ -74,16 +82,26 @@ class StreamingVad:
         """Silence since the speech run last had speech (s); 0 outside a run."""
         return self._silence_s if self.in_speech else 0.0
 
+    @property
+    def quiet_s(self) -> float:
+        """Time since the speech run last had a window at or above ``quiet`` (s); 0 outside."""
+        return self._quiet_s if self.in_speech else 0.0
+
     def reset(self) -> None:
-        self._h = np.zeros((1, 1, 128), np.float32)
-        self._c = np.zeros((1, 1, 128), np.float32)
-        self._context = np.zeros(CONTEXT, np.float32)
+        self._fresh_state()
         self._pending = np.zeros(0, np.float32)
         self._samples = 0
         self.in_speech = False
         self._start_t = 0.0
         self._silence_s = 0.0
+        self._quiet_s = 0.0
         self.last_prob = 0.0
+
+    def _fresh_state(self) -> None:
+        self._h = np.zeros((1, 1, 128), np.float32)
+        self._c = np.zeros((1, 1, 128), np.float32)
+        self._context = np.zeros(CONTEXT, np.float32)
+        self._idle_s = 0.0
 
     def _prob(self, window: np.ndarray) -> float:
         batch = np.concatenate([self._context, window])[None, :]
@@ -103,11 +121,17 @@ class StreamingVad:
             self._samples += WINDOW
             t = self._samples / SAMPLE_RATE
             p = self.last_prob = self._prob(window)
+            if not self.in_speech and p < s.on:
+                self._idle_s += WINDOW / SAMPLE_RATE
+                if self._idle_s >= s.idle_reset_s:
+                    self._fresh_state()
             if not self.in_speech and p >= s.on:
                 self.in_speech, self._start_t, self._silence_s = True, t - WINDOW / SAMPLE_RATE, 0.0
+                self._quiet_s = 0.0
                 edges.append(SpeechEdge("start", self._start_t))
             elif self.in_speech:
                 self._silence_s = self._silence_s + WINDOW / SAMPLE_RATE if p < s.off else 0.0
+                self._quiet_s = self._quiet_s + WINDOW / SAMPLE_RATE if p < s.quiet else 0.0
                 if self._silence_s >= s.min_silence_s:
                     self.in_speech = False
                     end = t - self._silence_s
