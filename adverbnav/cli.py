@@ -13,7 +13,7 @@ import json
 import sys
 from collections.abc import Sequence
 
-from adverbnav.errors import AdverbnavError, ConfigError
+from adverbnav.errors import AdverbnavError
 from adverbnav.inputs import (
     MAX_SEED,
     MAX_WORKERS,
@@ -62,6 +62,7 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
     from pathlib import Path
 
     from adverbnav.loop.runner import SETTLE_S, RunConfig, run_closed_loop
+    from adverbnav.voice.options import voice_config, voice_lines
 
     print(f'Instruction: "{text}"')
     print(plan.readback(), flush=True)
@@ -69,7 +70,7 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
         scenario=args.scenario, seed=args.seed, segmenter=args.segmenter, world=args.world,
         max_time_s=args.max_time, video=not args.no_video, progress=sys.stderr.isatty(),
         bag=args.bag,
-        voice=_voice_config(args),
+        voice=voice_config(args),
     )  # fmt: skip
     from adverbnav.bus.commands import open_live_view
 
@@ -98,37 +99,13 @@ def _drive(args: argparse.Namespace, text: str, plan) -> int:
             f"  leg {leg['leg']}: cap {leg['speed_cap']:.2f} m/s, top true speed {top} m/s "
             f"(from {SETTLE_S:.0f} s into the leg), {leg['time_s']:.1f} s"
         )
-    for line in _voice_lines(summary.get("voice")):
+    for line in voice_lines(summary.get("voice")):
         print(line)
     step = summary["timings"].get("navigator", {})
     if step:
         print(f"  navigator step: median {step['median_ms']:.1f} ms")
     print(f"Run folder: {result.folder}")
     return 0 if summary["success"] else 1
-
-
-def _voice_config(args: argparse.Namespace):
-    say, listen = getattr(args, "say", []), getattr(args, "listen", False)
-    if not say and not listen:
-        return None
-    if say and listen:
-        raise ConfigError("Give either --say clips or --listen, not both.")
-    from adverbnav.voice.drive import VoiceConfig
-    from adverbnav.voice.feed import parse_say
-
-    return VoiceConfig(say=tuple(parse_say(spec) for spec in say), listen=listen)
-
-
-def _voice_lines(voice: dict | None) -> list[str]:
-    if not voice:
-        return []
-    lines = []
-    for stop in voice["stops"]:
-        late = "" if stop["latency_s"] is None else f", {stop['latency_s']:.2f} s after the word"
-        lines.append(f"  voice stop ('{stop['word']}') at {stop['command_t']:.1f} s{late}")
-    for heard in voice["amendments"]:
-        lines.append(f'  heard at {heard["t"]:.1f} s: "{heard["text"]}" -> {heard["readback"]}')
-    return lines
 
 
 def _run(args: argparse.Namespace) -> int:

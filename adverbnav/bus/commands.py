@@ -78,13 +78,13 @@ def _drive(args: argparse.Namespace) -> int:
         ackermann=args.ackermann, max_time_s=args.max_time, exit_on_silence_s=args.exit_on_silence,
         camera_info_timeout_s=args.camera_info_timeout, watchdog_s=args.watchdog,
     )  # fmt: skip
-    from adverbnav.cli import _voice_config, _voice_lines
+    from adverbnav.voice.options import voice_config, voice_lines
 
-    voice = _voice_config(args)  # a bad --say is one sentence before the node starts
+    voice = voice_config(args)  # a bad --say is one sentence before the node starts
     if voice is not None and voice.listen:
-        from adverbnav.language.speech import _sounddevice
+        from adverbnav.language.microphone import open_sounddevice
 
-        _sounddevice()  # no microphone library: one sentence, before the node starts
+        open_sounddevice()  # no microphone library: one sentence, before the node starts
     plan = _plan(args)
     if plan is not None:
         print(plan.readback(), flush=True)
@@ -105,7 +105,7 @@ def _drive(args: argparse.Namespace) -> int:
     lat_text = "-" if lat is None else f"{lat:.1f} ms"
     print(f"Ended: {summary['end']} ({summary['status']}) after {summary['steps']} frames; "
           f"frame -> cmd_vel median {lat_text}")  # fmt: skip
-    for line in _voice_lines(summary.get("voice")):
+    for line in voice_lines(summary.get("voice")):
         print(line)
     print(f"Run folder: {folder}")
     return 0 if summary["end"] in ("plan ended", "sensors silent", "time limit") else 1
