@@ -144,6 +144,7 @@ def run_closed_loop(
         raise
     finally:
         bar.stop()
+        nav.close()  # the segmentation worker is idle before its segmenter closes
         if segmenter is None:
             seg.close()
         if voice is not None:

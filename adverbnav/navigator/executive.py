@@ -22,6 +22,7 @@ the Plan. It never imports the simulator.
 from __future__ import annotations
 
 import time
+from concurrent import futures
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -133,13 +134,14 @@ class Navigator:
         later = later_landmarks(self.plan, self.leg_index)
         return leg_queries(self.leg, s.hazards, s.obstacles, self._passed, self._fallback, later)
 
-    def step(self, image: np.ndarray, measurements: list[Measurement], t: float) -> NavStep:
-        """One control step on a camera frame and the measurements since the last one."""
-        timings: dict[str, float] = {}
-        events: list[NavEvent] = []
-        queries = self.queries()
-        leg_now = self.leg_index
-        segmented = self._worker.submit(self._segment, image, queries, timings)  # beside the MHE
+    def close(self) -> None:
+        """Wait for the segmentation worker and stop it (call before closing the segmenter)."""
+        self._worker.shutdown(wait=True)
+
+    def _estimate(
+        self, measurements: list[Measurement], t: float, events: list[NavEvent], timings: dict
+    ) -> None:
+        """The MHE's state and traction, the grid and the sightings aimed by the IMU."""
         clock = time.perf_counter()
         failure = self.estimate.update(measurements, self._u, t)
         if failure is not None:
@@ -149,9 +151,21 @@ class Navigator:
             for tracker in (self.landmarks, *self.later.trackers.values()):
                 tracker.camera = aimed
         timings["mhe"] = _ms(clock)
-        state = self.estimate.state
-        self._odometer += abs(float(state[3])) * self.settings.dt
-        scores, error = segmented.result()
+        self._odometer += abs(float(self.estimate.state[3])) * self.settings.dt
+
+    def step(self, image: np.ndarray, measurements: list[Measurement], t: float) -> NavStep:
+        """One control step on a camera frame and the measurements since the last one."""
+        timings: dict[str, float] = {}
+        events: list[NavEvent] = []
+        queries = self.queries()
+        leg_now = self.leg_index
+        segmented = self._worker.submit(self._segment, image, queries, timings)  # beside the MHE
+        try:
+            self._estimate(measurements, t, events, timings)
+            scores, error = segmented.result()
+        except BaseException:  # Ctrl-C: never leave the worker inside the segmenter
+            futures.wait([segmented])
+            raise
         if error is not None:
             unseen = np.full(np.asarray(image).shape[:2], -1, np.int16)  # nothing was seen
             return self._fail(error, t, queries, unseen, events, timings)
@@ -182,6 +196,7 @@ class Navigator:
             if error is not None:
                 return self._fail(error, t, queries, pooled.class_map, events, timings)
             cells = self.grid.project(scores)
+        state = self.estimate.state
         speed_now = float(state[3])
         angle, reach = self.heading.choose(cells, self.leg, queries, self._fallback, speed_now)
         note = self.turns.take_note()

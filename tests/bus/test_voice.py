@@ -71,7 +71,11 @@ def test_spoken_stop_zeroes_cmd_vel_and_the_robot_stands_until_carry_on(
     folder = _folder(tmp_path, "drive")
     summary = json.loads((folder / "summary.json").read_text())
     voice = summary["voice"]
-    (stop,) = voice["stops"]
+    stop, *spurious = voice["stops"]
+    # a keyword hit that Whisper then hears as something else is released, not kept: "half
+    # speed" under the car's noise at 2.9 m/s is sometimes spotted as a stop (docs/voice.md)
+    released = [a for a in voice["amendments"] if a["action"] == "release"]
+    assert len(spurious) <= len(released), (voice["stops"], voice["amendments"])
     assert stop["word"] == "stop" and stop["word_end"] is not None
     assert stop["command_t"] >= stop["word_end"] and stop["speed_mps"] > 1.0
     resumed = [a for a in voice["amendments"] if a["action"] == "resume"]
