@@ -216,7 +216,7 @@ class DriveNode:
                         f"{s.camera_info_timeout_s:g} s; start the camera driver or rename the "
                         "topic with --topic camera_info=/your/camera_info."
                     )
-                self._cond.wait(left)
+                self._cond.wait(min(left, 0.1))  # short: a Ctrl-C on another thread is seen
         self.pilot.camera_info(self._info)
         if self.bag is not None:
             self.bag.write(topics.camera_info, self._info, stamp_seconds(self._info.header.stamp))
