@@ -6,7 +6,8 @@ textures, most painted from photographs, in ``mods/public/public.zip`` under
 ``desert_sand_dunes_50``, ``medit_city_pavement`` ...). This reads that archive, keeps the
 colour maps (not the normal, specular or alpha maps), maps each name to one of our terrain
 materials by its words, and writes them as PNG (at most 512 px a side) to
-``OUT/<split>/<material>/`` where ``split`` is ``train`` or ``heldout`` (a stable hash of the
+``OUT/<split>/<material>/`` (with ``OUT/<split>/SOURCE.txt`` naming the source and licence,
+which the weights' metadata copies) where ``split`` is ``train`` or ``heldout`` (a stable hash of the
 name puts about ``heldout_share`` of each material aside). The files stay outside the
 repository; anything trained on them carries their licence's attribution in its metadata.
 
@@ -28,6 +29,7 @@ import numpy as np
 __all__ = ["material_of", "sort_textures"]
 
 _PREFIX = "art/textures/terrain/types/"
+SOURCE = "0 A.D. terrain textures (Wildfire Games, CC BY-SA 3.0; Debian 0ad-data)"
 _SKIP = re.compile(r"_(norm|spec|pers|alpha)\b|lava|snow|ice|glacial|cliff|wave|foam|grid|"
                    r"underwater|blackness|\b(blue|brown|gray|green|light blue)\b|bridge|cave")  # fmt: skip
 _RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
@@ -79,6 +81,8 @@ def sort_textures(archive: Path, out: Path, heldout_share: float = 0.25) -> dict
             stem = name.split(".")[0].replace(" ", "_")
             cv2.imwrite(str(folder / f"{stem}.png"), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
             counts[key] = counts.get(key, 0) + 1
+    for split in {key.split("/")[0] for key in counts}:
+        (out / split / "SOURCE.txt").write_text(SOURCE + "\n")
     return counts
 
 

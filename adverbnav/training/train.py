@@ -330,10 +330,15 @@ def texture_sources(families: Sequence[str]) -> str:
         "train": "scikit-image photographs (grass, gravel, brick; BSD-3) + procedural noise",
         "heldout": "other crops of scikit-image photographs and the Moon (BSD-3) + noise",
     }
-    return "; ".join(
-        f"{f}: {described.get(f, 'photographs in ' + f[4:] + ' (their own licence)')}"
-        for f in families
-    )
+    return "; ".join(f"{f}: {described.get(f) or _folder_source(f[4:])}" for f in families)
+
+
+def _folder_source(folder: str) -> str:
+    """A photograph folder's own ``SOURCE.txt`` (source and licence), else a plain note."""
+    source = Path(folder) / "SOURCE.txt"
+    if source.is_file():
+        return source.read_text().strip().splitlines()[0]
+    return f"photographs in {Path(folder).name} (their own licence)"
 
 
 def label_set_loss(

@@ -47,4 +47,16 @@ def test_archive_is_sorted_into_split_material_folders(tmp_path) -> None:
         "grass_01.png",
         "grass_02.png",
     ]
+    assert "CC BY-SA" in (tmp_path / "out" / "train" / "SOURCE.txt").read_text()
     assert main([str(tmp_path / "missing.zip"), str(tmp_path / "o2")]) == 2
+
+
+def test_weights_metadata_names_a_folders_source(tmp_path) -> None:
+    from adverbnav.training.train import texture_sources
+
+    (tmp_path / "photos").mkdir()
+    assert "their own licence" in texture_sources([f"dir:{tmp_path / 'photos'}"])
+    (tmp_path / "photos" / "SOURCE.txt").write_text("Someone's photos, CC0\n")
+    assert texture_sources(["train", f"dir:{tmp_path / 'photos'}"]).endswith(
+        "Someone's photos, CC0"
+    )
