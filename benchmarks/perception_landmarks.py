@@ -35,13 +35,16 @@ MIN_SCORES = (0.0, 0.55, 0.65, 0.75)
 
 
 def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
-    """Share of the largest 8-connected blob of ``mask`` that ``truly`` covers."""
+    """Share of the largest 8-connected blob of ``mask`` (any grid) that ``truly`` covers."""
     import cv2
 
     n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
     if n < 2:
         return 0.0
     blob = labels == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    if blob.shape != truly.shape:
+        size = (truly.shape[1], truly.shape[0])
+        blob = cv2.resize(blob.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST) > 0
     return float(truly[blob].mean())
 
 

@@ -23,6 +23,7 @@ from reporting import write_json
 
 from adverbnav.eval.harness import EvalSettings, run_evaluation
 from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, LSegMini, LSegMiniSettings
+from adverbnav.perception.segmenter import frame_scores
 from adverbnav.sim.classes import CLASS_IDS, TERRAIN_MATERIALS
 from adverbnav.sim.dataset import DatasetConfig, generate_frames
 
@@ -62,7 +63,7 @@ def terrain_miou(seg: LSegMini, family: str, n: int, seed: int) -> float:
         truth = np.full(frame.labels.shape, len(queries) - 1)
         for q, class_id in enumerate(ids):
             truth[frame.labels == class_id] = q
-        pred = seg.segment(frame.image, queries).argmax(0)
+        pred = frame_scores(seg.segment(frame.image, queries), *frame.labels.shape).argmax(0)
         for q in range(len(queries)):
             t, p = truth == q, pred == q
             inter[q] += (t & p).sum()

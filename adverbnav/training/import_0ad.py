@@ -32,21 +32,27 @@ _PREFIX = "art/textures/terrain/types/"
 SOURCE = "0 A.D. terrain textures (Wildfire Games, CC BY-SA 3.0; Debian 0ad-data)"
 _SKIP = re.compile(r"_(norm|spec|pers|alpha)\b|lava|snow|ice|glacial|cliff|wave|foam|grid|"
                    r"underwater|blackness|\b(blue|brown|gray|green|light blue)\b|bridge|cave")  # fmt: skip
+_MIXED = re.compile(r"(grass|lawn|meadow).*(dirt|soil)|(dirt|soil).*(grass|lawn|meadow)")
 _RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
     ("mud", re.compile(r"mud|marsh|swamp|bog")),
     ("sandy road", re.compile(r"sand|dune|beach|sahara")),
     ("gravel road", re.compile(r"gravel|pebble|shore_stones|rubble")),
     ("concrete road", re.compile(r"pavement|city_tile|paving|cobble|plaza|road")),
+    ("dirt road", re.compile(r"dirt|farmland|furrow|clay|soil|forestfloor|lakebed|riparian")),
     ("tall grass", re.compile(r"grass_field|wild|meadow|shrub|tall|steppe|savanna")),
     ("grass", re.compile(r"grass|lawn|moss|flora")),
-    ("dirt road", re.compile(r"dirt|farmland|furrow|clay|soil|forestfloor|lakebed")),
 )
 
 
 def material_of(name: str) -> str | None:
-    """Our terrain material for a 0 A.D. texture file name, or None to leave it out."""
+    """Our terrain material for a 0 A.D. texture file name, or None to leave it out.
+
+    The rules are tried in order; a name's ground word wins over its region word
+    (``savanna_dirt_a`` is dirt, not tall grass), and a name that mixes grass with dirt
+    (``grass_dirt_01``) is left out, since it is neither material.
+    """
     stem = name.lower().split(".")[0]
-    if _SKIP.search(stem):
+    if _SKIP.search(stem) or _MIXED.search(stem):
         return None
     return next((material for material, rule in _RULES if rule.search(stem)), None)
 

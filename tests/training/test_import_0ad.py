@@ -26,6 +26,11 @@ from adverbnav.training.import_0ad import main, material_of, sort_textures
         ("alpine_snow_a.dds.cached.dds", None),
         ("LavaTest01.dds.cached.dds", None),
         ("cliff_granite.dds.cached.dds", None),
+        ("savanna_dirt_rocks_a.png.cached.dds", "dirt road"),
+        ("steppe_dirt_b.png.cached.dds", "dirt road"),
+        ("savanna_grass_a.png.cached.dds", "tall grass"),
+        ("grass_dirt_02.png.cached.dds", None),
+        ("alpine_dirt_grass_50.png.cached.dds", None),
     ],
 )
 def test_names_map_to_materials(name: str, material: str | None) -> None:
