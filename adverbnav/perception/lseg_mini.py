@@ -15,10 +15,18 @@ ONNX Runtime once per frame, the text projection in numpy once per query set, an
 and softmax in a small ONNX graph of their own per frame and query set. The scores come back
 on the network's 80x60 output grid, which covers the frame (the Segmenter contract): every
 consumer that needs pixels scales them, none pays for upsampling eight score planes.
+
+Int8: beside an export ``NAME.onnx`` may lie ``NAME.int8.onnx`` (``adverbnav quantize-seg``,
+written by ``train-seg`` too): the same graph with the image encoder's convolutions in int8,
+about twice as fast on CPUs with VNNI. It records the SHA-256 of the float file it was made
+from and runs in its place only while the two match; ``lseg-mini-float`` (or ``int8=False``)
+runs the float file.
 """
 
 from __future__ import annotations
 
+import hashlib
+import logging
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,12 +42,17 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_WEIGHTS",
+    "FLOAT_SHA256_KEY",
     "INPUT_HEIGHT",
     "INPUT_WIDTH",
     "LSegMini",
     "LSegMiniSettings",
+    "file_sha256",
+    "int8_path",
     "text_cache_path",
 ]
+
+_log = logging.getLogger(__name__)
 
 WEIGHTS_DIR = Path(__file__).resolve().parent / "weights"
 DEFAULT_WEIGHTS = WEIGHTS_DIR / "lseg_mini.onnx"
@@ -51,10 +64,26 @@ INPUT_HEIGHT = 120
 """Internal input height in pixels."""
 
 
+FLOAT_SHA256_KEY = "float_sha256"
+"""Metadata key of an int8 file: the SHA-256 of the float export it was made from."""
+
+
 def text_cache_path(weights: Path) -> Path:
-    """The phrase -> MiniLM embedding cache that lives beside a weights file."""
+    """The phrase -> MiniLM embedding cache that lives beside a weights file (an int8 file
+    shares its float export's)."""
     weights = Path(weights)
-    return weights.with_name(weights.stem + ".text.json")
+    return weights.with_name(weights.stem.removesuffix(".int8") + ".text.json")
+
+
+def int8_path(weights: Path) -> Path:
+    """Where the int8 file made from the float export ``weights`` lies (``NAME.int8.onnx``)."""
+    weights = Path(weights)
+    return weights.with_name(weights.stem + ".int8.onnx")
+
+
+def file_sha256(path: Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 @dataclass(frozen=True)
@@ -72,6 +101,10 @@ class LSegMiniSettings:
     expand_synonyms: bool = True
     """Blend each query's embedding with the names it expands to in the shipped lexicon
     (:mod:`adverbnav.perception.synonyms`), to get past words MiniLM does not relate."""
+    int8: bool = True
+    """Run ``int8_path(weights)`` instead of ``weights`` when it was made from these very
+    weights (its recorded SHA-256 matches); off, or with no such file, the float file runs.
+    A ``weights`` file that is itself int8 runs as it is."""
 
 
 class LSegMini:
@@ -110,6 +143,7 @@ class LSegMini:
             from adverbnav.perception.lseg_head import Scorer, split
 
             model = onnx.load(str(weights))
+            weights, model = self._pick(weights, model)
             names = {i.name for i in model.graph.input}
             parts = split(model) if names == {"image", "text"} else None
             source = str(weights) if parts is None else parts[0]
@@ -132,6 +166,10 @@ class LSegMini:
         self._units: dict[tuple[str, ...], np.ndarray] = {}
         meta = {p.key: p.value for p in model.metadata_props}
         self.metadata: dict[str, str] = dict(meta)
+        self.weights = weights
+        """The file that runs (the int8 one when it was picked)."""
+        self.precision = "int8" if FLOAT_SHA256_KEY in meta else "float"
+        """``int8`` or ``float``: the image encoder's arithmetic."""
         self._input_hw = (
             int(meta.get("input_height", INPUT_HEIGHT)),
             int(meta.get("input_width", INPUT_WIDTH)),
@@ -142,6 +180,26 @@ class LSegMini:
         cache = load_cache_file(cache_file) if cache_file.is_file() else {}
         self._encoder = TextEncoder(cache=cache)
         self._text: dict[tuple[str, ...], np.ndarray] = {}
+
+    def _pick(self, weights: Path, model):
+        """(file, model) to run: the int8 file beside ``weights`` when the settings ask for it
+        and it was made from this very file, else ``weights`` itself."""
+        import onnx
+
+        if not self.settings.int8 or _metadata(model).get(FLOAT_SHA256_KEY):
+            return weights, model
+        candidate = int8_path(weights)
+        if not candidate.is_file():
+            return weights, model
+        quantised = onnx.load(str(candidate))
+        if _metadata(quantised).get(FLOAT_SHA256_KEY) != file_sha256(weights):
+            _log.warning(
+                "%s was not made from %s (they differ since); running the float model. "
+                "Remake it with 'adverbnav quantize-seg %s %s'.",
+                candidate, weights, weights, candidate,
+            )  # fmt: skip
+            return weights, model
+        return candidate, quantised
 
     @property
     def text_encoder(self) -> TextEncoder:
@@ -220,6 +278,10 @@ class LSegMini:
         self._session = None
 
 
+def _metadata(model) -> dict[str, str]:
+    return {p.key: p.value for p in model.metadata_props}
+
+
 def weights_info(weights: Path = DEFAULT_WEIGHTS) -> dict[str, str]:
     """The metadata stored in a weights file (training command, seed, classes...)."""
     import onnx
@@ -228,9 +290,10 @@ def weights_info(weights: Path = DEFAULT_WEIGHTS) -> dict[str, str]:
     return {p.key: p.value for p in model.metadata_props}
 
 
-def _factory(argument: str | None) -> LSegMini:
+def _factory(argument: str | None, int8: bool = True) -> LSegMini:
     weights = Path(os.path.expanduser(argument)) if argument else DEFAULT_WEIGHTS
-    return LSegMini(LSegMiniSettings(weights=weights))
+    return LSegMini(LSegMiniSettings(weights=weights, int8=int8))
 
 
 register("lseg-mini", _factory)
+register("lseg-mini-float", lambda argument: _factory(argument, int8=False))

@@ -4,5 +4,6 @@ sources.py   where frames come from: the simulator, a folder, a real data set (o
 labels.py    each image's label set and per-pixel targets
 network.py   the network and its ONNX export
 train.py     the training loop (``adverbnav train-seg``)
-commands.py  the ``train-seg`` subcommand
+quantize.py  the int8 file of an export (``adverbnav quantize-seg``; train-seg writes it too)
+commands.py  the ``train-seg`` and ``quantize-seg`` subcommands
 """

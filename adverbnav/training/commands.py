@@ -1,4 +1,5 @@
-"""Subcommands of training: ``train-seg`` (train and export ``lseg-mini``)."""
+"""Subcommands of training: ``train-seg`` (train and export ``lseg-mini``) and
+``quantize-seg`` (its int8 file)."""
 
 from __future__ import annotations
 
@@ -53,6 +54,8 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--workers", str(args.workers)]
     if args.executor != "local":
         line += ["--executor", args.executor]
+    if args.no_int8:
+        line.append("--no-int8")
     return line
 
 
@@ -104,12 +107,38 @@ def _train_seg(args: argparse.Namespace) -> int:
         context=args.context,
         render_workers=args.workers,
         executor=args.executor,
+        int8=not args.no_int8,
     )
     result = train(Path(args.out), settings, command=_command_line(args))
     print(
         f"{result.weights} ({result.parameters} parameters, {result.steps} steps, "
         f"{result.seconds / 60:.1f} min, final loss {result.final_loss:.3f})"
     )
+    if result.int8 is not None:
+        print(f"{result.int8} (int8)")
+    return 0
+
+
+def _quantize_seg(args: argparse.Namespace) -> int:
+    import shlex
+    from pathlib import Path
+
+    from adverbnav.perception.lseg_mini import int8_path
+    from adverbnav.training.quantize import calibration_images, quantize_seg
+
+    source = Path(args.weights).expanduser()
+    if not source.is_file():
+        raise ConfigError(f"The weights '{source}' do not exist; give a train-seg .onnx file.")
+    out = Path(args.out).expanduser() if args.out else int8_path(source)
+    if out.suffix.lower() != ".onnx":
+        raise ConfigError(f"The output {out} must name an .onnx file, e.g. lseg_mini.int8.onnx.")
+    check_output_file(out, "OUT")
+    line = ["adverbnav", "quantize-seg", str(args.weights)]
+    line += [str(args.out)] if args.out else []
+    line += ["--frames", str(args.frames), "--seed", str(args.seed)]
+    images = calibration_images(args.frames, args.seed)
+    quantize_seg(source, out, images, f"{shlex.join(line)} (simulator frames)")
+    print(f"{out} (int8, calibrated on {len(images)} simulator frames)")
     return 0
 
 
@@ -195,4 +224,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     cmd.add_argument(
         "--context", type=int, default=0, help="extra dilated context blocks (default 0)"
     )
+    cmd.add_argument(
+        "--no-int8",
+        action="store_true",
+        help="do not also write NAME.int8.onnx (the int8 file lseg-mini runs in its place)",
+    )
     cmd.set_defaults(func=_train_seg)
+
+    quant = sub.add_parser(
+        "quantize-seg",
+        help="write the int8 file of an lseg-mini export (calibrated on simulator frames)",
+    )
+    quant.add_argument("weights", help="the float .onnx file written by train-seg")
+    quant.add_argument("out", nargs="?", help="the int8 .onnx file (default NAME.int8.onnx)")
+    quant.add_argument(
+        "--frames",
+        type=bounded_int(1, 4096),
+        default=64,
+        help="simulator frames to calibrate on (default 64)",
+    )
+    quant.add_argument("--seed", type=seed, default=7, help="seed of those frames (default 7)")
+    quant.set_defaults(func=_quantize_seg)

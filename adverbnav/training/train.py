@@ -105,6 +105,9 @@ class TrainSettings:
     """Workers rendering simulator frames (1: one seeded stream; see ``SimFrames``)."""
     executor: str = "local"
     """Where those workers run: ``local`` processes or ``ray``."""
+    int8: bool = True
+    """Also write the int8 file (``NAME.int8.onnx``, ``training.quantize``) beside the export,
+    calibrated on the training frames; ``lseg-mini`` runs it in the float file's place."""
 
 
 @dataclass(frozen=True)
@@ -123,6 +126,8 @@ class TrainResult:
     """Trainable parameters of the network."""
     losses: list[float] = field(default_factory=list)
     """Loss of every step."""
+    int8: Path | None = None
+    """The int8 file written beside the export (None with ``int8`` off)."""
 
 
 def _negative_sets(
@@ -314,10 +319,18 @@ def train(
     }
     export_onnx(net, out, metadata)
     write_text_cache(out, encoder, vocabulary)
+    int8 = None
+    if settings.int8:
+        from adverbnav.perception.lseg_mini import int8_path
+        from adverbnav.training.quantize import pick_frames, quantize_seg
+
+        made_by = f"{shlex.join(command)} (calibrated on its training frames)" if command else ""
+        int8 = quantize_seg(out, int8_path(out), pick_frames(all_images), made_by)
+        log(f"wrote {int8}")
     seconds = time.perf_counter() - start
     final = float(np.mean(losses[-100:])) if losses else float("nan")
     log(f"wrote {out} after {step} steps in {seconds:.0f} s (loss {final:.3f})")
-    return TrainResult(out, step, seconds, final, parameters, losses)
+    return TrainResult(out, step, seconds, final, parameters, losses, int8)
 
 
 def _data_specs(data: str | tuple[str, ...]) -> tuple[str, ...]:
