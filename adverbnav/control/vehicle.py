@@ -11,7 +11,9 @@ Param  theta = traction (1.0 nominal): the share of the commanded acceleration t
     steer' = steer_rate
 
 Steering is a state (its rate the input) so the MPC can limit the rate and fatrop sees the
-stage structure it needs. Discretised with one classic RK4 step of length dt.
+stage structure it needs. Discretised with one classic RK4 step of length dt. The numeric step
+(the plant's ten substeps per frame, the MHE's prediction) runs the CasADi step function's own
+instructions as Python (``control.sx_python``): the same bits, without CasADi's call overhead.
 """
 
 from __future__ import annotations
@@ -21,6 +23,8 @@ from functools import cached_property
 
 import casadi as ca
 import numpy as np
+
+from adverbnav.control.sx_python import python_function
 
 __all__ = ["INPUT_NAMES", "NU", "NX", "STATE_NAMES", "Vehicle", "VehicleParams"]
 
@@ -98,6 +102,24 @@ class Vehicle:
             ["x_next"],
         )
 
+    @cached_property
+    def _step_python(self):
+        return python_function(self.step_function)
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state.pop("_step_python", None)  # made again on demand (code built at run time)
+        return state
+
     def step(self, x: np.ndarray, u: np.ndarray, theta: float, dt: float) -> np.ndarray:
-        """Numeric RK4 step, for the plant and for tests."""
+        """Numeric RK4 step, for the plant and the MHE's prediction (``step_function``'s
+        result to the bit)."""
+        fast = self._step_python
+        if fast is not None:
+            args = [np.asarray(a, dtype=float).reshape(-1).tolist() for a in (x, u, theta, dt)]
+            if [len(a) for a in args] == [NX, NU, 1, 1]:
+                try:
+                    return np.array(fast(*args)[0])
+                except (ArithmeticError, ValueError):  # inf into sin/cos/tan: CasADi gives nan
+                    pass
         return np.asarray(self.step_function(x, u, theta, dt), dtype=float).reshape(NX)
