@@ -1,7 +1,7 @@
 """Closed-loop step time, stage by stage, at 320x240, beside the previous release.
 
     python benchmarks/loop.py [--steps 300] [--segmenter lseg-mini] [--scenario paper_study2]
-                              [--previous DIR] [--rounds 2] [--json FILE]
+                              [--previous DIR] [--rounds 2] [--also SEGMENTER] [--json FILE]
 
 Drives the paper's instruction in the scenario and times each stage of every step: the
 simulator (render + plant), segmentation, post-processing, the landmark (with its look-alike
@@ -13,6 +13,9 @@ segmenter runs on a worker thread beside the MHE, so those two stages overlap.
 Its own ``benchmarks/loop.py`` and this one then run in turn, ``--rounds`` times each, as
 subprocesses with their own code on PYTHONPATH, so both see the same machine load; the table
 holds the median of each stage over the rounds and the ratio previous / this.
+``--also SEGMENTER`` (repeatable) runs this release once more per round with that segmenter
+(e.g. ``lseg-mini-float``: the float model, to tell the int8 encoder's share from the rest),
+shown in a column of its own.
 """
 
 from __future__ import annotations
@@ -43,6 +46,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", type=Path)
     ap.add_argument("--previous", type=Path, help="checkout of the previous release")
     ap.add_argument("--rounds", type=int, default=2, help="runs of each release (--previous)")
+    ap.add_argument(
+        "--also", action="append", default=[], help="another segmenter for this release"
+    )
     args = ap.parse_args(argv)
     if args.previous is not None:
         return _compare(args)
@@ -102,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _run_release(root: Path, args: argparse.Namespace) -> dict[str, float]:
+def _run_release(root: Path, args: argparse.Namespace, segmenter: str) -> dict[str, float]:
     """One run of ``root``'s own loop benchmark in a subprocess with ``root`` on PYTHONPATH."""
     script = root / "benchmarks" / "loop.py"
     if not script.is_file():
@@ -110,7 +116,7 @@ def _run_release(root: Path, args: argparse.Namespace) -> dict[str, float]:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "result.json"
         command = [sys.executable, str(script), "--steps", str(args.steps), "--segmenter",
-                   args.segmenter, "--scenario", args.scenario, "--seed", str(args.seed),
+                   segmenter, "--scenario", args.scenario, "--seed", str(args.seed),
                    "--json", str(out)]  # fmt: skip
         env = {**os.environ, "PYTHONPATH": str(root)}
         subprocess.run(command, check=True, env=env, cwd=root, stdout=subprocess.DEVNULL)
@@ -119,25 +125,35 @@ def _run_release(root: Path, args: argparse.Namespace) -> dict[str, float]:
 
 def _compare(args: argparse.Namespace) -> int:
     here = Path(__file__).resolve().parents[1]
-    runs: dict[str, list[dict[str, float]]] = {"previous": [], "this": []}
+    releases = [("previous", args.previous.resolve(), args.segmenter)]
+    releases.append(("this", here, args.segmenter))
+    releases += [(f"this {seg}", here, seg) for seg in args.also]
+    runs: dict[str, list[dict[str, float]]] = {name: [] for name, _, _ in releases}
     for r in range(args.rounds):
-        for name, root in (("previous", args.previous.resolve()), ("this", here)):
-            runs[name].append(_run_release(root, args))
+        for name, root, segmenter in releases:
+            runs[name].append(_run_release(root, args, segmenter))
             step = runs[name][-1]["step_median_ms"]
             print(f"round {r + 1}: {name:<8} step median {step:.2f} ms", flush=True)
     keys = [k for k in runs["this"][0] if k in runs["previous"][0]]
     print(f"\nclosed-loop step, {args.scenario}, {args.segmenter}, {args.steps} steps x "
           f"{args.rounds} rounds (median of the rounds' medians)")  # fmt: skip
-    print(f"{'stage':<14}{'previous ms':>13}{'this ms':>10}{'ratio':>8}")
+    extra = [name for name, _, _ in releases[2:]]
+    head = "".join(f"{name:>26}" for name in extra)
+    print(f"{'stage':<14}{'previous ms':>13}{'this ms':>10}{'ratio':>8}{head}")
     table = {}
     for key in keys:
-        before = float(np.median([run[key] for run in runs["previous"]]))
-        after = float(np.median([run[key] for run in runs["this"]]))
+        medians = {name: float(np.median([run[key] for run in runs[name]])) for name in runs}
+        before, after = medians["previous"], medians["this"]
         table[key] = {"previous_ms": before, "this_ms": after, "ratio": before / after}
+        cells = ""
+        for name in extra:
+            table[key][f"{name}_ms"] = medians[name]
+            cells += f"{medians[name]:>17.2f} ({before / medians[name]:.1f}x)"
         print(f"{key.removesuffix('_median_ms'):<14}{before:>13.2f}{after:>10.2f}"
-              f"{before / after:>7.1f}x")  # fmt: skip
+              f"{before / after:>7.1f}x{cells}")  # fmt: skip
     ratios = [
-        p["step_median_ms"] / t["step_median_ms"] for p, t in zip(*runs.values(), strict=True)
+        p["step_median_ms"] / t["step_median_ms"]
+        for p, t in zip(runs["previous"], runs["this"], strict=True)
     ]
     print(f"\nstep ratio previous / this per round: {', '.join(f'{x:.2f}' for x in ratios)}")
     if args.json:
