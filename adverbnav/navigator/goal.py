@@ -96,34 +96,46 @@ class RayFan:
             last = first + (int(np.argmin(run)) if not run.all() else len(run))
             self.distances.append(dist[first:last])
             self.cells.append(row[first:last] * nx + col[first:last])
+        self._pack()
         hole = max(1, int(round(s.hole_m / res)))
         radius = max(1, int(round(s.clearance_m / res)))
         self._hole = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * hole + 1, 2 * hole + 1))
         self._clear = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1, 2 * radius + 1))
+
+    def _pack(self) -> None:
+        """The rays as one padded table (a ray per row, at least one False past its end), so
+        ``reaches`` looks at all of them in a few array operations."""
+        lengths = np.array([len(c) for c in self.cells], dtype=int)
+        width = int(lengths.max(initial=0)) + 1
+        column = np.arange(width)
+        self._valid = column < lengths[:, None]
+        self._cells = np.zeros((len(self.cells), width), dtype=np.intp)
+        self._dist = np.zeros((len(self.cells), width))
+        for i, (dist, cells) in enumerate(zip(self.distances, self.cells, strict=True)):
+            self._cells[i, : len(cells)] = cells
+            self._dist[i, : len(dist)] = dist
+        self._near = self._valid & (self._dist < self.settings.near_field_m)
+        self._head = column < np.maximum(1, lengths // 6)[:, None]
+        self._column = column
 
     def reaches(self, preferred: np.ndarray) -> np.ndarray:
         """How far each ray runs on preferred cells (kept clear by the car's half width).
 
         ``preferred``: bool (ny, nx), the cells where the wanted terrain wins. Holes narrower
         than a lane marking's dash are closed first; the cells under the car's hood count as
-        preferred; a ray counts only from a preferred cell in its first sixth.
+        preferred; a ray counts only from a preferred cell in its first sixth, and runs to
+        the last cell before its first non-preferred one after that.
         """
         good = preferred.astype(np.uint8)
         good = cv2.morphologyEx(good, cv2.MORPH_CLOSE, self._hole)
         good = cv2.erode(good, self._clear).ravel().astype(bool)
-        out = np.zeros(len(self.cells))
-        for i, (dist, cells) in enumerate(zip(self.distances, self.cells, strict=True)):
-            if len(cells) == 0:
-                continue
-            inside = good[cells] | (dist < self.settings.near_field_m)
-            head = inside[: max(1, len(inside) // 6)]
-            if not head.any():
-                continue
-            start = int(np.argmax(head))
-            run = inside[start:]
-            end = start + (int(np.argmin(run)) if not run.all() else len(run))
-            out[i] = dist[end - 1]
-        return out
+        inside = (good[self._cells] & self._valid) | self._near
+        head = inside & self._head
+        start = np.argmax(head, axis=1)
+        stop = ~inside & (self._column >= start[:, None])
+        end = np.argmax(stop, axis=1)  # the padding column is never inside: always found
+        rows = np.arange(len(end))
+        return np.where(head.any(axis=1), self._dist[rows, np.maximum(end - 1, 0)], 0.0)
 
 
 def _lookahead(reaches: np.ndarray, speed: float, s: GoalSettings) -> float:

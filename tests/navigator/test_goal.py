@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import cv2
 import numpy as np
 import pytest
 
@@ -126,3 +127,35 @@ def test_a_straight_road_has_no_fork_and_a_turn_changes_nothing_there():
     assert fork_branches(reaches, 3.0, S) == []
     plain = choose_direction(reaches, FAN.angles, 0.0, 3.0, S)
     assert choose_direction(reaches, FAN.angles, 0.0, 3.0, S, turn="left") == plain
+
+
+def _reaches_ray_by_ray(fan: RayFan, preferred: np.ndarray) -> np.ndarray:
+    """The rule of ``RayFan.reaches`` written out one ray at a time (the reference)."""
+    good = preferred.astype(np.uint8)
+    good = cv2.morphologyEx(good, cv2.MORPH_CLOSE, fan._hole)
+    good = cv2.erode(good, fan._clear).ravel().astype(bool)
+    out = np.zeros(len(fan.cells))
+    for i, (dist, cells) in enumerate(zip(fan.distances, fan.cells, strict=True)):
+        if len(cells) == 0:
+            continue
+        inside = good[cells] | (dist < fan.settings.near_field_m)
+        head = inside[: max(1, len(inside) // 6)]
+        if not head.any():
+            continue
+        start = int(np.argmax(head))
+        run = inside[start:]
+        end = start + (int(np.argmin(run)) if not run.all() else len(run))
+        out[i] = dist[end - 1]
+    return out
+
+
+def test_reaches_follow_the_ray_by_ray_rule_on_random_grids():
+    rng = np.random.default_rng(8)
+    visible = np.ones(FAN.shape, bool)
+    visible[:, :8] = False  # rays that start late
+    visible[:20, :] = False  # and rays that never enter the view
+    for fan in (FAN, RayFan(visible, S)):
+        for share in (0.0, 0.3, 0.7, 0.95, 1.0):
+            smooth = cv2.GaussianBlur(rng.random(fan.shape), (0, 0), 4.0)
+            preferred = smooth > np.quantile(smooth, 1.0 - share) if share < 1.0 else smooth >= 0
+            assert np.array_equal(fan.reaches(preferred), _reaches_ray_by_ray(fan, preferred))
