@@ -18,14 +18,13 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import os
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
 from adverbnav.errors import ConfigError, ModelError
+from adverbnav.eval.results import replace_atomically
 from adverbnav.perception.lseg_mini import FLOAT_SHA256_KEY, INPUT_HEIGHT, INPUT_WIDTH, file_sha256
 
 __all__ = ["CALIBRATION_FRAMES", "calibration_images", "pick_frames", "quantize_seg"]
@@ -89,22 +88,17 @@ def quantize_seg(source: Path, out: Path, images: np.ndarray, command: str = "")
             "quantize_command": command,
         }
     )
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=out.stem, suffix=".onnx.tmp", dir=out.parent)
-    os.close(fd)
-    try:
-        _quantize(source, Path(tmp), images, exclude=[convs[0], convs[-1]])
-        quantised = onnx.load(tmp)
+
+    def write(temp: Path) -> None:
+        _quantize(source, temp, images, exclude=[convs[0], convs[-1]])
+        quantised = onnx.load(str(temp))
         del quantised.metadata_props[:]
         for key, value in meta.items():
             entry = quantised.metadata_props.add()
             entry.key, entry.value = key, value
-        onnx.save(quantised, tmp)
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; weights are package data
-        os.replace(tmp, out)
-    finally:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
+        onnx.save(quantised, str(temp))
+
+    replace_atomically(out, write)
     return out
 
 
