@@ -32,8 +32,8 @@ from tests.fuzzing import (
 
 # ------------------------------------------------------------------------- every command covered
 
-FUZZED = {"parse", "transcribe", "listen", "sim", "eval-seg", "train-seg", "run", "demo", "study",
-          "plan-schema", "drive", "replay"}  # fmt: skip
+FUZZED = {"parse", "transcribe", "listen", "sim", "eval-seg", "train-seg", "quantize-seg", "run",
+          "demo", "study", "plan-schema", "drive", "replay"}  # fmt: skip
 
 
 def test_every_command_is_fuzzed():
@@ -285,3 +285,20 @@ def test_train_seg_options(data):
         steps = data.draw(st.sampled_from(["1", "0", "-1", "x"]))
         check_exit(["train-seg", f"--out={out}", "--n-images=2", "--epochs=1", f"--max-steps={steps}",
                 *some_options(data.draw, table)])  # fmt: skip
+
+
+@settings(FUZZ, max_examples=6)
+@given(st.data())
+def test_quantize_seg_options(data):
+    from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, int8_path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        shipped = [str(DEFAULT_WEIGHTS), str(int8_path(DEFAULT_WEIGHTS))]
+        weights = data.draw(st.one_of(PATH_KIND.map(lambda k: hostile_path(k, root)),
+                                      st.sampled_from(shipped)))  # fmt: skip
+        out = data.draw(st.one_of(PATH_KIND.map(lambda k: hostile_path(k, root)),
+                                  st.just(str(root / "q.int8.onnx"))))  # fmt: skip
+        table = {"--frames": st.sampled_from(["1", "0", "-1", "x", "1e9"]), "--seed": NUMBER}
+        check_exit(["quantize-seg", weights, out, *some_options(data.draw, table)])
+        assert not list(root.glob("*.tmp")) and not list(root.glob(".*.tmp"))
