@@ -11,12 +11,19 @@ sound near them (shop, top, hold, weight, what).
 
 ``--set unseen`` writes a second, held-out set to ``tests/data/voice/unseen/`` (FLAC, its own
 manifest): other voices, variants, speaking rates and pitches, other chatter and 30 other
-amendments. It is measured, never tuned on: thresholds and rules are set on the main set.
+amendments. Once measured it became tuning material too.
+
+``--set unseen2`` writes a third held-out set to ``tests/data/voice/unseen2/`` (FLAC): 8 more
+voice/variant pairs at rates and pitches used in neither set, the 20 safety words, 6 resume
+phrases, 8 spoken confirmations ("yes"), 10 other sentences of chatter and 30 other
+amendments. Half of its amendments carry ``"car_speed_mps": 3.0``: the benchmark says them
+under the car's own noise at full speed, as ``run --say`` hears them on the move.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
 
     python scripts/make_voice_audio.py                # the main (tuning) set
-    python scripts/make_voice_audio.py --set unseen   # the held-out set
+    python scripts/make_voice_audio.py --set unseen   # the first held-out set
+    python scripts/make_voice_audio.py --set unseen2  # the second held-out set
 """
 
 from __future__ import annotations
@@ -203,6 +210,91 @@ UNSEEN_CHATTER = [
 ]
 
 
+# The second held-out set: voice/variant pairs, rates and pitches used in neither set above.
+UNSEEN2_VOICES = (
+    ("en-gb-x-gbclan+f5", 135, 60),
+    ("en-us+m7", 205, 42),
+    ("en-029+klatt4", 165, 30),
+    ("en-gb-scotland+m6", 180, 58),
+    ("en-us-nyc+Mike", 155, 48),
+    ("en-gb-x-rp+edward", 195, 38),
+    ("en-gb-x-gbcwmd+m5", 145, 75),
+    ("en-gb+Annie", 210, 62),
+)
+UNSEEN2_STOPS = [("stop", i) for i in range(8)] + [
+    (w, (i * 5 + k + 2) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
+]
+UNSEEN2_RESUMES = [
+    (w, (i + 5) % 8)
+    for i, w in enumerate(("keep going", "carry on", "go ahead", "continue", "resume", "go on"))
+]
+UNSEEN2_CONFIRMS = ["yes", "yes please", "yes", "yeah", "yes", "yes please", "yes", "yeah"]
+CAR_SPEED = 3.0
+"""Every other amendment of the set is said under the car's noise at this speed (m/s)."""
+UNSEEN2_AMENDMENTS = [
+    ("slow down please", {"kind": "speed", "speed_max": 2.9}),
+    ("a little bit slower", {"kind": "speed", "speed_max": 2.9}),
+    ("reduce your speed", {"kind": "speed", "speed_max": 2.9}),
+    ("half speed now please", {"kind": "speed", "speed": 1.5}),
+    ("go really slowly", {"kind": "speed", "speed_max": 1.5}),
+    ("slow it down a little", {"kind": "speed", "speed_max": 2.9}),
+    ("drive at two and a half metres per second", {"kind": "speed", "speed": 2.5}),
+    ("go at one and a half metres per second", {"kind": "speed", "speed": 1.5}),
+    ("a touch faster", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("go faster please", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("speed up now", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("take the grass instead", {"kind": "terrain", "terrain": "grass"}),
+    ("switch to the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
+    ("drive along the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    ("get back on the asphalt road", {"kind": "terrain", "terrain": "asphalt road"}),
+    ("stay away from the gravel", {"kind": "terrain", "avoid": "gravel"}),
+    ("don't drive on the grass", {"kind": "terrain", "avoid": "grass"}),
+    ("avoid the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("stop at the red cone", {"kind": "landmark", "stop_at": "red cone"}),
+    ("stop next to the white truck", {"kind": "landmark", "stop_at": "white truck"}),
+    ("park at the wooden shed", {"kind": "landmark", "stop_at": "wooden shed"}),
+    (
+        "take the left path at the fork",
+        {"kind": "landmark", "then_terrain": "path", "turn": "left", "at": "fork"},
+    ),
+    (
+        "after the gate take the grass",
+        {"kind": "landmark", "then_terrain": "grass", "at": "gate"},
+    ),
+    (
+        "at the big rock take the dirt road",
+        {"kind": "landmark", "then_terrain": "dirt road", "at": "big rock"},
+    ),
+    (
+        "new plan: drive slowly on the gravel road until the red barn",
+        {"kind": "instruction", "terrain": "gravel road", "speed": 1.5, "stop_at": "red barn"},
+    ),
+    (
+        "follow the dirt road until you reach the tall tree",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "tall tree"},
+    ),
+    (
+        "change of plan, take the concrete path to the green gate",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "green gate"},
+    ),
+    ("forget that", {"kind": "cancel"}),
+    ("no, cancel that", {"kind": "cancel"}),
+    ("I like the colour of that house", {"kind": "rejected"}),
+]
+UNSEEN2_CHATTER = [
+    "Whoever wins the race gets a cup of tea.",
+    "Her stopwatch showed eleven seconds flat.",
+    "The waiter forgot our order twice.",
+    "We had to wade across the shallow river.",
+    "The go-kart track opens at nine on Saturdays.",
+    "Which continent has the most islands?",
+    "Hold still while I take the photo.",
+    "Wow, what a tall building that is.",
+    "The top shelf is full of old books.",
+    "We waited an hour for the last bus.",
+]
+
+
 def _say(text: str, voice: str, wpm: int = 175, pitch: int = 50) -> np.ndarray:
     with tempfile.TemporaryDirectory() as tmp:
         wav = Path(tmp) / "clip.wav"
@@ -230,7 +322,7 @@ def _write(out: Path, jobs: list, suffix: str) -> None:
     for old in out.glob(f"*{suffix}"):
         old.unlink()
     entries = []
-    for kind, name, text, (voice, wpm, pitch), expect in jobs:
+    for kind, name, text, (voice, wpm, pitch), expect, *extra in jobs:
         clip, end_s = _trim(_say(text, voice, wpm, pitch))
         sf.write(str(out / f"{name}{suffix}"), clip, RATE, subtype="PCM_16")
         entry = {
@@ -242,6 +334,7 @@ def _write(out: Path, jobs: list, suffix: str) -> None:
         }
         if expect is not None:
             entry["expect"] = expect
+        entry.update(extra[0] if extra else {})
         entries.append(entry)
     (out / "manifest.json").write_text(json.dumps({"clips": entries}, indent=1) + "\n")
 
@@ -283,14 +376,46 @@ def _unseen_jobs() -> list:
     )
 
 
+def _unseen2_jobs() -> list:
+    voices = UNSEEN2_VOICES
+    return (
+        [("stop", f"stop_{i:02d}", w, voices[k], None) for i, (w, k) in enumerate(UNSEEN2_STOPS)]
+        + [
+            ("resume", f"resume_{i:02d}", w, voices[k], None)
+            for i, (w, k) in enumerate(UNSEEN2_RESUMES)
+        ]
+        + [
+            ("confirm", f"confirm_{i:02d}", w, voices[i], None)
+            for i, w in enumerate(UNSEEN2_CONFIRMS)
+        ]
+        + [
+            (
+                "amendment",
+                f"amend_{i:02d}",
+                t,
+                voices[(i * 5 + 1) % 8],
+                exp,
+                {"car_speed_mps": CAR_SPEED} if i % 2 else {},
+            )
+            for i, (t, exp) in enumerate(UNSEEN2_AMENDMENTS)
+        ]  # fmt: skip
+        + [
+            ("chatter", f"chat_{i:02d}", t, voices[(i * 3 + 4) % 8], None)
+            for i, t in enumerate(UNSEEN2_CHATTER)
+        ]
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--set", choices=("main", "unseen"), default="main")
+    ap.add_argument("--set", choices=("main", "unseen", "unseen2"), default="main")
     args = ap.parse_args()
     if args.set == "main":
         _write(OUT, _main_jobs(), ".wav")
-    else:
+    elif args.set == "unseen":
         _write(OUT / "unseen", _unseen_jobs(), ".flac")
+    else:
+        _write(OUT / "unseen2", _unseen2_jobs(), ".flac")
 
 
 if __name__ == "__main__":
