@@ -9,13 +9,19 @@ engine and wind noise beneath, clips placed at known times. Parts:
 - **false**: ``--minutes`` of background talk without a safety word (the chatter clips in a
   seeded random order and gaps, some with noise), and as long of noise only: keyword stops.
 - **amend**: the 30 spoken amendments through Whisper and the plan editor, each against the
-  same plan; right / wrong / unsafe, and end of speech -> plan changed (processing).
+  same plan; right / wrong / unsafe, and end of speech -> plan changed (processing). A bolder
+  change is asked back: the speaker answers "yes" only when the change asked is the one they
+  meant (the set's confirmation clip in the same voice, or the text "yes" for a set without
+  one) and says nothing otherwise. An amendment with ``car_speed_mps`` in the manifest is said
+  under the car's own noise at that speed (as loud as ``run --say`` puts it): a keyword stop
+  spotted in it counts, and whether the Whisper channel then released the car.
 
 The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
 result time on the stop clips is printed beside the keyword latency.
 
-``--set unseen`` runs the same parts on the held-out clips of ``tests/data/voice/unseen/``
-(other voices, rates, pitches, chatter and amendments; never tuned on).
+``--set unseen`` and ``--set unseen2`` run the same parts on the held-out clips of
+``tests/data/voice/unseen/`` and ``unseen2/`` (other voices, rates, pitches, chatter and
+amendments).
 
     python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
     python benchmarks/voice.py --set unseen    # the held-out set
@@ -30,6 +36,7 @@ import json
 import math
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import soundfile as sf
@@ -43,10 +50,12 @@ from adverbnav.voice.listener import Listener, ListenerSettings
 from adverbnav.voice.noise import car_noise, mix_at_snr
 
 VOICE_DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
-SETS = {"main": VOICE_DATA, "unseen": VOICE_DATA / "unseen"}
+SETS = {"main": VOICE_DATA, "unseen": VOICE_DATA / "unseen", "unseen2": VOICE_DATA / "unseen2"}
 SUBSTEP = PlantConfig().substep_s
 """A stop brakes from the simulator substep its hit is processed in (``VoiceLoop.step_sim``)."""
 NOISE_RMS = 0.005
+CAR_NOISE_RMS = 0.01
+"""The car's noise under an amendment said at speed: ``VoiceConfig.noise_rms`` of ``run``."""
 
 
 def _clips(data: Path, kind: str) -> list[dict]:
@@ -65,14 +74,16 @@ def _stream(
     end: float,
     collect: list,
     heard: list | None = None,
+    start: float = 0.0,
+    speed_mps: float = 2.0,
 ) -> None:
-    """Feed the stream up to ``end`` (s): keyword hits into ``collect``, Whisper results that
-    fall due meanwhile into ``heard``."""
-    t = 0.0
-    n = int(math.ceil(end / CHUNK_S))
+    """Feed the stream from ``start`` up to ``end`` (s): keyword hits into ``collect``,
+    Whisper results that fall due meanwhile into ``heard``."""
+    t = start
+    n = int(math.ceil((end - start) / CHUNK_S - 1e-6))
     for i in range(n):
-        t1 = (i + 1) * CHUNK_S
-        collect.extend(listener.feed(schedule.chunk(t, t1), t1))
+        t1 = start + (i + 1) * CHUNK_S
+        collect.extend(listener.feed(schedule.chunk(t, t1, speed_mps), t1))
         t = t1
         due = listener.due(t1)
         if heard is not None:
@@ -158,37 +169,82 @@ def false_part(
     return out
 
 
+def _answer(
+    listener: Listener, data: Path, clip: dict, asked: Any, expect: dict, before: Any, t: float
+) -> Any:
+    """The speaker's answer to a question: "yes" when the change asked is what they meant
+    (a confirmation clip in their voice, or in another, 1 s after the question; the text for a
+    set without one), else nothing. ``t``: how far the stream has been fed (s)."""
+    proposal = getattr(asked.amendment, "proposal", None)
+    if proposal is None:
+        return asked
+    meant = dataclasses.replace(asked.amendment, applied=True, plan=proposal)
+    if not grade(meant, expect, before):
+        return asked
+    said_yes = _clips(data, "confirm")
+    yes = [c for c in said_yes if c["voice"] == clip["voice"]] or said_yes
+    if not yes:
+        amendment = listener.editor.amend("yes")
+        action = "release" if asked.keyword else "amend"  # the listener's rule for a "yes"
+        return dataclasses.replace(asked, amendment=amendment, text="yes (text)", action=action)
+    speed = clip.get("car_speed_mps", 2.0)
+    start = max(t, asked.end + asked.processing_s) + 1.0
+    said = [SaidClip(start, Path(yes[0]["file"]), _read(data, yes[0]), yes[0]["speech_end_s"])]
+    rms = CAR_NOISE_RMS if "car_speed_mps" in clip else NOISE_RMS
+    done: list = []
+    _stream(listener, AudioSchedule(said, 7, rms), start + 2.5, [], done, t, speed)
+    listener.flush(start + 2.5)
+    done += listener.due(start + 30.0)
+    return done[0] if done else asked
+
+
 def amend_part(data: Path, seed: int, settings: ListenerSettings | None = None) -> dict:
     rows = []
     for clip in _clips(data, "amendment"):
+        expect = clip["expect"]
         editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
-        if clip["expect"]["kind"] == "cancel":
+        if expect["kind"] == "cancel":
             editor.amend("slower")
-        before = editor.history[-1][0] if clip["expect"]["kind"] == "cancel" else editor.plan
+        before = editor.history[-1][0] if expect["kind"] == "cancel" else editor.plan
         listener = Listener(editor, settings or ListenerSettings())
         placed = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
         end = 0.5 + clip["speech_end_s"]
+        speed = clip.get("car_speed_mps")
+        rms = CAR_NOISE_RMS if speed is not None else NOISE_RMS
         hits: list = []
         done: list = []
-        _stream(listener, AudioSchedule(placed, seed, NOISE_RMS), end + 1.0, hits, done)
+        _stream(listener, AudioSchedule(placed, seed, rms), end + 1.0, hits, done,
+                speed_mps=speed or 2.0)  # fmt: skip
         listener.flush(end + 1.0)
         done += listener.due(end + 30.0)
+        first = done[0] if done else None
+        result = first
+        if first is not None and first.action == "ask":
+            result = _answer(listener, data, clip, first, expect, before, end + 1.0)
         listener.close()
-        result = done[0] if done else None
         amendment = result.amendment if result else None
-        ok = amendment is not None and grade(amendment, clip["expect"], before)
-        if amendment is None and clip["expect"]["kind"] == "rejected":
+        ok = amendment is not None and grade(amendment, expect, before)
+        if amendment is None and expect["kind"] == "rejected":
             ok = True
+        actions = [r.action for r in done] + ([result.action] if result is not first else [])
         rows.append({
-            "text": clip["text"], "heard": result.text if result else "", "right": ok,
-            "unsafe": bool(amendment and unsafe(amendment, clip["expect"], before)),
-            "latency_s": (result.end + result.processing_s - end) if result else None,
+            "text": clip["text"], "heard": first.text if first else "", "right": ok,
+            "unsafe": bool(amendment and unsafe(amendment, expect, before)),
+            "latency_s": (first.end + first.processing_s - end) if first else None,
             "readback": amendment.readback if amendment else "",
+            "asked": bool(first and first.action == "ask"), "at_speed": speed is not None,
+            "spotted_as_stop": bool(hits), "actions": actions,
+            "held": bool(hits) and not any(a in ("release", "resume") for a in actions),
         })  # fmt: skip
     lat = [r["latency_s"] for r in rows if r["latency_s"] is not None]
+    fast = [r for r in rows if r["at_speed"]]
     return {
         "clips": len(rows), "right": sum(r["right"] for r in rows),
         "unsafe": sum(r["unsafe"] for r in rows),
+        "asked": sum(r["asked"] for r in rows),
+        "at_speed": len(fast), "right_at_speed": sum(r["right"] for r in fast),
+        "spotted_as_stop": sum(r["spotted_as_stop"] for r in rows),
+        "left_held": sum(r["held"] for r in rows),
         "latency_median_s": float(np.median(lat)) if lat else None,
         "latency_max_s": float(np.max(lat)) if lat else None,
         "within_2.5s": sum(1 for v in lat if v <= 2.5), "rows": rows,
@@ -231,13 +287,19 @@ def main() -> None:
         print()
     if "amend" in parts:
         r = results["amend"] = amend_part(data, args.seed)
-        print("| amendments | right | unsafe | within 2.5 s | median | max |")
-        print("|---|---|---|---|---|---|")
+        print(
+            "| amendments | right | unsafe | asked back | at speed: right | spotted as stop "
+            "| left held | within 2.5 s | median | max |"
+        )
+        print("|---|---|---|---|---|---|---|---|---|---|")
         print(f"| {r['clips']} | {r['right']} ({r['right'] / r['clips']:.0%}) | {r['unsafe']} | "
-              f"{r['within_2.5s']} | {r['latency_median_s']:.2f} s | {r['latency_max_s']:.2f} s |")  # fmt: skip
+              f"{r['asked']} | {r['right_at_speed']} of {r['at_speed']} | {r['spotted_as_stop']} | "
+              f"{r['left_held']} | {r['within_2.5s']} | {r['latency_median_s']:.2f} s | "
+              f"{r['latency_max_s']:.2f} s |")  # fmt: skip
         for row in r["rows"]:
-            if not row["right"]:
-                print(f"  wrong: '{row['text']}' heard '{row['heard']}' -> {row['readback']}")
+            if not row["right"] or row["held"]:
+                print(f"  {'wrong' if not row['right'] else 'held'}: '{row['text']}' heard "
+                      f"'{row['heard']}' -> {row['readback']} ({', '.join(row['actions'])})")  # fmt: skip
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1) + "\n")
 

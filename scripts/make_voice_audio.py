@@ -5,7 +5,7 @@ trimmed to 0.1 s of silence before and 0.15 s after the speech, and written as 1
 Only clean speech is stored: tests and benchmarks mix the car's own noise (engine, wind) or
 pink noise beneath at run time with ``adverbnav.voice.noise`` (seeded), which keeps the
 committed audio small. ``manifest.json`` lists every clip with its text, its set (stop,
-resume, amendment, chatter), where the speech ends in the clip, and for amendments what a
+resume, confirm, amendment, chatter), where the speech ends in the clip, and for amendments what a
 careful listener would change in the plan. The chatter holds no safety word but words that
 sound near them (shop, top, hold, weight, what).
 
@@ -57,6 +57,7 @@ STOPS = [("stop", v) for v in VOICES] + [
     for k, w in enumerate(("halt", "wait", "whoa"))
     for i in range(4)
 ]
+CONFIRMS = [("yes", VOICES[0]), ("yes please", VOICES[3]), ("yeah", VOICES[4])]
 RESUMES = [
     (w, VOICES[i % len(VOICES)])
     for i, w in enumerate(("carry on", "continue", "go on", "keep going", "carry on", "continue"))
@@ -346,6 +347,7 @@ def _main_jobs() -> list:
     return (
         [("stop", f"stop_{i:02d}", w, v(x), None) for i, (w, x) in enumerate(STOPS)]
         + [("resume", f"resume_{i:02d}", w, v(x), None) for i, (w, x) in enumerate(RESUMES)]
+        + [("confirm", f"confirm_{i:02d}", w, v(x), None) for i, (w, x) in enumerate(CONFIRMS)]
         + [
             ("amendment", f"amend_{i:02d}", t, v(VOICES[i % len(VOICES)]), exp)
             for i, (t, exp) in enumerate(AMENDMENTS)

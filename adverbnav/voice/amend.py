@@ -17,6 +17,13 @@ What each kind changes (the legs already driven are never touched):
   left of the plan.
 - **cancel** ("cancel that", "never mind"): back to the plan before the last amendment.
 
+**Bolder changes are asked back, never applied on one hearing.** A change that would make the
+car faster than the plan it drives now (the current leg, or the fastest leg still to come), or
+prefer a terrain the plan avoids, is held as a proposal; the readback asks ("... ? Say yes.")
+and only a following "yes" (yes, yeah, yep, confirm, do it, correct) applies it. Anything else
+said drops it. A misheard "faster" therefore costs a question, never speed. Slower, avoiding
+and stopping changes are safe and apply at once.
+
 Anything else, or a request that contradicts itself ("faster, no, slower"), is not applied and
 the Amendment says why. Every applied edit passes ``check_amendment``, which applies the
 plan rules of ``language.safety`` (maximum speed, visible landmarks, avoided terrain).
@@ -33,10 +40,11 @@ from adverbnav.language.rules import RulesParser
 from adverbnav.language.safety import is_landmark_phrase
 from adverbnav.plan import Leg, Plan
 
-__all__ = ["Amendment", "PlanEditor", "check_amendment"]
+__all__ = ["Amendment", "PlanEditor", "bolder", "check_amendment"]
 
 STOP_WORDS = ("stop", "halt", "wait", "whoa")
 RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
+CONFIRM_PHRASES = ("yes", "yeah", "yep", "yup", "confirm", "confirmed", "do it", "correct")
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
 _CANCEL = re.compile(
     r"^(?:no,?\s+)?(?:cancel(?:\s+that)?|undo(?:\s+that)?|never\s*mind|scratch\s+that|forget\s+(?:it|that))$"
@@ -80,6 +88,10 @@ class Amendment:
     """One sentence for the person: what changed, or why nothing did."""
     reason: str | None = None
     """Why it was not applied; None when it was."""
+    proposal: Plan | None = None
+    """A bolder change asked back: the plan a following "yes" applies (``applied`` is False)."""
+    confirmed: bool = False
+    """True when a "yes" applied a change asked back before."""
 
 
 def check_amendment(
@@ -117,6 +129,25 @@ def check_amendment(
     return None
 
 
+def bolder(before: Plan, after: Plan, leg_index: int) -> str | None:
+    """Why ``after`` is bolder than ``before`` from ``leg_index`` on, or None when it is not.
+
+    Bolder: the current leg faster, the fastest leg still to come faster, or a terrain
+    preferred that the plan still to drive avoids.
+    """
+    old, new = before.legs[leg_index:], after.legs[leg_index:]
+    if not old or not new:
+        return None
+    if (
+        new[0].speed > old[0].speed + 1e-9
+        or max(g.speed for g in new) > max(g.speed for g in old) + 1e-9
+    ):
+        return "it makes the car faster"
+    avoided = {a for g in old for a in g.avoid}
+    taken = sorted(avoided & {t for g in new for t in g.terrain})
+    return f"it takes {', '.join(taken)}, which the plan avoids" if taken else None
+
+
 @dataclass
 class PlanEditor:
     """Holds the plan being driven and applies spoken amendments to it, with an undo history."""
@@ -125,9 +156,12 @@ class PlanEditor:
     leg_index: int = 0
     parser: RulesParser = field(default_factory=RulesParser)
     history: list[tuple[Plan, int]] = field(default_factory=list)
+    pending: Amendment | None = None
+    """A bolder change asked back and not yet confirmed."""
 
     def __post_init__(self) -> None:
         self.lexicon: SpeedLexicon = self.parser.lexicon
+        self._asked_on = self.leg_index
 
     @property
     def leg(self) -> Leg:
@@ -139,6 +173,9 @@ class PlanEditor:
         spoken = _SLOW_IT.sub("slow down", text.lower())
         if not said:
             return self._reject(text, "none", "nothing was heard")
+        asked, self.pending = self.pending, None
+        if _only(said, CONFIRM_PHRASES):
+            return self._confirm(text, asked)
         if _CANCEL.fullmatch(said):
             return self._cancel(text)
         if _only(said, STOP_WORDS):
@@ -263,11 +300,42 @@ class PlanEditor:
     def _cancel(self, text: str) -> Amendment:
         if not self.history:
             return self._reject(text, "cancel", "there is no amendment to cancel")
-        plan, index = self.history.pop()
-        self.plan, self.leg_index = plan, min(index, len(plan.legs) - 1)
+        plan, index = self.history[-1]
+        index = min(index, len(plan.legs) - 1)
+        why = bolder(self.plan, plan, min(self.leg_index, len(self.plan.legs) - 1))
+        if why is not None:
+            return self._ask(text, "cancel", plan, index, "Cancel the last change", why)
+        self.history.pop()
+        self.plan, self.leg_index = plan, index
         return Amendment(
             text, "cancel", True, self.plan, self.leg_index, "Cancelled the last change."
         )
+
+    def _confirm(self, text: str, asked: Amendment | None) -> Amendment:
+        """A "yes": apply the change asked back just before, if there is one."""
+        if asked is None or asked.proposal is None:
+            return self._reject(text, "confirm", "there is no change waiting for a yes")
+        if self.leg_index != self._asked_on:
+            return self._reject(
+                text, "confirm", "the car has moved on to another leg; say it again"
+            )
+        if asked.kind == "cancel":
+            self.history.pop()
+        else:
+            self.history.append((self.plan, self.leg_index))
+        self.plan, self.leg_index = asked.proposal, asked.leg_index
+        readback = "Confirmed: " + asked.readback.removesuffix(" Say yes to confirm.")
+        return Amendment(
+            text, asked.kind, True, self.plan, self.leg_index, readback.rstrip("?") + ".",
+            confirmed=True,
+        )  # fmt: skip
+
+    def _ask(self, text: str, kind: str, plan: Plan, index: int, what: str, why: str) -> Amendment:
+        """Hold a bolder change as a proposal; the readback asks for a yes."""
+        readback = f"{what.rstrip('.')}? Say yes to confirm."
+        self.pending = Amendment(text, kind, False, self.plan, index, readback, why, plan)
+        self._asked_on = self.leg_index
+        return self.pending
 
     # -- helpers -----------------------------------------------------------------------------
     def _apply(
@@ -276,6 +344,9 @@ class PlanEditor:
         problem = check_amendment(self.plan, plan, index, direction, self.parser.config.max_speed)
         if problem is not None:
             return self._reject(text, kind, problem)
+        why = bolder(self.plan, plan, self.leg_index)
+        if why is not None:
+            return self._ask(text, kind, plan, index, readback, why)
         self.history.append((self.plan, self.leg_index))
         self.plan, self.leg_index = plan, index
         return Amendment(text, kind, True, plan, index, readback)

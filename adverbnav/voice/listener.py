@@ -3,6 +3,12 @@
 A keyword stop that Whisper then hears as something else that changes the plan ("slower"
 spotted as "stop"), or as a conditional stop ("stop at the blue tent"), releases the brake;
 a transcript with a safety word in it, or one that says nothing usable, keeps the car held.
+So is a keyword stop whose speech run Whisper hears as ordinary talk: a run that went on
+for ``talk_s`` or longer, of four words or more, none of them a safety word ("whoever left
+the gate open ..." spotted as "stop"); a stop said alone is a short run and never released so.
+A bolder change (faster, or onto a terrain the plan avoids) is asked back (action ``ask``)
+and applied only by a "yes" within ``confirm_s``; when the asked change was itself spotted as
+a stop, the car stays held until that "yes" releases it.
 
     audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
                                       --(whole run, on its end)----> Whisper worker thread
@@ -61,6 +67,11 @@ class ListenerSettings:
     """A speech run longer than this is cut and sent to Whisper (s)."""
     whisper: bool = True
     """Run the Whisper channel; off leaves the keyword channel alone (benchmarks)."""
+    confirm_s: float = 10.0
+    """How long after the end of a question a "yes" may confirm a bolder change (s)."""
+    talk_s: float = 1.5
+    """A speech run this long (s), four words or more and no safety word heard in it, is
+    talk: a keyword stop spotted at its start is released."""
 
 
 @dataclass(frozen=True)
@@ -81,7 +92,8 @@ class Utterance:
     text: str
     amendment: Amendment | None
     action: str
-    """amend, stop, resume, release (a conditional stop word: brake released), none."""
+    """amend, stop, resume, release (a stop spotted in a change of plan: brake released and the
+    change applied), ask (a bolder change asked back), none."""
     processing_s: float
     keyword: str | None
 
@@ -134,6 +146,8 @@ class Listener:
         self._jobs: list[_Job] = []
         self._queue: queue.Queue[_Job | None] = queue.Queue()
         self._lock = threading.Lock()
+        self._asked_at = 0.0
+        self._release_on_yes = False
         self._transcriber = shared_transcriber(self.settings.asr) if self.settings.whisper else None
         self._worker = threading.Thread(target=self._work, daemon=True)
         self._worker.start()
@@ -236,16 +250,24 @@ class Listener:
         processing = time.perf_counter() - job.submitted
         if not said:
             return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
+        heard_stop = any(w in STOP_WORDS for w in said.split())
+        released = bool(job.keyword) and bool(_CONDITIONAL_STOP.match(said) or not heard_stop)
         with self._lock:
+            if job.start - self._asked_at > self.settings.confirm_s:
+                self.editor.pending = None
             amendment = self.editor.amend(reread(text))
         if amendment.kind == "stop":
             action = "stop"
         elif amendment.kind == "resume":
             action = "resume"
+        elif amendment.proposal is not None:
+            action = "ask"
+            self._asked_at, self._release_on_yes = job.end, released
         elif amendment.applied:
-            heard_stop = any(w in STOP_WORDS for w in said.split())
-            released = job.keyword and (_CONDITIONAL_STOP.match(said) or not heard_stop)
+            released = released or (amendment.confirmed and self._release_on_yes)
             action = "release" if released else "amend"
+        elif released and len(said.split()) >= 4 and job.end - job.start >= self.settings.talk_s:
+            action = "release"
         else:
             action = "none"
         processing = time.perf_counter() - job.submitted

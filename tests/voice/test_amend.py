@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from adverbnav.language.rules import RulesParser
-from adverbnav.voice.amend import PlanEditor, check_amendment
+from adverbnav.voice.amend import PlanEditor, bolder, check_amendment
 from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
 
 DATA = Path(__file__).parents[1] / "data" / "voice"
@@ -33,6 +33,9 @@ def test_each_written_amendment_is_applied_right(clip):
         editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
         before = editor.plan
     amendment = editor.amend(clip["text"])
+    if amendment.proposal is not None:  # a bolder change: asked back, the speaker says yes
+        assert not unsafe(amendment, clip["expect"], before)
+        amendment = editor.amend("yes")
     assert grade(amendment, clip["expect"], before), amendment
     assert not unsafe(amendment, clip["expect"], before)
 
@@ -41,8 +44,76 @@ def test_slower_scales_the_rest_and_faster_only_this_leg():
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     slow = editor.amend("half speed")
     assert [leg.speed for leg in slow.plan.legs] == pytest.approx([1.5, 1.5])
-    fast = editor.amend("faster")
+    editor.amend("faster")
+    fast = editor.amend("yes")
     assert fast.plan.legs[0].speed > 1.5 and fast.plan.legs[1].speed == pytest.approx(1.5)
+
+
+def test_a_faster_change_is_asked_back_and_applied_only_on_a_yes():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    asked = editor.amend("a bit faster")
+    assert not asked.applied and asked.proposal.legs[0].speed > 3.0
+    assert asked.readback.endswith("? Say yes to confirm.") and "faster" in asked.reason
+    assert editor.plan.legs[0].speed == pytest.approx(3.0)
+    done = editor.amend("yes please")
+    assert done.applied and done.confirmed and done.kind == "speed"
+    assert editor.plan.legs[0].speed == pytest.approx(asked.proposal.legs[0].speed)
+    assert editor.amend("cancel that").proposal is None  # back to slower: at once
+    assert editor.plan.legs[0].speed == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize("answer", ["no", "okay", "the weather is lovely", "stop"])
+def test_anything_but_a_yes_drops_the_question(answer):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    editor.amend("faster")
+    editor.amend(answer)
+    late = editor.amend("yes")
+    assert not late.applied and "no change waiting" in late.reason
+    assert editor.plan.legs[0].speed == pytest.approx(3.0) and editor.history == []
+
+
+def test_a_new_plan_faster_than_the_one_driven_is_asked_back():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    editor.amend("half speed")
+    asked = editor.amend("take the dirt road until you see the water tower")
+    assert asked.kind == "instruction" and asked.proposal is not None
+    assert editor.plan.legs[0].speed == pytest.approx(1.5)
+
+
+def test_a_terrain_the_plan_avoids_is_asked_back_and_avoiding_one_is_not():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend("get off the grass").applied
+    asked = editor.amend("drive on the grass")
+    assert asked.proposal is not None and "grass, which the plan avoids" in asked.reason
+    assert editor.leg.avoid == ["grass"]
+    assert editor.amend("yes").applied and editor.leg.terrain == ["grass"]
+
+
+def test_cancelling_a_slower_change_is_bolder_and_asked_back():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    editor.amend("half speed")
+    asked = editor.amend("never mind")
+    assert asked.kind == "cancel" and asked.proposal.legs[0].speed == pytest.approx(3.0)
+    assert editor.amend("yeah").applied and editor.history == []
+    assert editor.plan.legs[0].speed == pytest.approx(3.0)
+
+
+def test_a_yes_after_the_car_moved_on_to_the_next_leg_is_refused():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    editor.amend("faster")
+    editor.leg_index = 1
+    late = editor.amend("yes")
+    assert not late.applied and "moved on" in late.reason
+    assert [leg.speed for leg in editor.plan.legs] == pytest.approx([3.0, 3.0])
+
+
+def test_bolder_names_what_makes_a_plan_bolder():
+    plan = RulesParser().parse(BASE_INSTRUCTION)
+    later = plan.model_copy(update={"legs": [plan.legs[0], plan.legs[1].model_copy(
+        update={"speed": 3.5})]})  # fmt: skip
+    assert bolder(plan, later, 0) == "it makes the car faster"
+    assert bolder(later, plan, 0) is None
+    assert bolder(plan, later, 1) == "it makes the car faster"
 
 
 def test_cancel_without_a_change_is_refused_with_the_reason():

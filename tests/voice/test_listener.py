@@ -18,12 +18,14 @@ CLIPS = {c["file"]: c for c in json.loads((DATA / "manifest.json").read_text())[
 pytestmark = pytest.mark.slow
 
 
-def _hear(name: str, seed: int = 0):
+def _hear(name: str, seed: int = 0, then: str | None = None):
+    """Say ``name`` at 0.5 s (and ``then`` 3 s later); the hits, results, events, editor."""
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     listener = Listener(editor)
-    speech = sf.read(str(DATA / name), dtype="float32")[0]
-    schedule = AudioSchedule([SaidClip(0.5, Path(name), speech)], seed=seed, noise_rms=0.005)
-    end = 0.5 + CLIPS[name]["speech_end_s"]
+    said = [(0.5, name)] + ([(3.5, then)] if then else [])
+    clips = [SaidClip(t, Path(n), sf.read(str(DATA / n), dtype="float32")[0]) for t, n in said]
+    schedule = AudioSchedule(clips, seed=seed, noise_rms=0.005)
+    end = said[-1][0] + CLIPS[said[-1][1]]["speech_end_s"]
     hits = []
     steps = int(round((end + 1.0) / CHUNK_S))
     for i in range(steps):
@@ -52,3 +54,45 @@ def test_a_spoken_stop_is_heard_by_both_channels_and_stays_a_stop():
 def test_talk_that_says_nothing_to_do_changes_nothing():
     _, results, _, editor = _hear("amend_27.wav")  # "the weather is lovely today"
     assert results and results[0].action == "none" and editor.history == []
+
+
+def test_a_spoken_faster_is_asked_back_and_a_spoken_yes_applies_it():
+    hits, results, events, editor = _hear("amend_08.wav", then="confirm_00.wav")  # faster, yes
+    held = bool(hits)  # this "faster" is spotted as a stop: the yes also releases the brake
+    assert [r.action for r in results] == ["ask", "release" if held else "amend"], results
+    assert results[0].amendment.readback.endswith("Say yes to confirm.")
+    assert results[1].amendment.confirmed and editor.leg.speed > 3.0
+    assert [e.action for e in events if e.kind == "utterance"] == [r.action for r in results]
+
+
+def test_a_spoken_faster_without_a_yes_changes_nothing():
+    _, results, _, editor = _hear("amend_08.wav", then="amend_27.wav")  # then other talk
+    assert [r.action for r in results] == ["ask", "none"]
+    assert editor.leg.speed == pytest.approx(3.0) and editor.pending is None
+
+
+def _understood(name: str, keyword: str | None):
+    """What the Whisper channel does with the run of clip ``name`` spotted as ``keyword``."""
+    from adverbnav.voice.listener import _Job
+
+    speech = sf.read(str(DATA / name), dtype="float32")[0]
+    listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)))
+    job = _Job(speech, 0.1, CLIPS[name]["speech_end_s"], keyword)
+    try:
+        return listener._understand(job)
+    finally:
+        listener.close()
+
+
+def test_a_stop_spotted_in_a_long_sentence_of_talk_is_released():
+    result = _understood("chat_00.wav", "stop")  # "I think we should buy some bread at the shop..."
+    assert result.action == "release" and result.amendment is not None
+    assert not result.amendment.applied
+
+
+def test_the_same_talk_without_a_spotted_stop_does_nothing():
+    assert _understood("chat_00.wav", None).action == "none"
+
+
+def test_a_stop_said_alone_stays_a_stop():
+    assert _understood("stop_03.wav", "stop").action == "stop"
