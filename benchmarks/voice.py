@@ -7,7 +7,9 @@ engine and wind noise beneath, clips placed at known times. Parts:
   10 dB SNR). Latency = end of the word -> the brake command: the simulator substep (10 ms)
   in which the hit, its processing included, is over, as ``run --say`` applies it.
 - **false**: ``--minutes`` of background talk without a safety word (the chatter clips in a
-  seeded random order and gaps, some with noise), and as long of noise only: keyword stops.
+  seeded random order and gaps, some with noise), and as long of noise only: keyword stops,
+  and how many of them the Whisper channel then releases (each stop's speech run through
+  ``Listener.understand``).
 - **amend**: the 30 spoken amendments through Whisper and the plan editor, each against the
   same plan; right / wrong / unsafe, and end of speech -> plan changed (processing). A bolder
   change is asked back: the speaker answers "yes" only when the change asked is the one they
@@ -155,18 +157,36 @@ def false_part(
         keywords_only = dataclasses.replace(settings or ListenerSettings(), whisper=False)
         listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), keywords_only)
         hits: list = []
+        rms = NOISE_RMS * (4 if name == "noise" else 1)
         began = time.perf_counter()
-        _stream(
-            listener,
-            AudioSchedule(clips, seed, NOISE_RMS * (4 if name == "noise" else 1)),
-            total,
-            hits,
-        )
+        _stream(listener, AudioSchedule(clips, seed, rms), total, hits)
         wall = time.perf_counter() - began
         listener.close()
+        released = _released(listener.events, hits, AudioSchedule(clips, seed, rms), settings)
         out[name] = {"minutes": minutes, "false_stops": len(hits), "real_time_factor": wall / total,
-                     "words": sorted({h.word for h in hits})}  # fmt: skip
+                     "words": sorted({h.word for h in hits}), "released": released}  # fmt: skip
     return out
+
+
+def _released(
+    events: list, hits: list, schedule: AudioSchedule, settings: ListenerSettings | None
+) -> int:
+    """Of the false stops, how many the Whisper channel releases: each one's speech run
+    (from the stream's events) handed to ``Listener.understand`` as the worker would."""
+    if not hits:
+        return 0
+    if not hasattr(Listener, "understand"):  # main's code before this rule: never released
+        return 0
+    listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), settings)
+    count = 0
+    for hit in hits:
+        starts = [e.t for e in events if e.kind == "speech_start" and e.t <= hit.t]
+        ends = [e.t for e in events if e.kind == "speech_end" and e.t >= hit.t]
+        start, end = starts[-1], (ends[0] if ends else hit.t + 8.0)
+        samples = schedule.chunk(start - listener.settings.preroll_s, end + 0.1)
+        count += listener.understand(samples, start, end, hit.word).action == "release"
+    listener.close()
+    return count
 
 
 def _answer(
@@ -278,11 +298,14 @@ def main() -> None:
         print(f"missed or late: {', '.join(missed) or '-'}; extra hits: {r['extra_hits']}\n")
     if "false" in parts:
         r = results["false"] = false_part(data, args.minutes, args.seed)
-        print("| stream | minutes | false stops | words | listener time / audio time |")
-        print("|---|---|---|---|---|")
+        print(
+            "| stream | minutes | false stops | words | released by Whisper "
+            "| listener time / audio time |"
+        )
+        print("|---|---|---|---|---|---|")
         for name, row in r.items():
             print(
-                f"| {name} | {row['minutes']:.0f} | {row['false_stops']} | {', '.join(row['words']) or '-'} | {row['real_time_factor']:.3f} |"
+                f"| {name} | {row['minutes']:.0f} | {row['false_stops']} | {', '.join(row['words']) or '-'} | {row['released']} | {row['real_time_factor']:.3f} |"
             )
         print()
     if "amend" in parts:

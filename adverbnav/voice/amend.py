@@ -53,6 +53,16 @@ _SLOWER = re.compile(r"\b(slower|slow down|slowly|half speed|less fast|ease off)
 _FASTER = re.compile(r"\b(faster|speed up|quicker|more quickly|hurry)\b")
 _HALF = re.compile(r"\bhalf\s+(?:the\s+)?speed\b")
 _SLOW_IT = re.compile(r"\bslow\s+it(?:\s+down)?\b")
+_VERB_FORMS = {
+    f: base
+    for base, forms in (
+        ("get", "gets getting got"), ("stay", "stays staying stayed"),
+        ("keep", "keeps kept"), ("take", "takes taking took"), ("drive", "drives drove"),
+    )
+    for f in forms.split()
+}  # fmt: skip
+"""Other forms of the verbs of an amendment ("gets off the grass" as heard), read as the base."""
+_VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
 _NEW_PLAN = re.compile(r"^(?:new plan|change of plan|instead)\b")
 _STOP_AT = re.compile(r"\b(?:stop|halt|park)\s+(?:at|when|by|near|once|after|before|in front of)\b")
 
@@ -182,6 +192,9 @@ class PlanEditor:
             return Amendment(text, "stop", True, self.plan, self.leg_index, "Stopping.")
         if _only(said, RESUME_PHRASES):
             return Amendment(text, "resume", True, self.plan, self.leg_index, "Carrying on.")
+        said, spoken = (
+            _VERB_FORM.sub(lambda m: _VERB_FORMS[m.group(1)], x) for x in (said, spoken)
+        )
         slower, faster = bool(_SLOWER.search(said)), bool(_FASTER.search(said))
         if slower and faster:
             return self._reject(text, "speed", "it asks both for slower and for faster")

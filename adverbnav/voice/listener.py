@@ -46,7 +46,17 @@ __all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceEven
 
 BIAS = ("slower", "faster", "half speed", "a bit", "cancel that", "never mind", "carry on",
         "metres per second", "left road", "right road", "fork", "dirt road", "gravel road")  # fmt: skip
-"""Words of spoken amendments added to Whisper's prompt."""
+"""Words of spoken amendments in the settings of the plan channel's transcriber."""
+AMEND_PROMPT = (
+    "Slower, slow down, a bit slower, half speed, go slowly, very slowly, a bit faster, speed "
+    "up, two metres per second. Take the gravel road, the dirt road, the sandy road, the asphalt "
+    "road, the concrete path, the grass. Get off the grass, stay off the sand, avoid the mud. "
+    "Stop at the blue tent. Take the left road at the fork. New plan: follow the road until the "
+    "gate. Cancel that, undo that, scratch that, never mind."
+)
+"""Whisper's initial prompt on the plan channel: the phrases of the amendment grammar, so a
+short command is decoded toward them. No resume word and no "yes" is in it: those act
+without a further check, and a prompt makes Whisper hear its words in unclear audio."""
 _CONDITIONAL_STOP = re.compile(
     rf"^(?:{'|'.join(STOP_WORDS)})\s+(?:at|when|by|near|once|after|before|in front of)\b"
 )
@@ -61,6 +71,8 @@ class ListenerSettings:
     asr: AsrSettings = field(default_factory=lambda: AsrSettings(beam_size=1, bias_words=BIAS))
     """Whisper settings of the plan channel: greedy decoding (a change of plan is short), the
     prompt primed with the words of amendments too."""
+    prompt: str = AMEND_PROMPT
+    """Whisper's initial prompt on the plan channel."""
     preroll_s: float = 0.3
     """Audio before the detected speech start handed to both channels (s)."""
     max_utterance_s: float = 8.0
@@ -149,6 +161,8 @@ class Listener:
         self._asked_at = 0.0
         self._release_on_yes = False
         self._transcriber = shared_transcriber(self.settings.asr) if self.settings.whisper else None
+        if self._transcriber is not None:
+            self._transcriber.prompt = self.settings.prompt  # its settings are the listener's
         self._worker = threading.Thread(target=self._work, daemon=True)
         self._worker.start()
 
@@ -238,10 +252,24 @@ class Listener:
             job = self._queue.get()
             if job is None:
                 return
-            job.result = self._understand(job)
+            job.result = self.understand(
+                job.samples, job.start, job.end, job.keyword, job.submitted
+            )
             job.done.set()
 
-    def _understand(self, job: _Job) -> Utterance:
+    def understand(
+        self,
+        samples: np.ndarray,
+        start: float,
+        end: float,
+        keyword: str | None = None,
+        submitted: float | None = None,
+    ) -> Utterance:
+        """What the Whisper channel makes of one speech run from ``start`` to ``end`` (stream
+        time, s) spotted as ``keyword``: the worker's step, applied to the plan editor.
+        ``submitted``: when the run was handed over (``time.perf_counter``), for the
+        processing time."""
+        job = _Job(samples, start, end, keyword, submitted or time.perf_counter())
         try:
             text = self._transcriber.transcribe(job.samples, "heard while driving").text
         except AdverbnavError:

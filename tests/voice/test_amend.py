@@ -161,3 +161,12 @@ def test_the_amendment_check_refuses_a_landmark_that_cannot_be_seen():
         update={"legs": [plan.legs[0].model_copy(update={"until": "nearby"})]}
     )
     assert "not something the robot can see" in check_amendment(plan, unseeable, 0, None)
+
+
+@pytest.mark.parametrize(
+    ("heard", "avoid"), [("gets off the grass", "grass"), ("staying off the sand", "sand")]
+)
+def test_another_form_of_the_verb_is_read_as_the_verb(heard, avoid):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    result = editor.amend(heard)
+    assert result.applied and editor.leg.avoid == [avoid] and avoid not in editor.leg.terrain

@@ -73,13 +73,10 @@ def test_a_spoken_faster_without_a_yes_changes_nothing():
 
 def _understood(name: str, keyword: str | None):
     """What the Whisper channel does with the run of clip ``name`` spotted as ``keyword``."""
-    from adverbnav.voice.listener import _Job
-
     speech = sf.read(str(DATA / name), dtype="float32")[0]
     listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)))
-    job = _Job(speech, 0.1, CLIPS[name]["speech_end_s"], keyword)
     try:
-        return listener._understand(job)
+        return listener.understand(speech, 0.1, CLIPS[name]["speech_end_s"], keyword)
     finally:
         listener.close()
 
