@@ -24,8 +24,10 @@ from adverbnav.errors import DependencyNotInstalled
 
 __all__ = ["DEFAULT_KEYWORDS", "KeywordSettings", "KeywordSpotter"]
 
-DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-12, "whoa": 1e-3}
-"""Safety words and their keyphrase thresholds (lower fires more readily)."""
+DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-12, "whoa": 1e-12}
+"""Safety words and their keyphrase thresholds (lower fires more readily). "whoa" at 1e-12
+finds the softly spoken ones; it then also fires first on words that begin like it
+("whoever"), which its longer pause keeps from braking."""
 
 
 @dataclass(frozen=True)
