@@ -93,3 +93,18 @@ def test_the_same_talk_without_a_spotted_stop_does_nothing():
 
 def test_a_stop_said_alone_stays_a_stop():
     assert _understood("stop_03.wav", "stop").action == "stop"
+
+
+def test_a_yes_long_after_the_question_confirms_nothing():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    listener = Listener(editor)
+    faster = sf.read(str(DATA / "amend_08.wav"), dtype="float32")[0]
+    yes = sf.read(str(DATA / "confirm_00.wav"), dtype="float32")[0]
+    try:
+        assert listener.understand(faster, 0.5, 1.0).action == "ask"
+        late = 1.0 + listener.settings.confirm_s + 0.5
+        result = listener.understand(yes, late, late + 0.5)
+    finally:
+        listener.close()
+    assert result.action == "none" and "no change waiting" in result.amendment.reason
+    assert editor.leg.speed == pytest.approx(3.0)
