@@ -46,7 +46,9 @@ __all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceEven
 
 BIAS = ("slower", "faster", "half speed", "a bit", "cancel that", "never mind", "carry on",
         "metres per second", "left road", "right road", "fork", "dirt road", "gravel road")  # fmt: skip
-"""Words of spoken amendments in the settings of the plan channel's transcriber."""
+"""Words of spoken amendments in the plan channel's ASR settings: they make its transcriber
+its own (``shared_transcriber`` keys on the settings), whose prompt the listener then sets to
+``AMEND_PROMPT``."""
 AMEND_PROMPT = (
     "Slower, slow down, a bit slower, half speed, go slowly, very slowly, a bit faster, speed "
     "up, two metres per second. Take the gravel road, the dirt road, the sandy road, the asphalt "
@@ -294,7 +296,12 @@ class Listener:
         elif amendment.applied:
             released = released or (amendment.confirmed and self._release_on_yes)
             action = "release" if released else "amend"
-        elif released and len(said.split()) >= 4 and job.end - job.start >= self.settings.talk_s:
+        elif (
+            job.keyword
+            and not heard_stop
+            and len(said.split()) >= 4
+            and job.end - job.start >= self.settings.talk_s
+        ):
             action = "release"
         else:
             action = "none"
