@@ -3,6 +3,12 @@
 A keyword stop that Whisper then hears as something else that changes the plan ("slower"
 spotted as "stop"), or as a conditional stop ("stop at the blue tent"), releases the brake;
 a transcript with a safety word in it, or one that says nothing usable, keeps the car held.
+So is a keyword stop whose speech run Whisper hears as ordinary talk: a run that went on
+for ``talk_s`` or longer, of four words or more, none of them a safety word ("whoever left
+the gate open ..." spotted as "stop"); a stop said alone is a short run and never released so.
+A bolder change (faster, or onto a terrain the plan avoids) is asked back (action ``ask``)
+and applied only by a "yes" within ``confirm_s``; when the asked change was itself spotted as
+a stop, the car stays held until that "yes" releases it.
 
     audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
                                       --(whole run, on its end)----> Whisper worker thread
@@ -40,7 +46,19 @@ __all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceEven
 
 BIAS = ("slower", "faster", "half speed", "a bit", "cancel that", "never mind", "carry on",
         "metres per second", "left road", "right road", "fork", "dirt road", "gravel road")  # fmt: skip
-"""Words of spoken amendments added to Whisper's prompt."""
+"""Words of spoken amendments in the plan channel's ASR settings: they make its transcriber
+its own (``shared_transcriber`` keys on the settings), whose prompt the listener then sets to
+``AMEND_PROMPT``."""
+AMEND_PROMPT = (
+    "Slower, slow down, a bit slower, half speed, go slowly, very slowly, a bit faster, speed "
+    "up, two metres per second. Take the gravel road, the dirt road, the sandy road, the asphalt "
+    "road, the concrete path, the grass. Get off the grass, stay off the sand, avoid the mud. "
+    "Stop at the blue tent. Take the left road at the fork. New plan: follow the road until the "
+    "gate. Cancel that, undo that, scratch that, never mind."
+)
+"""Whisper's initial prompt on the plan channel: the phrases of the amendment grammar, so a
+short command is decoded toward them. No resume word and no "yes" is in it: those act
+without a further check, and a prompt makes Whisper hear its words in unclear audio."""
 _CONDITIONAL_STOP = re.compile(
     rf"^(?:{'|'.join(STOP_WORDS)})\s+(?:at|when|by|near|once|after|before|in front of)\b"
 )
@@ -55,12 +73,19 @@ class ListenerSettings:
     asr: AsrSettings = field(default_factory=lambda: AsrSettings(beam_size=1, bias_words=BIAS))
     """Whisper settings of the plan channel: greedy decoding (a change of plan is short), the
     prompt primed with the words of amendments too."""
+    prompt: str = AMEND_PROMPT
+    """Whisper's initial prompt on the plan channel."""
     preroll_s: float = 0.3
     """Audio before the detected speech start handed to both channels (s)."""
     max_utterance_s: float = 8.0
     """A speech run longer than this is cut and sent to Whisper (s)."""
     whisper: bool = True
     """Run the Whisper channel; off leaves the keyword channel alone (benchmarks)."""
+    confirm_s: float = 10.0
+    """How long after the end of a question a "yes" may confirm a bolder change (s)."""
+    talk_s: float = 1.5
+    """A speech run this long (s), four words or more and no safety word heard in it, is
+    talk: a keyword stop spotted at its start is released."""
 
 
 @dataclass(frozen=True)
@@ -81,7 +106,8 @@ class Utterance:
     text: str
     amendment: Amendment | None
     action: str
-    """amend, stop, resume, release (a conditional stop word: brake released), none."""
+    """amend, stop, resume, release (a stop spotted in a change of plan: brake released and the
+    change applied), ask (a bolder change asked back), none."""
     processing_s: float
     keyword: str | None
 
@@ -134,7 +160,11 @@ class Listener:
         self._jobs: list[_Job] = []
         self._queue: queue.Queue[_Job | None] = queue.Queue()
         self._lock = threading.Lock()
+        self._asked_at = 0.0
+        self._release_on_yes = False
         self._transcriber = shared_transcriber(self.settings.asr) if self.settings.whisper else None
+        if self._transcriber is not None:
+            self._transcriber.prompt = self.settings.prompt  # its settings are the listener's
         self._worker = threading.Thread(target=self._work, daemon=True)
         self._worker.start()
 
@@ -224,10 +254,24 @@ class Listener:
             job = self._queue.get()
             if job is None:
                 return
-            job.result = self._understand(job)
+            job.result = self.understand(
+                job.samples, job.start, job.end, job.keyword, job.submitted
+            )
             job.done.set()
 
-    def _understand(self, job: _Job) -> Utterance:
+    def understand(
+        self,
+        samples: np.ndarray,
+        start: float,
+        end: float,
+        keyword: str | None = None,
+        submitted: float | None = None,
+    ) -> Utterance:
+        """What the Whisper channel makes of one speech run from ``start`` to ``end`` (stream
+        time, s) spotted as ``keyword``: the worker's step, applied to the plan editor.
+        ``submitted``: when the run was handed over (``time.perf_counter``), for the
+        processing time."""
+        job = _Job(samples, start, end, keyword, submitted or time.perf_counter())
         try:
             text = self._transcriber.transcribe(job.samples, "heard while driving").text
         except AdverbnavError:
@@ -236,16 +280,29 @@ class Listener:
         processing = time.perf_counter() - job.submitted
         if not said:
             return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
+        heard_stop = any(w in STOP_WORDS for w in said.split())
+        released = bool(job.keyword) and bool(_CONDITIONAL_STOP.match(said) or not heard_stop)
         with self._lock:
+            if job.start - self._asked_at > self.settings.confirm_s:
+                self.editor.pending = None
             amendment = self.editor.amend(reread(text))
         if amendment.kind == "stop":
             action = "stop"
         elif amendment.kind == "resume":
             action = "resume"
+        elif amendment.proposal is not None:
+            action = "ask"
+            self._asked_at, self._release_on_yes = job.end, released
         elif amendment.applied:
-            heard_stop = any(w in STOP_WORDS for w in said.split())
-            released = job.keyword and (_CONDITIONAL_STOP.match(said) or not heard_stop)
+            released = released or (amendment.confirmed and self._release_on_yes)
             action = "release" if released else "amend"
+        elif (
+            job.keyword
+            and not heard_stop
+            and len(said.split()) >= 4
+            and job.end - job.start >= self.settings.talk_s
+        ):
+            action = "release"
         else:
             action = "none"
         processing = time.perf_counter() - job.submitted
