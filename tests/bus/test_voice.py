@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from adverbnav.voice.keywords import DEFAULT_KEYWORDS
 from tests.bus.test_drive import ROOT, _adverbnav, _folder
 
 VOICE = ROOT / "tests" / "data" / "voice"
@@ -76,7 +77,8 @@ def test_spoken_stop_zeroes_cmd_vel_and_the_robot_stands_until_carry_on(
     # speed" under the car's noise at 2.9 m/s is sometimes spotted as a stop (docs/voice.md)
     released = [a for a in voice["amendments"] if a["action"] == "release"]
     assert len(spurious) <= len(released), (voice["stops"], voice["amendments"])
-    assert stop["word"] == "stop" and stop["word_end"] is not None
+    # the spotter names its first guess among the safety words (stop_00 may be logged as "whoa")
+    assert stop["word"] in DEFAULT_KEYWORDS and stop["word_end"] is not None
     assert stop["command_t"] >= stop["word_end"] and stop["speed_mps"] > 1.0
     resumed = [a for a in voice["amendments"] if a["action"] == "resume"]
     assert resumed, voice["amendments"]
