@@ -386,11 +386,11 @@ class DriveNode:
         nav_ms = np.array([r[8] for r in self.rows]) if self.rows else np.zeros(0)
         return {
             "bus": "ros2",
-            "success": cause is None and nav is not None and nav.status == "stopped",
+            "success": cause is None and nav is not None and nav.status is Status.STOPPED,
             "end": cause or "plan ended",
             "status": str(nav.status) if nav else "no plan",
             "failure": nav.failure if nav else None,
-            "legs_completed": (nav.leg_index + (nav.status == "stopped")) if nav else 0,
+            "legs_completed": (nav.leg_index + (nav.status is Status.STOPPED)) if nav else 0,
             "steps": len(self.rows),
             "time_s": float(self.rows[-1][0] - self.rows[0][0]) if self.rows else 0.0,
             "frame_to_cmd_ms": {

@@ -24,6 +24,7 @@ from adverbnav.bus.pilot import CAMERA_TYPES, Pilot, PilotSettings
 from adverbnav.bus.topics import Topics
 from adverbnav.bus.types import stamp_seconds
 from adverbnav.errors import DatasetError
+from adverbnav.messages import Status
 from adverbnav.plan import Plan
 from adverbnav.record.bag import BagWriter, read_bag
 from adverbnav.record.folder import new_run_folder
@@ -144,7 +145,7 @@ def _summary(rows: list[list[Any]], pilot: Pilot, bag: Path) -> dict[str, Any]:
         else None,
         "status": str(nav.status) if nav else None,
         "failure": nav.failure if nav else None,
-        "legs_completed": nav.leg_index + (nav.status == "stopped") if nav else 0,
+        "legs_completed": nav.leg_index + (nav.status is Status.STOPPED) if nav else 0,
         "dropped": dict(pilot.gate.dropped),
         "undecodable": dict(pilot.dropped),
     }

@@ -28,7 +28,7 @@ from adverbnav.language.speech import SAMPLE_RATE
 from adverbnav.messages import Status
 from adverbnav.voice.amend import PlanEditor
 from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
-from adverbnav.voice.listener import Listener, ListenerSettings, event_dict
+from adverbnav.voice.listener import Listener, ListenerSettings, VoiceAction, event_dict
 
 __all__ = ["MicrophoneFeed", "VoiceConfig", "VoiceLoop"]
 
@@ -157,13 +157,17 @@ class VoiceLoop:
 
     def _act(self, nav: Any, result: Any, t: float) -> None:
         amendment = result.amendment
-        if result.action == "stop" and nav.hold():
+        if result.action is VoiceAction.STOP and nav.hold():
             self.stops.append(
                 self._stop_record("whisper", result.end, result.processing_s, t, None)
             )
-        elif result.action in ("resume", "release"):
+        elif result.action in (VoiceAction.RESUME, VoiceAction.RELEASE):
             nav.release()
-        if amendment is not None and amendment.applied and result.action in ("amend", "release"):
+        if (
+            amendment is not None
+            and amendment.applied
+            and result.action in (VoiceAction.AMEND, VoiceAction.RELEASE)
+        ):
             nav.amend(amendment.plan, amendment.leg_index)
         self.amendments.append(
             {

@@ -31,6 +31,7 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
@@ -42,7 +43,7 @@ from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
 
-__all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceEvent"]
+__all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceAction", "VoiceEvent"]
 
 BIAS = ("slower", "faster", "half speed", "a bit", "cancel that", "never mind", "carry on",
         "metres per second", "left road", "right road", "fork", "dirt road", "gravel road")  # fmt: skip
@@ -97,6 +98,19 @@ class KeywordHit:
     processing_s: float
 
 
+class VoiceAction(StrEnum):
+    """What an utterance or a keyword hit did to the drive."""
+
+    AMEND = "amend"
+    STOP = "stop"
+    RESUME = "resume"
+    RELEASE = "release"
+    """A stop spotted in a change of plan (or in long talk): the brake released."""
+    ASK = "ask"
+    """A bolder change asked back; it applies on a spoken yes."""
+    NONE = "none"
+
+
 @dataclass(frozen=True)
 class Utterance:
     """One speech run understood by the Whisper channel and what it did to the plan."""
@@ -105,9 +119,7 @@ class Utterance:
     end: float
     text: str
     amendment: Amendment | None
-    action: str
-    """amend, stop, resume, release (a stop spotted in a change of plan: brake released and the
-    change applied), ask (a bolder change asked back), none."""
+    action: VoiceAction
     processing_s: float
     keyword: str | None
 
@@ -219,7 +231,9 @@ class Listener:
         hit = KeywordHit(word, self._t, time.perf_counter() - began)
         self._keyword = word
         self.events.append(
-            VoiceEvent("keyword", self._t, "keyword", word, "stop", processing_s=hit.processing_s)
+            VoiceEvent(
+                "keyword", self._t, "keyword", word, VoiceAction.STOP, processing_s=hit.processing_s
+            )
         )
         return hit
 
@@ -287,24 +301,24 @@ class Listener:
                 self.editor.pending = None
             amendment = self.editor.amend(reread(text))
         if amendment.kind == "stop":
-            action = "stop"
+            action = VoiceAction.STOP
         elif amendment.kind == "resume":
-            action = "resume"
+            action = VoiceAction.RESUME
         elif amendment.proposal is not None:
-            action = "ask"
+            action = VoiceAction.ASK
             self._asked_at, self._release_on_yes = job.end, released
         elif amendment.applied:
             released = released or (amendment.confirmed and self._release_on_yes)
-            action = "release" if released else "amend"
+            action = VoiceAction.RELEASE if released else VoiceAction.AMEND
         elif (
             job.keyword
             and not heard_stop
             and len(said.split()) >= 4
             and job.end - job.start >= self.settings.talk_s
         ):
-            action = "release"
+            action = VoiceAction.RELEASE
         else:
-            action = "none"
+            action = VoiceAction.NONE
         processing = time.perf_counter() - job.submitted
         return Utterance(job.start, job.end, text, amendment, action, processing, job.keyword)
 
