@@ -164,7 +164,7 @@ class LSegMini:
         self._output, self._head = ("probs", None) if parts is None else parts[1:]
         self._frame: tuple[np.ndarray, np.ndarray] | None = None
         self._units: dict[tuple[str, ...], np.ndarray] = {}
-        meta = {p.key: p.value for p in model.metadata_props}
+        meta = _metadata(model)
         self.metadata: dict[str, str] = dict(meta)
         self.weights = weights
         """The file that runs (the int8 one when it was picked)."""
@@ -279,6 +279,7 @@ class LSegMini:
 
 
 def _metadata(model) -> dict[str, str]:
+    """An ONNX model's metadata as a dict."""
     return {p.key: p.value for p in model.metadata_props}
 
 
@@ -287,7 +288,7 @@ def weights_info(weights: Path = DEFAULT_WEIGHTS) -> dict[str, str]:
     import onnx
 
     model = onnx.load(str(weights), load_external_data=False)
-    return {p.key: p.value for p in model.metadata_props}
+    return _metadata(model)
 
 
 def _factory(argument: str | None, int8: bool = True) -> LSegMini:
