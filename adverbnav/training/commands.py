@@ -171,10 +171,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     cmd.add_argument(
         "--augment",
-        choices=("light", "heavy"),
+        choices=("light", "heavy", "mixed"),
         default="light",
-        help="photometric randomisation: light (default) or heavy (hue, saturation, exposure, "
-        "white balance, shadows, haze, blur, JPEG, noise)",
+        help="photometric randomisation: light (default), heavy (hue, saturation, exposure, "
+        "white balance, shadows, haze, blur, JPEG, noise on every image) or mixed (the same "
+        "on 40%% of the images, with narrow colour ranges)",
     )
     cmd.add_argument(
         "--workers", type=int, default=1, help="processes rendering simulator frames (default 1)"

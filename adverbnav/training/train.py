@@ -24,7 +24,7 @@ from adverbnav.errors import ConfigError
 from adverbnav.perception import synonyms
 from adverbnav.perception.lseg_mini import INPUT_HEIGHT, INPUT_WIDTH, text_cache_path
 from adverbnav.perception.text_encoder import TextEncoder, save_cache_file
-from adverbnav.training.augment import heavy_photometric
+from adverbnav.training.augment import heavy_photometric, mixed_photometric
 from adverbnav.training.labels import LabelSetSampler
 from adverbnav.training.network import LSegNet, export_onnx
 from adverbnav.training.sources import FrameSet, data_parts, open_source
@@ -98,9 +98,10 @@ class TrainSettings:
     views: str = "default"
     """Simulator cameras and poses: ``default`` or ``varied`` (``sources.VARIED_VIEWS``)."""
     augment: str = "light"
-    """Photometric randomisation: ``light`` (gain, contrast, tint) or ``heavy``
+    """Photometric randomisation: ``light`` (gain, contrast, tint), ``heavy``
     (``training.augment``: hue, saturation, exposure, white balance, shadows, haze, blur,
-    JPEG, sensor noise)."""
+    JPEG, sensor noise) or ``mixed`` (that with narrow colour ranges on a share of the images,
+    light on all)."""
     render_workers: int = 1
     """Workers rendering simulator frames (1: one seeded stream; see ``SimFrames``)."""
     executor: str = "local"
@@ -140,7 +141,7 @@ def _negative_sets(
     return [(names, share) for names, share in sets if share > 0.0 and names]
 
 
-AUGMENTS = ("light", "heavy")
+AUGMENTS = ("light", "heavy", "mixed")
 """Photometric randomisation levels."""
 
 
@@ -194,7 +195,9 @@ def train(
     torch.set_num_threads(settings.threads)
     torch.manual_seed(settings.seed)
     if settings.augment not in AUGMENTS:
-        raise ConfigError(f"Unknown augment '{settings.augment}'; use one of: light, heavy.")
+        raise ConfigError(
+            f"Unknown augment '{settings.augment}'; use one of: {', '.join(AUGMENTS)}."
+        )
     if frames is None:
         parts = read_frames(settings, log)
         log(f"read in {time.perf_counter() - start:.0f} s")
@@ -275,6 +278,11 @@ def train(
                 batch = np.where(flips[:, None, None, None], batch[:, :, ::-1], batch)
                 batch = heavy_photometric(batch, order_rng)
                 image = torch.from_numpy(batch).permute(0, 3, 1, 2).float()
+            elif settings.augment == "mixed":
+                batch = all_images[idx]
+                batch = np.where(flips[:, None, None, None], batch[:, :, ::-1], batch)
+                batch = mixed_photometric(batch, order_rng)
+                image = _photometric(torch.from_numpy(batch).permute(0, 3, 1, 2).float(), order_rng)
             else:
                 image = images_t[idx].permute(0, 3, 1, 2).float()
                 if flips.any():

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pytest
 
 from adverbnav.errors import ConfigError, DatasetError
 from adverbnav.perception.lseg_mini import LSegMini, LSegMiniSettings
 from adverbnav.sim.dataset import DatasetConfig
-from adverbnav.training.augment import heavy_photometric
+from adverbnav.training.augment import MILD, heavy_photometric, mixed_photometric
 from adverbnav.training.labels import LabelSetSampler
 from adverbnav.training.ontology import natural_classes, natural_names
 from adverbnav.training.sources import DatasetFrames, SimFrames, data_parts, dataset_config
@@ -110,6 +111,18 @@ def test_heavy_photometric_is_seeded_and_keeps_the_shape() -> None:
     assert a.shape == images.shape and a.dtype == np.uint8
     np.testing.assert_array_equal(a, b)
     assert (a != images).mean() > 0.5
+
+
+def test_mixed_photometric_moves_a_share_of_images_and_keeps_their_hue_close() -> None:
+    images = np.zeros((200, 16, 16, 3), dtype=np.uint8)
+    images[..., 0], images[..., 1], images[..., 2] = 200, 120, 40
+    out = mixed_photometric(images, np.random.default_rng(3))
+    changed = np.array([(o != i).any() for o, i in zip(out, images, strict=True)])
+    assert 0.25 < changed.mean() < 0.55
+    np.testing.assert_array_equal(out[~changed], images[~changed])
+    hue = cv2.cvtColor(out[changed][:, 8:9, 8].reshape(-1, 1, 3), cv2.COLOR_RGB2HSV)[:, 0, 0]
+    base = cv2.cvtColor(images[:1, 8:9, 8], cv2.COLOR_RGB2HSV)[0, 0, 0]
+    assert np.median(np.abs(hue.astype(int) - int(base))) <= MILD.hue + 2
 
 
 def test_train_seg_options_reach_the_metadata(tmp_path) -> None:
