@@ -205,7 +205,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="render size WxH (320x240, at most 4096 a side)",
     )
     cmd.add_argument("--max-steps", type=int, help="stop after this many steps (quick checks)")
-    cmd.add_argument("--no-bf16", action="store_true", help="train in float32 (slower)")
+    cmd.add_argument(
+        "--no-bf16",
+        action="store_true",
+        help="train in float32 even where the CPU has native bfloat16 (AMX / AVX512-BF16; "
+        "without it float32 is used anyway)",
+    )
     cmd.add_argument(
         "--balance",
         type=float,

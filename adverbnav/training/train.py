@@ -9,6 +9,7 @@ class-balanced). Seeded: the same seed, data size and thread count give the same
 from __future__ import annotations
 
 import math
+import re
 import shlex
 import sys
 import time
@@ -34,6 +35,7 @@ __all__ = [
     "TrainResult",
     "TrainSettings",
     "label_set_loss",
+    "native_bf16",
     "read_frames",
     "texture_sources",
     "train",
@@ -72,7 +74,8 @@ class TrainSettings:
     context: int = 0
     """Extra dilated context blocks at 1/16 resolution (0: the shipped network)."""
     bf16: bool = True
-    """Train under bfloat16 autocast (much faster on CPUs with AMX / AVX512-BF16)."""
+    """Train under bfloat16 autocast where the CPU computes bfloat16 natively (AMX or
+    AVX512-BF16: much faster); elsewhere float32 (``native_bf16``)."""
     max_steps: int | None = None
     """Stop after this many steps (for quick checks); None = all epochs."""
     balance: float = 0.0
@@ -166,6 +169,18 @@ def read_frames(
     return parts
 
 
+def native_bf16(cpuinfo: str | None = None) -> bool:
+    """Whether the CPU computes bfloat16 natively (``avx512_bf16`` or ``amx_bf16`` among the
+    flags of ``/proc/cpuinfo``, or of ``cpuinfo`` when given). Without it torch emulates
+    bfloat16 autocast: a training step took about 20x its float32 time on an AVX2 machine."""
+    if cpuinfo is None:
+        try:
+            cpuinfo = Path("/proc/cpuinfo").read_text()
+        except OSError:
+            return False
+    return re.search(r"\b(avx512_bf16|amx_bf16)\b", cpuinfo) is not None
+
+
 def _cosine_lr(step: int, total: int, settings: TrainSettings) -> float:
     if step < settings.warmup_steps:
         return settings.lr * (step + 1) / settings.warmup_steps
@@ -198,6 +213,9 @@ def train(
         raise ConfigError(
             f"Unknown augment '{settings.augment}'; use one of: {', '.join(AUGMENTS)}."
         )
+    bf16 = settings.bf16 and native_bf16()
+    if settings.bf16 and not bf16:
+        log("this CPU has no native bfloat16 (AMX / AVX512-BF16): training in float32")
     if frames is None:
         parts = read_frames(settings, log)
         log(f"read in {time.perf_counter() - start:.0f} s")
@@ -291,7 +309,7 @@ def train(
             image = image.contiguous(memory_format=torch.channels_last)
             for group in optimiser.param_groups:
                 group["lr"] = _cosine_lr(step, total, settings)
-            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=settings.bf16):
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                 logits = net(image, text_table[used])
             logits = logits.float() + mask[:, :, None, None]
             logits = F.interpolate(

@@ -186,3 +186,12 @@ def test_an_unknown_frame_source_is_one_sentence(tmp_path):
         open_source("sim:40")
     with pytest.raises(DatasetError):
         open_source(f"folder:{tmp_path / 'missing'}")
+
+
+def test_bf16_autocast_only_where_the_cpu_has_it() -> None:
+    from adverbnav.training.train import native_bf16
+
+    assert native_bf16("flags\t: fpu sse2 avx2 avx512f avx512_bf16 amx_tile\n")
+    assert native_bf16("flags\t: fpu amx_bf16 amx_tile\n")
+    assert not native_bf16("flags\t: fpu sse2 avx2 fma avx512f avx512bw\n")
+    assert isinstance(native_bf16(), bool)
