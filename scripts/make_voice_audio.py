@@ -19,11 +19,18 @@ phrases, 8 spoken confirmations ("yes"), 10 other sentences of chatter and 30 ot
 amendments. Half of its amendments carry ``"car_speed_mps": 3.0``: the benchmark says them
 under the car's own noise at full speed, as ``run --say`` hears them on the move.
 
+``--set unseen3`` writes a fourth held-out set to ``tests/data/voice/unseen3/`` (FLAC), in the
+same shape as unseen2: 8 more voice/variant pairs at rates and pitches used in none of the sets
+above, other chatter (stomp, fault, vault, whole, woke, wafer, ...) and 30 amendments phrased
+as other people say them ("ease off a bit", "stop next to the blue van", "steer clear of the
+grass"), every other one under the car's noise at full speed.
+
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
 
     python scripts/make_voice_audio.py                # the main (tuning) set
     python scripts/make_voice_audio.py --set unseen   # the first held-out set
     python scripts/make_voice_audio.py --set unseen2  # the second held-out set
+    python scripts/make_voice_audio.py --set unseen3  # the third held-out set
 """
 
 from __future__ import annotations
@@ -296,6 +303,89 @@ UNSEEN2_CHATTER = [
 ]
 
 
+# The third held-out set: voice/variant pairs, rates and pitches used in none of the sets above.
+UNSEEN3_VOICES = (
+    ("en-us+Steph", 172, 52),
+    ("en-gb+Zac", 188, 33),
+    ("en-gb-x-rp+Belinda", 148, 68),
+    ("en-029+Gene", 158, 44),
+    ("en-gb-scotland+klatt2", 168, 57),
+    ("en-us-nyc+Jacky", 198, 46),
+    ("en-gb-x-gbclan+Lee", 178, 36),
+    ("en-gb-x-gbcwmd+Michael", 142, 64),
+)
+UNSEEN3_STOPS = [("stop", i) for i in range(8)] + [
+    (w, (i * 3 + k + 5) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
+]
+UNSEEN3_RESUMES = [
+    (w, (i + 2) % 8)
+    for i, w in enumerate(("okay, carry on", "go ahead", "keep going", "continue", "go", "resume"))
+]
+UNSEEN3_CONFIRMS = ["yes", "yep", "yes please", "yeah", "yes, do it", "correct", "yes", "okay, yes"]
+UNSEEN3_AMENDMENTS = [
+    ("ease off a bit", {"kind": "speed", "speed_max": 2.9}),
+    ("not so fast", {"kind": "speed", "speed_max": 2.9}),
+    ("can you slow it down", {"kind": "speed", "speed_max": 2.9}),
+    ("take it easy, slow down", {"kind": "speed", "speed_max": 2.9}),
+    ("slow right down", {"kind": "speed", "speed_max": 2.0}),
+    ("go at half the speed", {"kind": "speed", "speed": 1.5}),
+    ("keep it to one metre a second", {"kind": "speed", "speed": 1.0}),
+    ("nice and slow now", {"kind": "speed", "speed_max": 1.5}),
+    ("pick up the pace", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("you can go a bit quicker", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("hurry up a little", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("go onto the gravel road", {"kind": "terrain", "terrain": "gravel road"}),
+    ("move over to the dirt road", {"kind": "terrain", "terrain": "dirt road"}),
+    ("I'd rather you took the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
+    ("head for the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    ("keep clear of the sand", {"kind": "terrain", "avoid": "sand"}),
+    ("don't go on the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("steer clear of the grass", {"kind": "terrain", "avoid": "grass"}),
+    ("stop next to the blue van", {"kind": "landmark", "stop_at": "blue van"}),
+    ("pull up beside the water tower", {"kind": "landmark", "stop_at": "water tower"}),
+    ("stop by the old windmill", {"kind": "landmark", "stop_at": "old windmill"}),
+    (
+        "at the fork, take the road on the right",
+        {"kind": "landmark", "then_terrain": "road", "turn": "right", "at": "fork"},
+    ),
+    (
+        "when you get to the bridge take the gravel road",
+        {"kind": "landmark", "then_terrain": "gravel road", "at": "bridge"},
+    ),
+    (
+        "once you pass the red barn switch to the dirt road",
+        {"kind": "landmark", "then_terrain": "dirt road", "at": "red barn"},
+    ),
+    (
+        "forget the old plan, drive slowly on the sandy road until the blue tent",
+        {"kind": "instruction", "terrain": "sandy road", "speed": 1.5, "stop_at": "blue tent"},
+    ),
+    (
+        "let's follow the grass to the big tree",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "big tree"},
+    ),
+    (
+        "new route: take the gravel road slowly and stop at the gate",
+        {"kind": "instruction", "terrain": "gravel road", "speed": 1.5, "stop_at": "gate"},
+    ),
+    ("actually, undo the last change", {"kind": "cancel"}),
+    ("ignore what I just said", {"kind": "cancel"}),
+    ("is that a rabbit over there", {"kind": "rejected"}),
+]
+UNSEEN3_CHATTER = [
+    "The kids love to stomp in the puddles after rain.",
+    "It was nobody's fault that the vase broke.",
+    "The pole vault final starts after lunch.",
+    "Put a whole lemon in the pot with the chicken.",
+    "We woke up early to watch the sunrise.",
+    "The wafer biscuits are in the blue tin.",
+    "Stuff your bag with warm socks and a scarf.",
+    "The goat climbed onto the rocky ledge.",
+    "A continuous beeping came from the kitchen.",
+    "Weighing the flour takes longer than you think.",
+]
+
+
 def _say(text: str, voice: str, wpm: int = 175, pitch: int = 50) -> np.ndarray:
     with tempfile.TemporaryDirectory() as tmp:
         wav = Path(tmp) / "clip.wav"
@@ -408,16 +498,48 @@ def _unseen2_jobs() -> list:
     )
 
 
+def _unseen3_jobs() -> list:
+    voices = UNSEEN3_VOICES
+    return (
+        [("stop", f"stop_{i:02d}", w, voices[k], None) for i, (w, k) in enumerate(UNSEEN3_STOPS)]
+        + [
+            ("resume", f"resume_{i:02d}", w, voices[k], None)
+            for i, (w, k) in enumerate(UNSEEN3_RESUMES)
+        ]
+        + [
+            ("confirm", f"confirm_{i:02d}", w, voices[i], None)
+            for i, w in enumerate(UNSEEN3_CONFIRMS)
+        ]
+        + [
+            (
+                "amendment",
+                f"amend_{i:02d}",
+                t,
+                voices[(i * 3 + 2) % 8],
+                exp,
+                {"car_speed_mps": CAR_SPEED} if i % 2 else {},
+            )
+            for i, (t, exp) in enumerate(UNSEEN3_AMENDMENTS)
+        ]  # fmt: skip
+        + [
+            ("chatter", f"chat_{i:02d}", t, voices[(i * 5 + 1) % 8], None)
+            for i, t in enumerate(UNSEEN3_CHATTER)
+        ]
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--set", choices=("main", "unseen", "unseen2"), default="main")
+    ap.add_argument("--set", choices=("main", "unseen", "unseen2", "unseen3"), default="main")
     args = ap.parse_args()
     if args.set == "main":
         _write(OUT, _main_jobs(), ".wav")
     elif args.set == "unseen":
         _write(OUT / "unseen", _unseen_jobs(), ".flac")
-    else:
+    elif args.set == "unseen2":
         _write(OUT / "unseen2", _unseen2_jobs(), ".flac")
+    else:
+        _write(OUT / "unseen3", _unseen3_jobs(), ".flac")
 
 
 if __name__ == "__main__":
