@@ -40,7 +40,7 @@ from adverbnav.language.rules import RulesParser
 from adverbnav.language.safety import is_landmark_phrase
 from adverbnav.plan import Leg, Plan
 
-__all__ = ["Amendment", "PlanEditor", "bolder", "check_amendment"]
+__all__ = ["STOP_PLACE", "Amendment", "PlanEditor", "bolder", "check_amendment"]
 
 STOP_WORDS = ("stop", "halt", "wait", "whoa")
 RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
@@ -64,7 +64,9 @@ _VERB_FORMS = {
 """Other forms of the verbs of an amendment ("gets off the grass" as heard), read as the base."""
 _VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
 _NEW_PLAN = re.compile(r"^(?:new plan|change of plan|instead)\b")
-_STOP_AT = re.compile(r"\b(?:stop|halt|park)\s+(?:at|when|by|near|once|after|before|in front of)\b")
+STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
+"""The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
+_STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
 
 
 def _words(text: str) -> str:

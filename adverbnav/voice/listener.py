@@ -38,7 +38,7 @@ import numpy as np
 
 from adverbnav.errors import AdverbnavError
 from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
-from adverbnav.voice.amend import STOP_WORDS, Amendment, PlanEditor
+from adverbnav.voice.amend import STOP_PLACE, STOP_WORDS, Amendment, PlanEditor
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
@@ -60,9 +60,7 @@ AMEND_PROMPT = (
 """Whisper's initial prompt on the plan channel: the phrases of the amendment grammar, so a
 short command is decoded toward them. No resume word and no "yes" is in it: those act
 without a further check, and a prompt makes Whisper hear its words in unclear audio."""
-_CONDITIONAL_STOP = re.compile(
-    rf"^(?:{'|'.join(STOP_WORDS)})\s+(?:at|when|by|near|once|after|before|in front of)\b"
-)
+_CONDITIONAL_STOP = re.compile(rf"^(?:{'|'.join(STOP_WORDS)})\s+{STOP_PLACE}\b")
 
 
 @dataclass(frozen=True)
@@ -199,7 +197,9 @@ class Listener:
                 self.events.append(VoiceEvent("speech_start", t, "vad"))
                 self._candidate = self._spotter.start(self._since(t - self.settings.preroll_s))
             elif self._speech_start is not None:
-                self._confirm(hits, began)
+                if edge.kind == "end":
+                    self._confirm(hits, began, ended=True)
+                self._candidate = None
                 self._end_run(t, submit=edge.kind == "end")
         if self._spotter.active and self._speech_start is not None:
             self._candidate = self._spotter.feed(chunk) or self._candidate
@@ -213,8 +213,9 @@ class Listener:
             self._speech_start = t_end
         return hits
 
-    def _confirm(self, hits: list[KeywordHit], began: float) -> None:
-        """Brake on a spotted word once it proves to be said alone: a pause, a short run."""
+    def _confirm(self, hits: list[KeywordHit], began: float, ended: bool = False) -> None:
+        """Brake on a spotted word once it proves to be said alone: a pause, a short run that
+        is not a click (``ended``: the VAD has just closed the run as speech)."""
         word, ks = self._candidate, self.settings.keywords
         if word is None or self._speech_start is None:
             return
@@ -223,9 +224,18 @@ class Listener:
         spoken = self._t - silence - self._speech_start
         if spoken > ks.max_command_s:
             self._candidate = None
-        elif silence >= pause - 1e-9:
+        elif silence >= pause - 1e-9 and (
+            ended or self._speech_s() >= self.settings.vad.min_speech_s - 1e-9
+        ):
             self._candidate = None
             hits.append(self._hit(word, began))
+
+    def _speech_s(self) -> float:
+        """How long the open speech run has had speech by the VAD's own measure (s): a run
+        shorter than ``VadSettings.min_speech_s`` is a click the VAD drops, never a word."""
+        if self._speech_start is None or not self._vad.in_speech:
+            return 0.0
+        return self._t - self._vad.silence_s - self._speech_start
 
     def _hit(self, word: str, began: float) -> KeywordHit:
         hit = KeywordHit(word, self._t, time.perf_counter() - began)

@@ -12,7 +12,11 @@ from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
 DATA = Path(__file__).parents[1] / "data" / "voice"
 AMENDMENTS = [
     c
-    for manifest in (DATA / "manifest.json", DATA / "unseen" / "manifest.json")
+    for manifest in (
+        DATA / "manifest.json",
+        DATA / "unseen" / "manifest.json",
+        DATA / "unseen2" / "manifest.json",
+    )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
 ]
@@ -170,3 +174,15 @@ def test_another_form_of_the_verb_is_read_as_the_verb(heard, avoid):
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     result = editor.amend(heard)
     assert result.applied and editor.leg.avoid == [avoid] and avoid not in editor.leg.terrain
+
+
+@pytest.mark.parametrize(
+    ("said", "mark"),
+    [("stop next to the white truck", "white truck"), ("stop beside the red barn", "red barn"),
+     ("park next to the statue", "statue")],
+)  # fmt: skip
+def test_a_stop_next_to_or_beside_a_landmark_ends_the_plan_there(said, mark):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(said)
+    assert amendment.applied and amendment.kind == "landmark", amendment.readback
+    assert [leg.until for leg in editor.plan.legs] == [mark]

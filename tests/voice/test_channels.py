@@ -11,9 +11,10 @@ from adverbnav.errors import AudioError
 from adverbnav.language.rules import RulesParser
 from adverbnav.voice.amend import PlanEditor
 from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip, parse_say, speech_end
+from adverbnav.voice.keywords import KeywordSpotter
 from adverbnav.voice.listener import Listener, ListenerSettings
 from adverbnav.voice.noise import car_noise, mix_at_snr, pink_noise
-from adverbnav.voice.vad import StreamingVad
+from adverbnav.voice.vad import StreamingVad, VadSettings
 
 DATA = Path(__file__).parents[1] / "data" / "voice"
 CLIPS = {c["file"]: c for c in json.loads((DATA / "manifest.json").read_text())["clips"]}
@@ -57,6 +58,27 @@ def test_talk_without_a_safety_word_does_not_stop_the_car(name):
 def test_noise_alone_is_neither_speech_nor_a_stop():
     hits, events = _stream([], 20.0, noise_rms=0.03)
     assert hits == [] and events == []
+
+
+def test_a_click_the_vad_drops_is_no_stop_even_when_the_spotter_hears_one():
+    # The start of a "stop" (80 ms), under the car's noise at 0.6 m/s: the spotter hears "stop"
+    # in it, the VAD drops the run as a click (shorter than min_speech_s). A stop there was
+    # never sent to Whisper, so nothing released it (voice study, "slower", seed 6).
+    click = _read("stop_00.wav")[: int(0.18 * 16_000)]
+    schedule = AudioSchedule([SaidClip(1.0, Path("click"), click)], seed=1, noise_rms=0.01)
+    listener = Listener(PlanEditor(RulesParser().parse("drive on the asphalt road")),
+                        ListenerSettings(whisper=False))  # fmt: skip
+    hits, audio = [], []
+    for i in range(int(round(4.0 / CHUNK_S))):
+        audio.append(schedule.chunk(i * CHUNK_S, (i + 1) * CHUNK_S, 0.6))
+        hits += listener.feed(audio[-1], (i + 1) * CHUNK_S)
+    listener.close()
+    runs = [e.t for e in listener.events if e.kind in ("speech_start", "speech_end")]
+    assert len(runs) == 2 and runs[1] - runs[0] < VadSettings().min_speech_s
+    spotter = KeywordSpotter()
+    i0 = int(round((runs[0] - 0.3) * 16_000))
+    assert spotter.start(np.concatenate(audio)[i0 : i0 + 16_000]) == "stop"
+    assert hits == []
 
 
 def test_vad_finds_the_speech_of_a_clip():

@@ -91,6 +91,18 @@ def test_the_same_talk_without_a_spotted_stop_does_nothing():
     assert _understood("chat_00.wav", None).action == "none"
 
 
+def test_a_stop_next_to_a_landmark_spotted_as_a_stop_is_released_and_applied():
+    name = "unseen2/amend_19.flac"  # "stop next to the white truck"
+    speech = sf.read(str(DATA / name), dtype="float32")[0]
+    listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)))
+    try:
+        result = listener.understand(speech, 0.1, 2.2, "stop")
+    finally:
+        listener.close()
+    assert result.action == "release", result
+    assert result.amendment.applied and result.amendment.plan.legs[-1].until == "white truck"
+
+
 def test_a_stop_said_alone_stays_a_stop():
     assert _understood("stop_03.wav", "stop").action == "stop"
 
