@@ -216,10 +216,25 @@ class PlanEditor:
         ):
             return self._instruction(text, heard)
         if has_until:
-            return self._landmark(text, said, heard)
-        if has_terrain:
+            at_mark = self._landmark(text, said, heard)
+            if at_mark.applied or not slower or faster:
+                return at_mark
+            return self._speed(text, said, half)  # "slow down at the (unclear)": slower now
+        if has_terrain and not self._on_it_already(heard.legs[0]):
             return self._terrain(text, said, heard)
+        if has_terrain and not (slower or faster or speed_said):
+            return self._reject(text, "terrain", f"the car is on {self.leg.terrain[0]} already")
         return self._speed(text, said, half)
+
+    def _on_it_already(self, said: Leg) -> bool:
+        """True when ``said`` only names a bare "road" or "path" that the current leg's
+        preferred terrain already is ("speed up the road" on the asphalt road)."""
+        bare = said.terrain and all(t in ("road", "path") for t in said.terrain)
+        return (
+            bool(bare)
+            and not said.avoid
+            and all(any(now.split()[-1] == t for now in self.leg.terrain) for t in said.terrain)
+        )
 
     # -- kinds -------------------------------------------------------------------------------
     def _speed(self, text: str, said: str, half: bool) -> Amendment:

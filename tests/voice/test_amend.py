@@ -186,3 +186,25 @@ def test_a_stop_next_to_or_beside_a_landmark_ends_the_plan_there(said, mark):
     amendment = editor.amend(said)
     assert amendment.applied and amendment.kind == "landmark", amendment.readback
     assert [leg.until for leg in editor.plan.legs] == [mark]
+
+
+def test_a_slower_request_at_an_unclear_landmark_slows_down_now():
+    # Whisper's "Slow down at the detail." for "slow it down a little" (unseen2)
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend("Slow down at the detail.")
+    assert amendment.applied and amendment.kind == "speed" and editor.leg.speed < 3.0
+
+
+def test_a_faster_request_at_an_unclear_landmark_is_not_applied():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend("faster at the detail")
+    assert not amendment.applied and amendment.proposal is None and editor.leg.speed == 3.0
+
+
+def test_the_bare_road_the_car_is_on_is_no_change_of_terrain():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend("drive on the road").reason == "the car is on asphalt road already"
+    asked = editor.amend("Speed up the road.")  # Whisper's hearing of "speed up now"
+    assert asked.kind == "speed" and asked.proposal.legs[0].speed > 3.0
+    on_grass = PlanEditor(RulesParser().parse("drive on the grass"))
+    assert on_grass.amend("get back on the road").plan.legs[0].terrain == ["road"]
