@@ -40,7 +40,7 @@ from adverbnav.language.rules import RulesParser
 from adverbnav.language.safety import is_landmark_phrase
 from adverbnav.plan import Leg, Plan
 
-__all__ = ["Amendment", "PlanEditor", "bolder", "check_amendment"]
+__all__ = ["STOP_PLACE", "Amendment", "PlanEditor", "bolder", "check_amendment"]
 
 STOP_WORDS = ("stop", "halt", "wait", "whoa")
 RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
@@ -64,7 +64,9 @@ _VERB_FORMS = {
 """Other forms of the verbs of an amendment ("gets off the grass" as heard), read as the base."""
 _VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
 _NEW_PLAN = re.compile(r"^(?:new plan|change of plan|instead)\b")
-_STOP_AT = re.compile(r"\b(?:stop|halt|park)\s+(?:at|when|by|near|once|after|before|in front of)\b")
+STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
+"""The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
+_STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
 
 
 def _words(text: str) -> str:
@@ -214,10 +216,25 @@ class PlanEditor:
         ):
             return self._instruction(text, heard)
         if has_until:
-            return self._landmark(text, said, heard)
-        if has_terrain:
+            at_mark = self._landmark(text, said, heard)
+            if at_mark.applied or not slower or faster:
+                return at_mark
+            return self._speed(text, said, half)  # "slow down at the (unclear)": slower now
+        if has_terrain and not self._on_it_already(heard.legs[0]):
             return self._terrain(text, said, heard)
+        if has_terrain and not (slower or faster or speed_said):
+            return self._reject(text, "terrain", f"the car is on {self.leg.terrain[0]} already")
         return self._speed(text, said, half)
+
+    def _on_it_already(self, said: Leg) -> bool:
+        """True when ``said`` only names a bare "road" or "path" that the current leg's
+        preferred terrain already is ("speed up the road" on the asphalt road)."""
+        bare = said.terrain and all(t in ("road", "path") for t in said.terrain)
+        return (
+            bool(bare)
+            and not said.avoid
+            and all(any(now.split()[-1] == t for now in self.leg.terrain) for t in said.terrain)
+        )
 
     # -- kinds -------------------------------------------------------------------------------
     def _speed(self, text: str, said: str, half: bool) -> Amendment:
