@@ -468,64 +468,51 @@ def _unseen_jobs() -> list:
     )
 
 
-def _unseen2_jobs() -> list:
-    voices = UNSEEN2_VOICES
+def _held_out_jobs(
+    voices: tuple, stops: list, resumes: list, confirms: list, amendments: list, chatter: list,
+    amend_voice: tuple[int, int], chat_voice: tuple[int, int],
+) -> list:  # fmt: skip
+    """The jobs of a held-out set in unseen2's shape. Stops and resumes name their voice;
+    confirmation i takes voice i; amendment i takes voice (a * i + b) % 8 for ``amend_voice``
+    (a, b), and every other one is said under the car's noise; chatter likewise."""
+
+    def pick(rule: tuple[int, int], i: int) -> tuple:
+        return voices[(rule[0] * i + rule[1]) % len(voices)]
+
     return (
-        [("stop", f"stop_{i:02d}", w, voices[k], None) for i, (w, k) in enumerate(UNSEEN2_STOPS)]
-        + [
-            ("resume", f"resume_{i:02d}", w, voices[k], None)
-            for i, (w, k) in enumerate(UNSEEN2_RESUMES)
-        ]
-        + [
-            ("confirm", f"confirm_{i:02d}", w, voices[i], None)
-            for i, w in enumerate(UNSEEN2_CONFIRMS)
-        ]
+        [("stop", f"stop_{i:02d}", w, voices[k], None) for i, (w, k) in enumerate(stops)]
+        + [("resume", f"resume_{i:02d}", w, voices[k], None) for i, (w, k) in enumerate(resumes)]
+        + [("confirm", f"confirm_{i:02d}", w, voices[i], None) for i, w in enumerate(confirms)]
         + [
             (
                 "amendment",
                 f"amend_{i:02d}",
                 t,
-                voices[(i * 5 + 1) % 8],
+                pick(amend_voice, i),
                 exp,
                 {"car_speed_mps": CAR_SPEED} if i % 2 else {},
             )
-            for i, (t, exp) in enumerate(UNSEEN2_AMENDMENTS)
+            for i, (t, exp) in enumerate(amendments)
         ]  # fmt: skip
         + [
-            ("chatter", f"chat_{i:02d}", t, voices[(i * 3 + 4) % 8], None)
-            for i, t in enumerate(UNSEEN2_CHATTER)
+            ("chatter", f"chat_{i:02d}", t, pick(chat_voice, i), None)
+            for i, t in enumerate(chatter)
         ]
     )
+
+
+def _unseen2_jobs() -> list:
+    return _held_out_jobs(
+        UNSEEN2_VOICES, UNSEEN2_STOPS, UNSEEN2_RESUMES, UNSEEN2_CONFIRMS, UNSEEN2_AMENDMENTS,
+        UNSEEN2_CHATTER, amend_voice=(5, 1), chat_voice=(3, 4),
+    )  # fmt: skip
 
 
 def _unseen3_jobs() -> list:
-    voices = UNSEEN3_VOICES
-    return (
-        [("stop", f"stop_{i:02d}", w, voices[k], None) for i, (w, k) in enumerate(UNSEEN3_STOPS)]
-        + [
-            ("resume", f"resume_{i:02d}", w, voices[k], None)
-            for i, (w, k) in enumerate(UNSEEN3_RESUMES)
-        ]
-        + [
-            ("confirm", f"confirm_{i:02d}", w, voices[i], None)
-            for i, w in enumerate(UNSEEN3_CONFIRMS)
-        ]
-        + [
-            (
-                "amendment",
-                f"amend_{i:02d}",
-                t,
-                voices[(i * 3 + 2) % 8],
-                exp,
-                {"car_speed_mps": CAR_SPEED} if i % 2 else {},
-            )
-            for i, (t, exp) in enumerate(UNSEEN3_AMENDMENTS)
-        ]  # fmt: skip
-        + [
-            ("chatter", f"chat_{i:02d}", t, voices[(i * 5 + 1) % 8], None)
-            for i, t in enumerate(UNSEEN3_CHATTER)
-        ]
-    )
+    return _held_out_jobs(
+        UNSEEN3_VOICES, UNSEEN3_STOPS, UNSEEN3_RESUMES, UNSEEN3_CONFIRMS, UNSEEN3_AMENDMENTS,
+        UNSEEN3_CHATTER, amend_voice=(3, 2), chat_voice=(5, 1),
+    )  # fmt: skip
 
 
 def main() -> None:

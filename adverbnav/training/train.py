@@ -291,16 +291,14 @@ def train(
                 mask[j, cols] = 0.0
                 mapped = np.where(target >= 0, cols[np.maximum(target, 0)], -100)
                 target_t[j] = torch.from_numpy(mapped)
-            if settings.augment == "heavy":
+            if settings.augment in ("heavy", "mixed"):
                 batch = all_images[idx]
                 batch = np.where(flips[:, None, None, None], batch[:, :, ::-1], batch)
-                batch = heavy_photometric(batch, order_rng)
+                heavy = settings.augment == "heavy"
+                batch = (heavy_photometric if heavy else mixed_photometric)(batch, order_rng)
                 image = torch.from_numpy(batch).permute(0, 3, 1, 2).float()
-            elif settings.augment == "mixed":
-                batch = all_images[idx]
-                batch = np.where(flips[:, None, None, None], batch[:, :, ::-1], batch)
-                batch = mixed_photometric(batch, order_rng)
-                image = _photometric(torch.from_numpy(batch).permute(0, 3, 1, 2).float(), order_rng)
+                if not heavy:
+                    image = _photometric(image, order_rng)
             else:
                 image = images_t[idx].permute(0, 3, 1, 2).float()
                 if flips.any():
