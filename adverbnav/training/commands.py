@@ -15,6 +15,9 @@ __all__ = ["register"]
 MAX_IMAGES = 1_000_000
 """Most frames one training run renders."""
 
+DEFAULT_LR = 2e-3
+"""Peak learning rate of ``TrainSettings`` (a fine-tune from ``--init`` wants less)."""
+
 
 def _command_line(args: argparse.Namespace) -> list[str]:
     """The command that reproduces this run (stored in the weights' metadata)."""
@@ -54,6 +57,10 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--workers", str(args.workers)]
     if args.executor != "local":
         line += ["--executor", args.executor]
+    if args.init is not None:
+        line += ["--init", args.init]
+    if args.lr != DEFAULT_LR:
+        line += ["--lr", str(args.lr)]
     if args.no_int8:
         line.append("--no-int8")
     return line
@@ -71,6 +78,8 @@ def _train_seg(args: argparse.Namespace) -> int:
         raise ConfigError(f"--workers must be from 1 to {MAX_WORKERS}, got {args.workers}.")
     if args.max_steps is not None and args.max_steps < 1:
         raise ConfigError(f"--max-steps must be at least 1, got {args.max_steps}.")
+    if not 0.0 < args.lr <= 1.0:
+        raise ConfigError(f"--lr must lie in (0, 1], got {args.lr}.")
     if not 0.0 <= args.balance <= 2.0:
         raise ConfigError(f"--balance must lie between 0 and 2, got {args.balance}.")
     for flag, share in (
@@ -107,6 +116,8 @@ def _train_seg(args: argparse.Namespace) -> int:
         context=args.context,
         render_workers=args.workers,
         executor=args.executor,
+        init=args.init,
+        lr=args.lr,
         int8=not args.no_int8,
     )
     result = train(Path(args.out), settings, command=_command_line(args))
@@ -229,6 +240,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     cmd.add_argument(
         "--context", type=int, default=0, help="extra dilated context blocks (default 0)"
+    )
+    cmd.add_argument(
+        "--init",
+        metavar="WEIGHTS",
+        help="start from these lseg-mini weights (an .onnx file, or lseg-mini for the shipped "
+        "ones; same --width and --context) instead of random ones",
+    )
+    cmd.add_argument(
+        "--lr",
+        type=float,
+        default=DEFAULT_LR,
+        help=f"peak learning rate (default {DEFAULT_LR:g}; e.g. 5e-4 to fine-tune with --init)",
     )
     cmd.add_argument(
         "--no-int8",

@@ -34,6 +34,7 @@ __all__ = [
     "AUGMENTS",
     "TrainResult",
     "TrainSettings",
+    "init_path",
     "label_set_loss",
     "native_bf16",
     "read_frames",
@@ -109,6 +110,9 @@ class TrainSettings:
     """Workers rendering simulator frames (1: one seeded stream; see ``SimFrames``)."""
     executor: str = "local"
     """Where those workers run: ``local`` processes or ``ray``."""
+    init: str | None = None
+    """Start from these exported weights (``training.warm_start``; ``lseg-mini``: the shipped
+    file) instead of random ones; None = from scratch."""
     int8: bool = True
     """Also write the int8 file (``NAME.int8.onnx``, ``training.quantize``) beside the export,
     calibrated on the training frames; ``lseg-mini`` runs it in the float file's place."""
@@ -247,6 +251,11 @@ def train(
             f"{settings.context}."
         )
     net = LSegNet(settings.embed_dim, width=settings.width, context=settings.context)
+    if settings.init is not None:
+        from adverbnav.training.warm_start import load_export
+
+        load_export(net, init_path(settings.init), all_images[:64])
+        log(f"starting from the weights in {settings.init}")
     net = net.to(memory_format=torch.channels_last)
     parameters = sum(p.numel() for p in net.parameters() if p.requires_grad)
     decay = [p for p in net.parameters() if p.ndim > 1]
@@ -355,6 +364,13 @@ def train(
     final = float(np.mean(losses[-100:])) if losses else float("nan")
     log(f"wrote {out} after {step} steps in {seconds:.0f} s (loss {final:.3f})")
     return TrainResult(out, step, seconds, final, parameters, losses, int8)
+
+
+def init_path(init: str) -> Path:
+    """The file ``--init`` names: ``lseg-mini`` is the shipped weights."""
+    from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS
+
+    return DEFAULT_WEIGHTS if init == "lseg-mini" else Path(init).expanduser()
 
 
 def _data_specs(data: str | tuple[str, ...]) -> tuple[str, ...]:
