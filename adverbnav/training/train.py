@@ -350,6 +350,8 @@ def train(
         "steps": str(step),
         "train_seconds": f"{seconds:.0f}",
     }
+    if settings.init is not None:
+        metadata.update(_init_record(init_path(settings.init)))
     export_onnx(net, out, metadata)
     write_text_cache(out, encoder, vocabulary)
     int8 = None
@@ -371,6 +373,19 @@ def init_path(init: str) -> Path:
     from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS
 
     return DEFAULT_WEIGHTS if init == "lseg-mini" else Path(init).expanduser()
+
+
+def _init_record(path: Path) -> dict[str, str]:
+    """What a fine-tune started from: the file's digest, and the command and training time
+    that made it (so the chain of runs behind the weights can be repeated)."""
+    from adverbnav.perception.lseg_mini import file_sha256, weights_info
+
+    info = weights_info(path)
+    return {
+        "init_sha256": file_sha256(path),
+        "init_command": info.get("command", ""),
+        "init_train_seconds": info.get("train_seconds", ""),
+    }
 
 
 def _data_specs(data: str | tuple[str, ...]) -> tuple[str, ...]:

@@ -8,7 +8,7 @@ import pytest
 import torch
 
 from adverbnav.errors import ConfigError
-from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS
+from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, file_sha256, weights_info
 from adverbnav.perception.text_encoder import TextEncoder
 from adverbnav.training import commands
 from adverbnav.training.network import LSegNet
@@ -67,6 +67,9 @@ def test_fine_tuning_from_the_shipped_weights_starts_at_their_loss(frames, tmp_p
         log=quiet,
     )
     assert tuned.losses[0] < 0.5 * scratch.losses[0]
+    made = weights_info(tuned.weights)
+    assert made["init_sha256"] == file_sha256(DEFAULT_WEIGHTS)
+    assert made["init_command"] == weights_info(DEFAULT_WEIGHTS)["command"]
 
 
 def test_the_command_records_init_and_lr(tmp_path):
