@@ -25,12 +25,19 @@ above, other chatter (stomp, fault, vault, whole, woke, wafer, ...) and 30 amend
 as other people say them ("ease off a bit", "stop next to the blue van", "steer clear of the
 grass"), every other one under the car's noise at full speed.
 
+``--set unseen4`` writes a fifth held-out set to ``tests/data/voice/unseen4/`` (FLAC), in the
+same shape: 8 more voice/variant pairs, rates and pitches, other chatter (stoat, stove, asphalt,
+malt, waste, Walter, woollen, wok, ghost, carrots) and 30 other amendments ("too fast, slow
+down", "when the road forks, take the left one", "start over: ...", "no, take that back").
+The held-out sets' phrases and voices are in ``voice_held_out.py``.
+
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
 
     python scripts/make_voice_audio.py                # the main (tuning) set
     python scripts/make_voice_audio.py --set unseen   # the first held-out set
     python scripts/make_voice_audio.py --set unseen2  # the second held-out set
     python scripts/make_voice_audio.py --set unseen3  # the third held-out set
+    python scripts/make_voice_audio.py --set unseen4  # the fourth held-out set
 """
 
 from __future__ import annotations
@@ -43,6 +50,7 @@ from pathlib import Path
 
 import numpy as np
 import soundfile as sf
+import voice_held_out as held
 from scipy.signal import resample_poly
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -218,174 +226,6 @@ UNSEEN_CHATTER = [
 ]
 
 
-# The second held-out set: voice/variant pairs, rates and pitches used in neither set above.
-UNSEEN2_VOICES = (
-    ("en-gb-x-gbclan+f5", 135, 60),
-    ("en-us+m7", 205, 42),
-    ("en-029+klatt4", 165, 30),
-    ("en-gb-scotland+m6", 180, 58),
-    ("en-us-nyc+Mike", 155, 48),
-    ("en-gb-x-rp+edward", 195, 38),
-    ("en-gb-x-gbcwmd+m5", 145, 75),
-    ("en-gb+Annie", 210, 62),
-)
-UNSEEN2_STOPS = [("stop", i) for i in range(8)] + [
-    (w, (i * 5 + k + 2) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
-]
-UNSEEN2_RESUMES = [
-    (w, (i + 5) % 8)
-    for i, w in enumerate(("keep going", "carry on", "go ahead", "continue", "resume", "go on"))
-]
-UNSEEN2_CONFIRMS = ["yes", "yes please", "yes", "yeah", "yes", "yes please", "yes", "yeah"]
-CAR_SPEED = 3.0
-"""Every other amendment of the set is said under the car's noise at this speed (m/s)."""
-UNSEEN2_AMENDMENTS = [
-    ("slow down please", {"kind": "speed", "speed_max": 2.9}),
-    ("a little bit slower", {"kind": "speed", "speed_max": 2.9}),
-    ("reduce your speed", {"kind": "speed", "speed_max": 2.9}),
-    ("half speed now please", {"kind": "speed", "speed": 1.5}),
-    ("go really slowly", {"kind": "speed", "speed_max": 1.5}),
-    ("slow it down a little", {"kind": "speed", "speed_max": 2.9}),
-    ("drive at two and a half metres per second", {"kind": "speed", "speed": 2.5}),
-    ("go at one and a half metres per second", {"kind": "speed", "speed": 1.5}),
-    ("a touch faster", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
-    ("go faster please", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
-    ("speed up now", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
-    ("take the grass instead", {"kind": "terrain", "terrain": "grass"}),
-    ("switch to the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
-    ("drive along the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
-    ("get back on the asphalt road", {"kind": "terrain", "terrain": "asphalt road"}),
-    ("stay away from the gravel", {"kind": "terrain", "avoid": "gravel"}),
-    ("don't drive on the grass", {"kind": "terrain", "avoid": "grass"}),
-    ("avoid the mud", {"kind": "terrain", "avoid": "mud"}),
-    ("stop at the red cone", {"kind": "landmark", "stop_at": "red cone"}),
-    ("stop next to the white truck", {"kind": "landmark", "stop_at": "white truck"}),
-    ("park at the wooden shed", {"kind": "landmark", "stop_at": "wooden shed"}),
-    (
-        "take the left path at the fork",
-        {"kind": "landmark", "then_terrain": "path", "turn": "left", "at": "fork"},
-    ),
-    (
-        "after the gate take the grass",
-        {"kind": "landmark", "then_terrain": "grass", "at": "gate"},
-    ),
-    (
-        "at the big rock take the dirt road",
-        {"kind": "landmark", "then_terrain": "dirt road", "at": "big rock"},
-    ),
-    (
-        "new plan: drive slowly on the gravel road until the red barn",
-        {"kind": "instruction", "terrain": "gravel road", "speed": 1.5, "stop_at": "red barn"},
-    ),
-    (
-        "follow the dirt road until you reach the tall tree",
-        {"kind": "instruction", "terrain": "dirt road", "stop_at": "tall tree"},
-    ),
-    (
-        "change of plan, take the concrete path to the green gate",
-        {"kind": "instruction", "terrain": "concrete path", "stop_at": "green gate"},
-    ),
-    ("forget that", {"kind": "cancel"}),
-    ("no, cancel that", {"kind": "cancel"}),
-    ("I like the colour of that house", {"kind": "rejected"}),
-]
-UNSEEN2_CHATTER = [
-    "Whoever wins the race gets a cup of tea.",
-    "Her stopwatch showed eleven seconds flat.",
-    "The waiter forgot our order twice.",
-    "We had to wade across the shallow river.",
-    "The go-kart track opens at nine on Saturdays.",
-    "Which continent has the most islands?",
-    "Hold still while I take the photo.",
-    "Wow, what a tall building that is.",
-    "The top shelf is full of old books.",
-    "We waited an hour for the last bus.",
-]
-
-
-# The third held-out set: voice/variant pairs, rates and pitches used in none of the sets above.
-UNSEEN3_VOICES = (
-    ("en-us+Steph", 172, 52),
-    ("en-gb+Zac", 188, 33),
-    ("en-gb-x-rp+Belinda", 148, 68),
-    ("en-029+Gene", 158, 44),
-    ("en-gb-scotland+klatt2", 168, 57),
-    ("en-us-nyc+Jacky", 198, 46),
-    ("en-gb-x-gbclan+Lee", 178, 36),
-    ("en-gb-x-gbcwmd+Michael", 142, 64),
-)
-UNSEEN3_STOPS = [("stop", i) for i in range(8)] + [
-    (w, (i * 3 + k + 5) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
-]
-UNSEEN3_RESUMES = [
-    (w, (i + 2) % 8)
-    for i, w in enumerate(("okay, carry on", "go ahead", "keep going", "continue", "go", "resume"))
-]
-UNSEEN3_CONFIRMS = ["yes", "yep", "yes please", "yeah", "yes, do it", "correct", "yes", "okay, yes"]
-UNSEEN3_AMENDMENTS = [
-    ("ease off a bit", {"kind": "speed", "speed_max": 2.9}),
-    ("not so fast", {"kind": "speed", "speed_max": 2.9}),
-    ("can you slow it down", {"kind": "speed", "speed_max": 2.9}),
-    ("take it easy, slow down", {"kind": "speed", "speed_max": 2.9}),
-    ("slow right down", {"kind": "speed", "speed_max": 2.0}),
-    ("go at half the speed", {"kind": "speed", "speed": 1.5}),
-    ("keep it to one metre a second", {"kind": "speed", "speed": 1.0}),
-    ("nice and slow now", {"kind": "speed", "speed_max": 1.5}),
-    ("pick up the pace", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
-    ("you can go a bit quicker", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
-    ("hurry up a little", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
-    ("go onto the gravel road", {"kind": "terrain", "terrain": "gravel road"}),
-    ("move over to the dirt road", {"kind": "terrain", "terrain": "dirt road"}),
-    ("I'd rather you took the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
-    ("head for the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
-    ("keep clear of the sand", {"kind": "terrain", "avoid": "sand"}),
-    ("don't go on the mud", {"kind": "terrain", "avoid": "mud"}),
-    ("steer clear of the grass", {"kind": "terrain", "avoid": "grass"}),
-    ("stop next to the blue van", {"kind": "landmark", "stop_at": "blue van"}),
-    ("pull up beside the water tower", {"kind": "landmark", "stop_at": "water tower"}),
-    ("stop by the old windmill", {"kind": "landmark", "stop_at": "old windmill"}),
-    (
-        "at the fork, take the road on the right",
-        {"kind": "landmark", "then_terrain": "road", "turn": "right", "at": "fork"},
-    ),
-    (
-        "when you get to the bridge take the gravel road",
-        {"kind": "landmark", "then_terrain": "gravel road", "at": "bridge"},
-    ),
-    (
-        "once you pass the red barn switch to the dirt road",
-        {"kind": "landmark", "then_terrain": "dirt road", "at": "red barn"},
-    ),
-    (
-        "forget the old plan, drive slowly on the sandy road until the blue tent",
-        {"kind": "instruction", "terrain": "sandy road", "speed": 1.5, "stop_at": "blue tent"},
-    ),
-    (
-        "let's follow the grass to the big tree",
-        {"kind": "instruction", "terrain": "grass", "stop_at": "big tree"},
-    ),
-    (
-        "new route: take the gravel road slowly and stop at the gate",
-        {"kind": "instruction", "terrain": "gravel road", "speed": 1.5, "stop_at": "gate"},
-    ),
-    ("actually, undo the last change", {"kind": "cancel"}),
-    ("ignore what I just said", {"kind": "cancel"}),
-    ("is that a rabbit over there", {"kind": "rejected"}),
-]
-UNSEEN3_CHATTER = [
-    "The kids love to stomp in the puddles after rain.",
-    "It was nobody's fault that the vase broke.",
-    "The pole vault final starts after lunch.",
-    "Put a whole lemon in the pot with the chicken.",
-    "We woke up early to watch the sunrise.",
-    "The wafer biscuits are in the blue tin.",
-    "Stuff your bag with warm socks and a scarf.",
-    "The goat climbed onto the rocky ledge.",
-    "A continuous beeping came from the kitchen.",
-    "Weighing the flour takes longer than you think.",
-]
-
-
 def _say(text: str, voice: str, wpm: int = 175, pitch: int = 50) -> np.ndarray:
     with tempfile.TemporaryDirectory() as tmp:
         wav = Path(tmp) / "clip.wav"
@@ -468,6 +308,10 @@ def _unseen_jobs() -> list:
     )
 
 
+CAR_SPEED = 3.0
+"""Every other amendment of a held-out set is said under the car's noise at this speed (m/s)."""
+
+
 def _held_out_jobs(
     voices: tuple, stops: list, resumes: list, confirms: list, amendments: list, chatter: list,
     amend_voice: tuple[int, int], chat_voice: tuple[int, int],
@@ -501,32 +345,31 @@ def _held_out_jobs(
     )
 
 
-def _unseen2_jobs() -> list:
-    return _held_out_jobs(
-        UNSEEN2_VOICES, UNSEEN2_STOPS, UNSEEN2_RESUMES, UNSEEN2_CONFIRMS, UNSEEN2_AMENDMENTS,
-        UNSEEN2_CHATTER, amend_voice=(5, 1), chat_voice=(3, 4),
-    )  # fmt: skip
+HELD_OUT = {"unseen2": ((5, 1), (3, 4)), "unseen3": ((3, 2), (5, 1)), "unseen4": ((7, 3), (1, 6))}
+"""Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 
 
-def _unseen3_jobs() -> list:
+def _held_out_set(name: str) -> list:
+    """The jobs of held-out set ``name``, from its tables in ``voice_held_out``."""
+    tables = ("VOICES", "STOPS", "RESUMES", "CONFIRMS", "AMENDMENTS", "CHATTER")
+    amend_voice, chat_voice = HELD_OUT[name]
     return _held_out_jobs(
-        UNSEEN3_VOICES, UNSEEN3_STOPS, UNSEEN3_RESUMES, UNSEEN3_CONFIRMS, UNSEEN3_AMENDMENTS,
-        UNSEEN3_CHATTER, amend_voice=(3, 2), chat_voice=(5, 1),
-    )  # fmt: skip
+        *(getattr(held, f"{name.upper()}_{t}") for t in tables),
+        amend_voice=amend_voice,
+        chat_voice=chat_voice,
+    )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--set", choices=("main", "unseen", "unseen2", "unseen3"), default="main")
+    ap.add_argument("--set", choices=("main", "unseen", *HELD_OUT), default="main")
     args = ap.parse_args()
     if args.set == "main":
         _write(OUT, _main_jobs(), ".wav")
     elif args.set == "unseen":
         _write(OUT / "unseen", _unseen_jobs(), ".flac")
-    elif args.set == "unseen2":
-        _write(OUT / "unseen2", _unseen2_jobs(), ".flac")
     else:
-        _write(OUT / "unseen3", _unseen3_jobs(), ".flac")
+        _write(OUT / args.set, _held_out_set(args.set), ".flac")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,263 @@
+"""The phrases and voices of the held-out voice sets unseen2, unseen3 and unseen4.
+
+Each set is written before the mechanism it measures is changed, so it holds voice/variant
+pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
+``make_voice_audio.py`` speaks them; amendments are graded against the plan of
+``adverbnav.voice.grading.BASE_INSTRUCTION`` (the robot on its asphalt leg at 3.0 m/s).
+"""
+
+# The second held-out set: voice/variant pairs, rates and pitches used in neither set above.
+UNSEEN2_VOICES = (
+    ("en-gb-x-gbclan+f5", 135, 60),
+    ("en-us+m7", 205, 42),
+    ("en-029+klatt4", 165, 30),
+    ("en-gb-scotland+m6", 180, 58),
+    ("en-us-nyc+Mike", 155, 48),
+    ("en-gb-x-rp+edward", 195, 38),
+    ("en-gb-x-gbcwmd+m5", 145, 75),
+    ("en-gb+Annie", 210, 62),
+)
+UNSEEN2_STOPS = [("stop", i) for i in range(8)] + [
+    (w, (i * 5 + k + 2) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
+]
+UNSEEN2_RESUMES = [
+    (w, (i + 5) % 8)
+    for i, w in enumerate(("keep going", "carry on", "go ahead", "continue", "resume", "go on"))
+]
+UNSEEN2_CONFIRMS = ["yes", "yes please", "yes", "yeah", "yes", "yes please", "yes", "yeah"]
+UNSEEN2_AMENDMENTS = [
+    ("slow down please", {"kind": "speed", "speed_max": 2.9}),
+    ("a little bit slower", {"kind": "speed", "speed_max": 2.9}),
+    ("reduce your speed", {"kind": "speed", "speed_max": 2.9}),
+    ("half speed now please", {"kind": "speed", "speed": 1.5}),
+    ("go really slowly", {"kind": "speed", "speed_max": 1.5}),
+    ("slow it down a little", {"kind": "speed", "speed_max": 2.9}),
+    ("drive at two and a half metres per second", {"kind": "speed", "speed": 2.5}),
+    ("go at one and a half metres per second", {"kind": "speed", "speed": 1.5}),
+    ("a touch faster", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("go faster please", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("speed up now", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("take the grass instead", {"kind": "terrain", "terrain": "grass"}),
+    ("switch to the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
+    ("drive along the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    ("get back on the asphalt road", {"kind": "terrain", "terrain": "asphalt road"}),
+    ("stay away from the gravel", {"kind": "terrain", "avoid": "gravel"}),
+    ("don't drive on the grass", {"kind": "terrain", "avoid": "grass"}),
+    ("avoid the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("stop at the red cone", {"kind": "landmark", "stop_at": "red cone"}),
+    ("stop next to the white truck", {"kind": "landmark", "stop_at": "white truck"}),
+    ("park at the wooden shed", {"kind": "landmark", "stop_at": "wooden shed"}),
+    (
+        "take the left path at the fork",
+        {"kind": "landmark", "then_terrain": "path", "turn": "left", "at": "fork"},
+    ),
+    (
+        "after the gate take the grass",
+        {"kind": "landmark", "then_terrain": "grass", "at": "gate"},
+    ),
+    (
+        "at the big rock take the dirt road",
+        {"kind": "landmark", "then_terrain": "dirt road", "at": "big rock"},
+    ),
+    (
+        "new plan: drive slowly on the gravel road until the red barn",
+        {"kind": "instruction", "terrain": "gravel road", "speed": 1.5, "stop_at": "red barn"},
+    ),
+    (
+        "follow the dirt road until you reach the tall tree",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "tall tree"},
+    ),
+    (
+        "change of plan, take the concrete path to the green gate",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "green gate"},
+    ),
+    ("forget that", {"kind": "cancel"}),
+    ("no, cancel that", {"kind": "cancel"}),
+    ("I like the colour of that house", {"kind": "rejected"}),
+]
+UNSEEN2_CHATTER = [
+    "Whoever wins the race gets a cup of tea.",
+    "Her stopwatch showed eleven seconds flat.",
+    "The waiter forgot our order twice.",
+    "We had to wade across the shallow river.",
+    "The go-kart track opens at nine on Saturdays.",
+    "Which continent has the most islands?",
+    "Hold still while I take the photo.",
+    "Wow, what a tall building that is.",
+    "The top shelf is full of old books.",
+    "We waited an hour for the last bus.",
+]
+
+
+# The third held-out set: voice/variant pairs, rates and pitches used in none of the sets above.
+UNSEEN3_VOICES = (
+    ("en-us+Steph", 172, 52),
+    ("en-gb+Zac", 188, 33),
+    ("en-gb-x-rp+Belinda", 148, 68),
+    ("en-029+Gene", 158, 44),
+    ("en-gb-scotland+klatt2", 168, 57),
+    ("en-us-nyc+Jacky", 198, 46),
+    ("en-gb-x-gbclan+Lee", 178, 36),
+    ("en-gb-x-gbcwmd+Michael", 142, 64),
+)
+UNSEEN3_STOPS = [("stop", i) for i in range(8)] + [
+    (w, (i * 3 + k + 5) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
+]
+UNSEEN3_RESUMES = [
+    (w, (i + 2) % 8)
+    for i, w in enumerate(("okay, carry on", "go ahead", "keep going", "continue", "go", "resume"))
+]
+UNSEEN3_CONFIRMS = ["yes", "yep", "yes please", "yeah", "yes, do it", "correct", "yes", "okay, yes"]
+UNSEEN3_AMENDMENTS = [
+    ("ease off a bit", {"kind": "speed", "speed_max": 2.9}),
+    ("not so fast", {"kind": "speed", "speed_max": 2.9}),
+    ("can you slow it down", {"kind": "speed", "speed_max": 2.9}),
+    ("take it easy, slow down", {"kind": "speed", "speed_max": 2.9}),
+    ("slow right down", {"kind": "speed", "speed_max": 2.0}),
+    ("go at half the speed", {"kind": "speed", "speed": 1.5}),
+    ("keep it to one metre a second", {"kind": "speed", "speed": 1.0}),
+    ("nice and slow now", {"kind": "speed", "speed_max": 1.5}),
+    ("pick up the pace", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("you can go a bit quicker", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("hurry up a little", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("go onto the gravel road", {"kind": "terrain", "terrain": "gravel road"}),
+    ("move over to the dirt road", {"kind": "terrain", "terrain": "dirt road"}),
+    ("I'd rather you took the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
+    ("head for the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    ("keep clear of the sand", {"kind": "terrain", "avoid": "sand"}),
+    ("don't go on the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("steer clear of the grass", {"kind": "terrain", "avoid": "grass"}),
+    ("stop next to the blue van", {"kind": "landmark", "stop_at": "blue van"}),
+    ("pull up beside the water tower", {"kind": "landmark", "stop_at": "water tower"}),
+    ("stop by the old windmill", {"kind": "landmark", "stop_at": "old windmill"}),
+    (
+        "at the fork, take the road on the right",
+        {"kind": "landmark", "then_terrain": "road", "turn": "right", "at": "fork"},
+    ),
+    (
+        "when you get to the bridge take the gravel road",
+        {"kind": "landmark", "then_terrain": "gravel road", "at": "bridge"},
+    ),
+    (
+        "once you pass the red barn switch to the dirt road",
+        {"kind": "landmark", "then_terrain": "dirt road", "at": "red barn"},
+    ),
+    (
+        "forget the old plan, drive slowly on the sandy road until the blue tent",
+        {"kind": "instruction", "terrain": "sandy road", "speed": 1.5, "stop_at": "blue tent"},
+    ),
+    (
+        "let's follow the grass to the big tree",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "big tree"},
+    ),
+    (
+        "new route: take the gravel road slowly and stop at the gate",
+        {"kind": "instruction", "terrain": "gravel road", "speed": 1.5, "stop_at": "gate"},
+    ),
+    ("actually, undo the last change", {"kind": "cancel"}),
+    ("ignore what I just said", {"kind": "cancel"}),
+    ("is that a rabbit over there", {"kind": "rejected"}),
+]
+UNSEEN3_CHATTER = [
+    "The kids love to stomp in the puddles after rain.",
+    "It was nobody's fault that the vase broke.",
+    "The pole vault final starts after lunch.",
+    "Put a whole lemon in the pot with the chicken.",
+    "We woke up early to watch the sunrise.",
+    "The wafer biscuits are in the blue tin.",
+    "Stuff your bag with warm socks and a scarf.",
+    "The goat climbed onto the rocky ledge.",
+    "A continuous beeping came from the kitchen.",
+    "Weighing the flour takes longer than you think.",
+]
+
+
+# The fourth held-out set: voice/variant pairs, rates and pitches used in none of the sets above.
+# espeak-ng takes a variant by its file name; "en-gb+variant" ignores it, so British English
+# with a variant is "en+variant".
+UNSEEN4_VOICES = (
+    ("en-us+Alicia", 162, 54),
+    ("en-gb-x-rp+Andrea", 183, 39),
+    ("en-029+max", 152, 61),
+    ("en-gb-scotland+robert", 176, 47),
+    ("en-us-nyc+anika", 192, 66),
+    ("en-gb-x-gbclan+paul", 138, 43),
+    ("en-gb-x-gbcwmd+linda", 202, 56),
+    ("en+david", 146, 31),
+)
+UNSEEN4_STOPS = [("stop", i) for i in range(8)] + [
+    (w, (i * 7 + k + 1) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
+]
+UNSEEN4_RESUMES = [
+    (w, (i + 6) % 8)
+    for i, w in enumerate(
+        ("alright, carry on", "you can go now", "continue please", "keep on going", "on you go",
+         "carry on driving")
+    )
+]  # fmt: skip
+UNSEEN4_CONFIRMS = [
+    "yes", "yeah", "yes, that's right", "yep, do it", "sure, yes", "yes please", "yes, confirm",
+    "yup",
+]  # fmt: skip
+UNSEEN4_AMENDMENTS = [
+    ("could you drop the speed a little", {"kind": "speed", "speed_max": 2.9}),
+    ("too fast, slow down", {"kind": "speed", "speed_max": 2.9}),
+    ("take it a bit slower", {"kind": "speed", "speed_max": 2.9}),
+    ("bring it down to two metres per second", {"kind": "speed", "speed": 2.0}),
+    ("slow down a lot", {"kind": "speed", "speed_max": 2.0}),
+    ("crawl along very slowly", {"kind": "speed", "speed": 0.75}),
+    ("one and a half metres a second please", {"kind": "speed", "speed": 1.5}),
+    ("you can speed up now", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("a bit more speed please", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("go at four metres per second", {"kind": "speed", "speed": 4.0}),
+    ("not too quick now", {"kind": "speed", "speed_max": 2.9}),
+    ("get onto the dirt road", {"kind": "terrain", "terrain": "dirt road"}),
+    ("use the sandy road instead", {"kind": "terrain", "terrain": "sandy road"}),
+    ("I want you on the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    ("back onto the gravel road please", {"kind": "terrain", "terrain": "gravel road"}),
+    ("keep out of the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("no driving on the sand", {"kind": "terrain", "avoid": "sand"}),
+    ("keep the wheels off the grass", {"kind": "terrain", "avoid": "grass"}),
+    ("pull over at the yellow tent", {"kind": "landmark", "stop_at": "yellow tent"}),
+    ("come to a stop at the green barn", {"kind": "landmark", "stop_at": "green barn"}),
+    ("park in front of the white house", {"kind": "landmark", "stop_at": "white house"}),
+    (
+        "when the road forks, take the left one",
+        {"kind": "landmark", "then_terrain": "road", "turn": "left", "at": "fork"},
+    ),
+    (
+        "turn right onto the dirt road at the fork",
+        {"kind": "landmark", "then_terrain": "dirt road", "turn": "right", "at": "fork"},
+    ),
+    (
+        "after the water tower, switch over to the grass",
+        {"kind": "landmark", "then_terrain": "grass", "at": "water tower"},
+    ),
+    (
+        "start over: drive on the gravel road at two metres per second until the red cone",
+        {"kind": "instruction", "terrain": "gravel road", "speed": 2.0, "stop_at": "red cone"},
+    ),
+    (
+        "scrap the plan and take the dirt road slowly to the old bridge",
+        {"kind": "instruction", "terrain": "dirt road", "speed": 1.5, "stop_at": "old bridge"},
+    ),
+    (
+        "different plan, follow the sandy road until you see the blue tent",
+        {"kind": "instruction", "terrain": "sandy road", "stop_at": "blue tent"},
+    ),
+    ("no, take that back", {"kind": "cancel"}),
+    ("put it back the way it was", {"kind": "cancel"}),
+    ("look at that bird on the fence", {"kind": "rejected"}),
+]
+UNSEEN4_CHATTER = [
+    "A stoat ran across the lane in front of us.",
+    "The old stove in the cabin kept us warm all night.",
+    "The asphalt on this street was laid last spring.",
+    "He added a spoonful of malt to the bread dough.",
+    "Try not to waste the paint, we need it tomorrow.",
+    "Walter fixed the gutter on the garden shed.",
+    "She wore a woollen hat with a bright red bobble.",
+    "Wok fried noodles are my favourite dinner.",
+    "The ghost story kept the children up all night.",
+    "The carrots in the garden are nearly ready to pull.",
+]
