@@ -31,7 +31,6 @@ plan rules of ``language.safety`` (maximum speed, visible landmarks, avoided ter
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 
 from adverbnav.errors import InstructionError
@@ -39,47 +38,9 @@ from adverbnav.language.adverbs import DEFAULT_MAX_SPEED, SpeedLexicon
 from adverbnav.language.rules import RulesParser
 from adverbnav.language.safety import is_landmark_phrase
 from adverbnav.plan import Leg, Plan
+from adverbnav.voice import grammar
 
-__all__ = ["STOP_PLACE", "Amendment", "PlanEditor", "bolder", "check_amendment"]
-
-STOP_WORDS = ("stop", "halt", "wait", "whoa")
-RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
-CONFIRM_PHRASES = ("yes", "yeah", "yep", "yup", "confirm", "confirmed", "do it", "correct")
-_FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
-_CANCEL = re.compile(
-    r"^(?:no,?\s+)?(?:cancel(?:\s+that)?|undo(?:\s+that)?|never\s*mind|scratch\s+that|forget\s+(?:it|that))$"
-)
-_SLOWER = re.compile(r"\b(slower|slow down|slowly|half speed|less fast|ease off)\b")
-_FASTER = re.compile(r"\b(faster|speed up|quicker|more quickly|hurry)\b")
-_HALF = re.compile(r"\bhalf\s+(?:the\s+)?speed\b")
-_SLOW_IT = re.compile(r"\bslow\s+it(?:\s+down)?\b")
-_VERB_FORMS = {
-    f: base
-    for base, forms in (
-        ("get", "gets getting got"), ("stay", "stays staying stayed"),
-        ("keep", "keeps kept"), ("take", "takes taking took"), ("drive", "drives drove"),
-    )
-    for f in forms.split()
-}  # fmt: skip
-"""Other forms of the verbs of an amendment ("gets off the grass" as heard), read as the base."""
-_VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
-_NEW_PLAN = re.compile(r"^(?:new plan|change of plan|instead)\b")
-STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
-"""The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
-_STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
-
-
-def _words(text: str) -> str:
-    """Lower case, punctuation to spaces, whitespace squeezed."""
-    return " ".join(re.sub(r"[^\w'/ ]+", " ", text.lower()).split())
-
-
-def _only(text: str, phrases: tuple[str, ...]) -> bool:
-    """True when ``text`` is one of ``phrases`` (repeated or with filler words around it)."""
-    alternatives = "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
-    return re.fullmatch(rf"(?:(?:{_FILLER}|{alternatives})\s*)+", text) is not None and any(
-        re.search(rf"\b{re.escape(p)}\b", text) for p in phrases
-    )
+__all__ = ["Amendment", "PlanEditor", "bolder", "check_amendment"]
 
 
 @dataclass(frozen=True)
@@ -181,38 +142,49 @@ class PlanEditor:
 
     def amend(self, text: str) -> Amendment:
         """Interpret ``text`` against the current leg; apply it when it is clear and safe."""
-        said = _SLOW_IT.sub("slow down", _words(text))
-        spoken = _SLOW_IT.sub("slow down", text.lower())
+        said = grammar.words(text)
         if not said:
             return self._reject(text, "none", "nothing was heard")
         asked, self.pending = self.pending, None
-        if _only(said, CONFIRM_PHRASES):
+        if grammar.only(said, grammar.CONFIRM_PHRASES):
             return self._confirm(text, asked)
-        if _CANCEL.fullmatch(said):
+        if grammar.CANCEL.fullmatch(said):
             return self._cancel(text)
-        if _only(said, STOP_WORDS):
+        if grammar.IGNORE.match(said):
+            return self._reject(text, "cancel", "it is no clear cancel; say 'cancel that'")
+        if grammar.only(said, grammar.STOP_WORDS):
             return Amendment(text, "stop", True, self.plan, self.leg_index, "Stopping.")
-        if _only(said, RESUME_PHRASES):
+        if grammar.only(said, grammar.RESUME_PHRASES):
             return Amendment(text, "resume", True, self.plan, self.leg_index, "Carrying on.")
-        said, spoken = (
-            _VERB_FORM.sub(lambda m: _VERB_FORMS[m.group(1)], x) for x in (said, spoken)
-        )
-        slower, faster = bool(_SLOWER.search(said)), bool(_FASTER.search(said))
+        no_faster = grammar.NOT_FASTER.search(said) is not None
+        said, spoken = grammar.rewrite(said), grammar.rewrite(text.lower())
+        slower, faster = bool(grammar.SLOWER.search(said)), bool(grammar.FASTER.search(said))
         if slower and faster:
             return self._reject(text, "speed", "it asks both for slower and for faster")
         try:
             heard = self.parser.parse(spoken)
         except InstructionError:
             heard = None
-        half = _HALF.search(said) is not None
+        half = grammar.HALF.search(said) is not None
         if heard is None and not half:
-            return self._reject(text, "none", "it names no speed, terrain or landmark")
+            why = (
+                "it asks for no more speed"
+                if no_faster
+                else "it names no speed, terrain or landmark"
+            )
+            return self._reject(text, "none", why)
+        strange = grammar.unknown_terrains(heard.legs) if heard is not None else []
+        if strange:
+            return self._reject(
+                text, "terrain", f"'{strange[0]}' is no terrain the robot knows; say it again"
+            )
         first = heard.legs[0] if heard else None
         has_until = heard is not None and any(leg.until for leg in heard.legs)
         has_terrain = heard is not None and any(leg.terrain or leg.avoid for leg in heard.legs)
         speed_said = half or self.lexicon.find(said, current=self.leg.speed) is not None
         if heard is not None and (
-            _NEW_PLAN.match(said) or (first.terrain and (first.until or (speed_said and has_until)))
+            grammar.NEW_PLAN.match(said)
+            or (first.terrain and (first.until or (speed_said and has_until)))
         ):
             return self._instruction(text, heard)
         if has_until:
@@ -251,7 +223,7 @@ class PlanEditor:
             return self._reject(text, "speed", f"the speed is already {now:.1f} m/s")
         factor = new / now
         legs = list(self.plan.legs)
-        adverb = "half speed" if half else _words(text)
+        adverb = "half speed" if half else grammar.words(text)
         legs[self.leg_index] = self.leg.model_copy(update={"speed": new, "adverb": adverb})
         if direction == "slower":
             for i in range(self.leg_index + 1, len(legs)):
@@ -276,7 +248,9 @@ class PlanEditor:
         direction = None
         if self.lexicon.find(said, current=self.leg.speed) is not None:
             update["speed"] = (
-                min(said_leg.speed, self.leg.speed) if _SLOWER.search(said) else said_leg.speed
+                min(said_leg.speed, self.leg.speed)
+                if grammar.SLOWER.search(said)
+                else said_leg.speed
             )
             update["adverb"] = said_leg.adverb
             direction = "slower" if update["speed"] < self.leg.speed else None
@@ -296,7 +270,7 @@ class PlanEditor:
     def _landmark(self, text: str, said: str, heard: Plan) -> Amendment:
         legs = list(self.plan.legs)
         leg = self.leg
-        if _STOP_AT.search(said) and len(heard.legs) == 1:
+        if grammar.STOP_AT.search(said) and len(heard.legs) == 1:
             mark = heard.legs[0].until
             legs = legs[: self.leg_index] + [leg.model_copy(update={"until": mark})]
             readback = f"Stopping at '{mark}'."
@@ -315,7 +289,8 @@ class PlanEditor:
                 + [leg.model_copy(update={"until": mark}), turn]
                 + legs[self.leg_index + 1 :]
             )
-            readback = f"At '{mark}' take {' or '.join(then.terrain)}."
+            side = f"the {then.turn} " if then.turn else ""
+            readback = f"At '{mark}' take {side}{' or '.join(then.terrain)}."
         else:
             return self._reject(text, "landmark", "it is not clear what to do at the landmark")
         return self._apply(text, "landmark", Plan(legs=legs), self.leg_index, None, readback)

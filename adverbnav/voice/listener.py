@@ -1,8 +1,9 @@
 """The always-on listener: a keyword channel that brakes at once, a Whisper channel for the rest.
 
 A keyword stop that Whisper then hears as something else that changes the plan ("slower"
-spotted as "stop"), or as a conditional stop ("stop at the blue tent"), releases the brake;
-a transcript with a safety word in it, or one that says nothing usable, keeps the car held.
+spotted as "stop"), or as a change with a stop at a landmark in it ("stop at the blue tent",
+"take the gravel road and stop at the gate"), releases the brake; a transcript with any other
+safety word in it, or one that says nothing usable, keeps the car held.
 So is a keyword stop whose speech run Whisper hears as ordinary talk: a run that went on
 for ``talk_s`` or longer, of four words or more, none of them a safety word ("whoever left
 the gate open ..." spotted as "stop"); a stop said alone is a short run and never released so.
@@ -38,7 +39,8 @@ import numpy as np
 
 from adverbnav.errors import AdverbnavError
 from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
-from adverbnav.voice.amend import STOP_PLACE, STOP_WORDS, Amendment, PlanEditor
+from adverbnav.voice.amend import Amendment, PlanEditor
+from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
@@ -60,7 +62,8 @@ AMEND_PROMPT = (
 """Whisper's initial prompt on the plan channel: the phrases of the amendment grammar, so a
 short command is decoded toward them. No resume word and no "yes" is in it: those act
 without a further check, and a prompt makes Whisper hear its words in unclear audio."""
-_CONDITIONAL_STOP = re.compile(rf"^(?:{'|'.join(STOP_WORDS)})\s+{STOP_PLACE}\b")
+_BARE_STOP = re.compile(rf"\b(?:{'|'.join(STOP_WORDS)})\b(?!\s+{STOP_PLACE}\b)")
+"""A safety word that is not a stop at a landmark ("... and stop at the gate")."""
 
 
 @dataclass(frozen=True)
@@ -305,7 +308,7 @@ class Listener:
         if not said:
             return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
         heard_stop = any(w in STOP_WORDS for w in said.split())
-        released = bool(job.keyword) and bool(_CONDITIONAL_STOP.match(said) or not heard_stop)
+        released = bool(job.keyword) and _BARE_STOP.search(said) is None
         with self._lock:
             if job.start - self._asked_at > self.settings.confirm_s:
                 self.editor.pending = None

@@ -16,6 +16,7 @@ AMENDMENTS = [
         DATA / "manifest.json",
         DATA / "unseen" / "manifest.json",
         DATA / "unseen2" / "manifest.json",
+        DATA / "unseen3" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
@@ -208,3 +209,73 @@ def test_the_bare_road_the_car_is_on_is_no_change_of_terrain():
     assert asked.kind == "speed" and asked.proposal.legs[0].speed > 3.0
     on_grass = PlanEditor(RulesParser().parse("drive on the grass"))
     assert on_grass.amend("get back on the road").plan.legs[0].terrain == ["road"]
+
+
+@pytest.mark.parametrize(
+    "said", ["not so fast", "Not so fast.", "you're going too fast", "not as quickly please",
+             "don't drive so fast on the road"],
+)  # fmt: skip
+def test_a_negated_speed_up_is_a_slower_request(said):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(said)
+    assert amendment.applied and amendment.kind == "speed", amendment.readback
+    assert editor.leg.speed < 3.0 and amendment.proposal is None
+
+
+@pytest.mark.parametrize("said", ["don't go faster", "don't speed up", "never go any faster"])
+def test_asking_for_no_more_speed_changes_nothing(said):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(said)
+    assert not amendment.applied and amendment.proposal is None
+    assert amendment.readback == f"Not changed: '{said}' - it asks for no more speed."
+    assert editor.leg.speed == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize(
+    ("heard", "word"),
+    [("Stay up clear on the glass.", "glass"),  # Whisper's hearing of "steer clear of the grass"
+     ("Let's follow the blaster, the wind tree.", "blaster"), ("stay off the carpet", "carpet")],
+)  # fmt: skip
+def test_a_terrain_no_world_knows_is_refused_in_one_sentence(heard, word):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(heard)
+    assert not amendment.applied and amendment.proposal is None and editor.history == []
+    assert amendment.readback == (
+        f"Not changed: '{heard}' - '{word}' is no terrain the robot knows; say it again."
+    )
+
+
+@pytest.mark.parametrize(("said", "terrain"), [("drive on the turf", "turf"),
+                                               ("take the soil road", "soil road")])  # fmt: skip
+def test_a_terrain_said_in_words_the_segmenter_knows_is_taken(said, terrain):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend(said).applied and editor.leg.terrain[0] == terrain
+
+
+@pytest.mark.parametrize(
+    "said", ["actually, undo the last change", "ignore what I just said", "undo the previous one",
+             "forget what I said"],
+)  # fmt: skip
+def test_other_ways_to_cancel_undo_the_last_change(said):
+    editor, before = _editor_after_one_change()
+    asked = editor.amend(said)  # cancelling a slower change is bolder: asked back
+    assert asked.kind == "cancel" and asked.proposal is not None
+    assert editor.amend("yes").applied and editor.plan.legs[0].speed == pytest.approx(3.0)
+
+
+def test_a_retraction_that_is_no_clear_cancel_changes_nothing():
+    # Whisper's hearing of "ignore what I just said": it was applied as a move onto sand
+    editor, before = _editor_after_one_change()
+    amendment = editor.amend("Ignore what time goes to sand.")
+    assert not amendment.applied and amendment.proposal is None and editor.plan == before
+
+
+@pytest.mark.parametrize(
+    "said", ["at the fork, take the road on the right", "take the road on the right at the fork"]
+)
+def test_a_turn_said_after_the_road_is_the_turn(said):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(said)
+    assert amendment.applied and amendment.kind == "landmark"
+    assert editor.plan.legs[0].until == "fork" and editor.plan.legs[1].turn == "right"
+    assert amendment.readback == "At 'fork' take the right road."

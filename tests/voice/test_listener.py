@@ -120,3 +120,11 @@ def test_a_yes_long_after_the_question_confirms_nothing():
         listener.close()
     assert result.action == "none" and "no change waiting" in result.amendment.reason
     assert editor.leg.speed == pytest.approx(3.0)
+
+
+def test_a_stop_at_a_landmark_inside_a_longer_change_spotted_as_a_stop_is_released():
+    # Whisper hears "New plan, take the sandy road and stop at the start.": the safety word is
+    # a stop at a place, not a stop now, so the change is applied and the brake released.
+    result = _understood("amend_23.wav", "stop")
+    assert "stop at" in result.text.lower() and not result.text.lower().startswith("stop")
+    assert result.action == "release" and result.amendment.applied, result

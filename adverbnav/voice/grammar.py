@@ -1,0 +1,152 @@
+"""The words of spoken amendments: safety, resume and confirmation words, the speed cues,
+cancel forms, and the rewrites that put other people's phrasings into the editor's grammar.
+
+``PlanEditor`` reads every utterance through ``words`` and ``rewrite`` before it parses it:
+
+- a negated speed-up ("not so fast", "too fast", "don't go so quickly") is a slower request,
+  and "don't go faster" / "don't speed up" asks for no change: never for more speed;
+- a turn said after the road ("take the road on the right") is the turn word before it
+  ("take the right road"), and a landmark clause said first ("at the fork, ...") is one
+  clause with the rest, as the parser reads a turn only in a clause that names a landmark;
+- "pull up beside the water tower" is a stop there;
+- other forms of an amendment's verbs ("gets off the grass") are the verb.
+
+``known_terrain`` says whether a terrain phrase names a surface the robot knows (the parser's
+surface words, the segmenter's names for its classes and the WordNet lexicon beside them),
+so a misheard "Stay clear of the glass." is refused instead of read as a move onto glass.
+"""
+
+from __future__ import annotations
+
+import re
+
+from adverbnav.language.cues import TERRAIN_HEADS
+from adverbnav.perception.synonyms import HELD_OUT_NAMES, LEXICON, TRAIN_NAMES
+from adverbnav.sim.classes import TERRAIN_MATERIALS
+
+__all__ = [
+    "CANCEL",
+    "CONFIRM_PHRASES",
+    "FASTER",
+    "HALF",
+    "IGNORE",
+    "NEW_PLAN",
+    "NOT_FASTER",
+    "RESUME_PHRASES",
+    "SLOWER",
+    "STOP_AT",
+    "STOP_PLACE",
+    "STOP_WORDS",
+    "known_terrain",
+    "only",
+    "rewrite",
+    "unknown_terrains",
+    "words",
+]
+
+STOP_WORDS = ("stop", "halt", "wait", "whoa")
+RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
+CONFIRM_PHRASES = ("yes", "yeah", "yep", "yup", "confirm", "confirmed", "do it", "correct")
+_FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
+_LEAD = r"(?:(?:no|oh|actually|sorry|wait|okay|ok),?\s+)*"
+"""Words a cancel may start with ("actually, undo the last change")."""
+CANCEL = re.compile(
+    rf"^{_LEAD}(?:cancel(?:\s+that)?|undo(?:\s+(?:that|it|the\s+(?:last|previous)\s+"
+    r"(?:change|one|amendment|thing)))?|never\s*mind|scratch\s+that|forget\s+(?:it|that)"
+    r"|(?:ignore|forget)\s+(?:that|what\s+i\s+(?:just\s+)?said))(?:\s+please)?$"
+)
+"""The whole utterance is a cancel: back to the plan before the last amendment."""
+IGNORE = re.compile(r"^(?:ignore|disregard)\b")
+"""An utterance that starts as a retraction: never read as a change when it is no clear
+cancel (Whisper's "Ignore what time goes to sand." for "ignore what I just said")."""
+SLOWER = re.compile(r"\b(slower|slow down|slowly|half speed|less fast|ease off)\b")
+FASTER = re.compile(r"\b(faster|speed up|quicker|more quickly|hurry)\b")
+HALF = re.compile(r"\bhalf\s+(?:the\s+)?speed\b")
+_SLOW_IT = re.compile(r"\bslow\s+it(?:\s+down)?\b")
+_QUICK = r"(?:fast|faster|quick|quicker|quickly|rapidly|speedily)"
+NOT_FASTER = re.compile(
+    r"\b(?:do\s+not|don't|dont|never)\s+(?:go\s+|drive\s+)?(?:any\s+)?(?:faster|quicker)\b"
+    r"(?!\s+than)|\b(?:do\s+not|don't|dont|never)\s+(?:speed\s+up|hurry)\b"
+)
+"""Asks for no more speed ("don't go faster"): read as no change of speed at all."""
+_NOT_SO_FAST = re.compile(
+    rf"\b(?:(?:not|do\s+not|don't|dont|never)\s+(?:go\s+|drive\s+|be\s+)?(?:so|too|as|that)\s+"
+    rf"{_QUICK}|too\s+{_QUICK})\b"
+)
+"""A speed-up word negated or "too fast": asks for less speed."""
+_ON_THE_SIDE = re.compile(
+    r"\b(the|a)\s+(road|path|track|trail|lane|branch|way)\s+(?:on|to)\s+(?:the|your)\s+"
+    r"(left|right)\b"
+)
+_LEAD_PLACE = re.compile(r"^((?:at|after|when|once|past|before)\b[^,]*),\s*")
+"""A landmark clause said first ("at the fork, take the left road"): one clause with the rest,
+so the parser reads the turn of "the left road" as said at the landmark."""
+_VERB_FORMS = {
+    f: base
+    for base, forms in (
+        ("get", "gets getting got"), ("stay", "stays staying stayed"),
+        ("keep", "keeps kept"), ("take", "takes taking took"), ("drive", "drives drove"),
+    )
+    for f in forms.split()
+}  # fmt: skip
+"""Other forms of the verbs of an amendment ("gets off the grass" as heard), read as the base."""
+_VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
+NEW_PLAN = re.compile(r"^(?:new plan|new route|change of plan|instead|forget the old plan)\b")
+STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
+"""The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
+STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
+_PULL_UP = re.compile(rf"\bpull\s+up(?=\s+{STOP_PLACE}\b)")
+""""pull up beside the water tower": a stop there."""
+
+_TERRAIN_CLASSES = (*TERRAIN_MATERIALS, "road")
+_SURFACE_WORDS = frozenset(
+    name.split()[-1]
+    for names in (
+        _TERRAIN_CLASSES,
+        *(TRAIN_NAMES.get(k, ()) for k in _TERRAIN_CLASSES),
+        *(HELD_OUT_NAMES.get(k, ()) for k in _TERRAIN_CLASSES),
+    )
+    for name in names
+)
+_SURFACE_WORDS |= {k.split()[-1] for k, v in LEXICON.items() if v.split()[-1] in _SURFACE_WORDS}
+"""Heads of the segmenter's names for its terrain classes, and of the WordNet lexicon's words
+that mean one of them ("soil" for dirt, "sward" for grass)."""
+
+
+def words(text: str) -> str:
+    """Lower case, punctuation to spaces, whitespace squeezed."""
+    return " ".join(re.sub(r"[^\w'/ ]+", " ", text.lower()).split())
+
+
+def only(text: str, phrases: tuple[str, ...]) -> bool:
+    """True when ``text`` is one of ``phrases`` (repeated or with filler words around it)."""
+    alternatives = "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
+    return re.fullmatch(rf"(?:(?:{_FILLER}|{alternatives})\s*)+", text) is not None and any(
+        re.search(rf"\b{re.escape(p)}\b", text) for p in phrases
+    )
+
+
+def rewrite(text: str) -> str:
+    """``text`` (as ``words`` gives it, or lower case) in the editor's grammar: "slow it" is
+    "slow down", a negated speed-up is "slower" (or no speed at all), a turn said after the
+    road comes before it, a landmark clause said first loses its comma, "pull up" at a place is
+    "stop", and other forms of the verbs are the verb."""
+    text = _SLOW_IT.sub("slow down", text)
+    text = NOT_FASTER.sub("", text)
+    text = _NOT_SO_FAST.sub("slower", text)
+    text = _ON_THE_SIDE.sub(lambda m: f"{m.group(1)} {m.group(3)} {m.group(2)}", text)
+    text = _LEAD_PLACE.sub(r"\1 ", text)
+    text = _PULL_UP.sub("stop", text)
+    return _VERB_FORM.sub(lambda m: _VERB_FORMS[m.group(1)], text)
+
+
+def known_terrain(phrase: str) -> bool:
+    """True when the head of ``phrase`` is a surface the robot knows a name for."""
+    head = phrase.split()[-1] if phrase.split() else ""
+    return head in TERRAIN_HEADS or head in _SURFACE_WORDS
+
+
+def unknown_terrains(legs: list) -> list[str]:
+    """The preferred and avoided terrain phrases of ``legs`` that ``known_terrain`` refuses."""
+    said = [p for leg in legs for p in (*leg.terrain, *leg.avoid)]
+    return list(dict.fromkeys(p for p in said if not known_terrain(p)))
