@@ -23,7 +23,7 @@ __all__ = ["PHRASES", "reread"]
 
 PHRASES: tuple[str, ...] = (
     "slower", "much slower", "a bit slower", "slow down", "slowly", "very slowly",
-    "half speed", "metres per second",
+    "half speed", "metres per second", "ease off",
     "asphalt road", "gravel road", "dirt road", "sandy road", "concrete path",
     "at the fork",
     "cancel that", "undo that", "scratch that", "never mind",

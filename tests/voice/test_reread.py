@@ -24,6 +24,7 @@ TEXTS = [
         ("Much lower, please.", "much slower please"),
         ("Take the dirt log instead.", "take the dirt road instead"),
         ("Take the left road and the forward.", "take the left road at the fork"),
+        ("Eat off a bit.", "ease off a bit"),  # unseen3, "ease off a bit"
     ],
 )
 def test_a_near_miss_is_read_as_the_phrase_it_sounds_like(heard, meant):
