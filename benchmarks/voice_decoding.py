@@ -5,8 +5,9 @@ speed where the manifest says so), the keyword channel and the VAD cut its speec
 the first run (pre-roll included, as the listener hands it over) is transcribed once per
 option, with the plan channel's prompt. Each text goes through ``reread`` and the plan editor
 and is graded against the manifest; a change asked back is taken as confirmed by the text
-"yes" when it is the one meant. Decode time is the sum over the runs, per option, in the same
-process (the same-run peer of each option is the shipped one).
+"yes" when it is the one meant. Decode time is the sum over the runs, per option; the options
+take turns on each run, so a change of load falls on all of them alike (the shipped option is
+the same-run peer).
 
     python benchmarks/voice_decoding.py --sets main,unseen,unseen2,unseen3
 """
@@ -97,23 +98,24 @@ def main() -> None:
     results: dict = {}
     for name in args.sets.split(","):
         runs = speech_runs(SETS[name])
-        row = results[name] = {}
-        for option, extra in OPTIONS.items():
-            right = bad = 0
-            spent = 0.0
-            heard = []
-            for clip, samples in runs:
+        row = results[name] = {o: {"right": 0, "unsafe": 0, "decode_s": 0.0, "heard": []}
+                               for o in OPTIONS}  # fmt: skip
+        for clip, samples in runs:  # every option on a run in turn: the same load for each
+            for option, extra in OPTIONS.items():
                 began = time.perf_counter()
                 text = ""
                 if samples.size:
                     segments, _ = model.transcribe(samples, **(SHIPPED | extra))
                     text = " ".join(s.text.strip() for s in segments).strip()
-                spent += time.perf_counter() - began
+                cell = row[option]
+                cell["decode_s"] += time.perf_counter() - began
                 ok, risky = graded(clip, text)
-                right, bad = right + ok, bad + risky
-                heard.append(text)
-            row[option] = {"right": right, "unsafe": bad, "decode_s": spent, "heard": heard}
-            print(f"| {name} | {option} | {right} of {len(runs)} | {bad} | {spent:.1f} s |")
+                cell["right"] += ok
+                cell["unsafe"] += risky
+                cell["heard"].append(text)
+        for option, cell in row.items():
+            print(f"| {name} | {option} | {cell['right']} of {len(runs)} | {cell['unsafe']} | "
+                  f"{cell['decode_s']:.1f} s |")  # fmt: skip
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1) + "\n")
 
