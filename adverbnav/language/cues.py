@@ -271,6 +271,8 @@ AVOID = re.compile(
     r"\b(?:avoid|avoiding|stay\s+(?:off|away\s+from|clear\s+of|out\s+of)|"
     r"staying\s+(?:off|away\s+from|clear\s+of|out\s+of)|keep\s+(?:off|away\s+from|clear\s+of|out\s+of)|"
     r"keeping\s+(?:off|away\s+from|clear\s+of|out\s+of)|steer\s+clear\s+of|steering\s+clear\s+of|"
+    r"(?:keep|keeping|get|getting)\s+(?:the\s+(?:wheels|tyres|tires|car|robot|rover|vehicle)|it|us)"
+    r"\s+(?:off|away\s+from|clear\s+of|out\s+of)|"
     r"get\s+off|not\s+on|never\s+on|rather\s+than|instead\s+of|not|without\s+touching|"
     r"without\s+driving\s+on|without\s+going\s+on|away\s+from)\s+"
 )

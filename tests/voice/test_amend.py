@@ -279,3 +279,14 @@ def test_a_turn_said_after_the_road_is_the_turn(said):
     assert amendment.applied and amendment.kind == "landmark"
     assert editor.plan.legs[0].until == "fork" and editor.plan.legs[1].turn == "right"
     assert amendment.readback == "At 'fork' take the right road."
+
+
+@pytest.mark.parametrize(
+    "said",
+    ["keep the wheels off the grass", "keep the car away from the grass", "keep off the grass"],
+)
+def test_keeping_the_wheels_off_a_terrain_avoids_it(said):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    change = editor.amend(said)
+    assert change.applied and editor.leg.avoid == ["grass"]
+    assert "grass" not in editor.leg.terrain
