@@ -157,7 +157,10 @@ class PlanEditor:
         if grammar.only(said, grammar.RESUME_PHRASES):
             return Amendment(text, "resume", True, self.plan, self.leg_index, "Carrying on.")
         no_faster = grammar.NOT_FASTER.search(said) is not None
+        new_plan = grammar.NEW_PLAN.match(said) is not None
         said, spoken = grammar.rewrite(said), grammar.rewrite(text.lower())
+        if new_plan:
+            spoken = grammar.NEW_PLAN_LEAD.sub("", spoken)
         slower, faster = bool(grammar.SLOWER.search(said)), bool(grammar.FASTER.search(said))
         if slower and faster:
             return self._reject(text, "speed", "it asks both for slower and for faster")
@@ -183,8 +186,7 @@ class PlanEditor:
         has_terrain = heard is not None and any(leg.terrain or leg.avoid for leg in heard.legs)
         speed_said = half or self.lexicon.find(said, current=self.leg.speed) is not None
         if heard is not None and (
-            grammar.NEW_PLAN.match(said)
-            or (first.terrain and (first.until or (speed_said and has_until)))
+            new_plan or (first.terrain and (first.until or (speed_said and has_until)))
         ):
             return self._instruction(text, heard)
         if has_until:

@@ -31,6 +31,7 @@ __all__ = [
     "HALF",
     "IGNORE",
     "NEW_PLAN",
+    "NEW_PLAN_LEAD",
     "NOT_FASTER",
     "RESUME_PHRASES",
     "SLOWER",
@@ -91,7 +92,12 @@ _VERB_FORMS = {
 }  # fmt: skip
 """Other forms of the verbs of an amendment ("gets off the grass" as heard), read as the base."""
 _VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
-NEW_PLAN = re.compile(r"^(?:new plan|new route|change of plan|instead|forget the old plan)\b")
+_NEW_PLAN_WORDS = r"(?:new plan|new route|change of plan|instead|forget the old plan)"
+NEW_PLAN = re.compile(rf"^{_NEW_PLAN_WORDS}\b")
+"""An utterance that starts so is a whole new instruction."""
+NEW_PLAN_LEAD = re.compile(rf"^\W*{_NEW_PLAN_WORDS}\b\W*")
+"""The lead words of a new instruction, with their punctuation, dropped before the parse
+("New route, take the gravel road": "new route" is no terrain of the new plan)."""
 STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")

@@ -290,3 +290,14 @@ def test_keeping_the_wheels_off_a_terrain_avoids_it(said):
     change = editor.amend(said)
     assert change.applied and editor.leg.avoid == ["grass"]
     assert "grass" not in editor.leg.terrain
+
+
+@pytest.mark.parametrize("lead", ["New route,", "new route:", "Change of plan -", "Instead,"])
+def test_the_lead_words_of_a_new_plan_are_no_terrain_of_it(lead):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    change = editor.amend(f"{lead} take the gravel road until you see the water tower.")
+    assert change.kind == "instruction" and change.applied
+    assert [(leg.terrain, leg.until) for leg in editor.plan.legs][0] == (
+        ["gravel road"],
+        "water tower",
+    )
