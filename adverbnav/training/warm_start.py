@@ -25,12 +25,9 @@ _DIRECT = ("head.weight", "head.bias", "text_proj.weight", "text_proj.bias", "lo
 """Parameters the export keeps under their own names (prefixed ``net.``)."""
 
 
-def _folded_convs(model) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+def _folded_convs(model, arrays: dict[str, np.ndarray]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Module path of each folded 3x3 convolution -> (weight, bias), from the graph's node names
     (``/net/enc1/enc1.0/enc1.0.0/Conv`` is ``enc1.0.0``)."""
-    from onnx import numpy_helper
-
-    arrays = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
     convs = {}
     for node in model.graph.node:
         if node.op_type != "Conv" or node.input[1].startswith("net."):
@@ -54,6 +51,7 @@ def load_export(net: LSegNet, path: Path, images: np.ndarray) -> None:
     """Load the exported weights at ``path`` into ``net`` (same width and context), measuring
     the batch-norm statistics on ``images`` (uint8 [N, H, W, 3], the network's input size)."""
     import onnx
+    from onnx import numpy_helper
 
     path = Path(path)
     if not path.is_file():
@@ -62,18 +60,16 @@ def load_export(net: LSegNet, path: Path, images: np.ndarray) -> None:
         model = onnx.load(str(path))
     except Exception as error:
         raise ConfigError(f"--init {path} is not an ONNX file ({error}).") from None
-    arrays = {t.name: t for t in model.graph.initializer}
-    convs = _folded_convs(model)
+    arrays = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
+    convs = _folded_convs(model, arrays)
     state = {}
     misfit = ConfigError(
         f"--init {path} does not fit this network; give the --width and --context it was "
         "trained with (its metadata 'settings' lists them)."
     )
-    from onnx import numpy_helper
-
     try:
         for name in _DIRECT:
-            state[name] = torch.from_numpy(numpy_helper.to_array(arrays[f"net.{name}"]).copy())
+            state[name] = torch.from_numpy(arrays[f"net.{name}"].copy())
         pairs = {p: _norm_after(net, p) for p in convs}
     except (KeyError, AttributeError, IndexError, TypeError):
         raise misfit from None
