@@ -29,6 +29,10 @@ grass"), every other one under the car's noise at full speed.
 same shape: 8 more voice/variant pairs, rates and pitches, other chatter (stoat, stove, asphalt,
 malt, waste, Walter, woollen, wok, ghost, carrots) and 30 other amendments ("too fast, slow
 down", "when the road forks, take the left one", "start over: ...", "no, take that back").
+``--set unseen5`` writes a sixth held-out set to ``tests/data/voice/unseen5/`` (FLAC), in the
+same shape: 8 more voice/variant pairs, other chatter (stopper, hall, gopher, waffles, stoplights,
+halibut, weight, golfer, whole, woeful) and 30 other amendments ("step on it a little", "keep off
+the sand please", "scratch that").
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -38,6 +42,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen2  # the second held-out set
     python scripts/make_voice_audio.py --set unseen3  # the third held-out set
     python scripts/make_voice_audio.py --set unseen4  # the fourth held-out set
+    python scripts/make_voice_audio.py --set unseen5  # the fifth held-out set
 """
 
 from __future__ import annotations
@@ -345,7 +350,12 @@ def _held_out_jobs(
     )
 
 
-HELD_OUT = {"unseen2": ((5, 1), (3, 4)), "unseen3": ((3, 2), (5, 1)), "unseen4": ((7, 3), (1, 6))}
+HELD_OUT = {
+    "unseen2": ((5, 1), (3, 4)),
+    "unseen3": ((3, 2), (5, 1)),
+    "unseen4": ((7, 3), (1, 6)),
+    "unseen5": ((3, 5), (7, 2)),
+}
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 
 

@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2, unseen3 and unseen4.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen5.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -260,4 +260,94 @@ UNSEEN4_CHATTER = [
     "Wok fried noodles are my favourite dinner.",
     "The ghost story kept the children up all night.",
     "The carrots in the garden are nearly ready to pull.",
+]
+
+
+# The fifth held-out set (written 2026-12-23, before any change it measures): voice/variant
+# pairs, rates and pitches used in none of the sets above.
+UNSEEN5_VOICES = (
+    ("en-us+john", 170, 49),
+    ("en-gb-x-rp+m8", 187, 41),
+    ("en-029+shelby", 156, 59),
+    ("en-gb-scotland+travis", 174, 35),
+    ("en-us-nyc+norbert", 196, 53),
+    ("en-gb-x-gbclan+caleb", 143, 62),
+    ("en-gb-x-gbcwmd+aunty", 181, 45),
+    ("en+benjamin", 160, 67),
+)
+UNSEEN5_STOPS = [("stop", i) for i in range(8)] + [
+    (w, (i * 5 + k + 3) % 8) for k, w in enumerate(("halt", "wait", "whoa")) for i in range(4)
+]
+UNSEEN5_RESUMES = [
+    (w, (i + 3) % 8)
+    for i, w in enumerate(
+        ("okay, go", "right, carry on then", "continue driving", "let's go", "carry on please",
+         "go again")
+    )
+]  # fmt: skip
+UNSEEN5_CONFIRMS = [
+    "yes", "yes it is", "that's right", "yes, that's correct", "yeah", "yes sir", "right, yes",
+    "yes, go with that",
+]  # fmt: skip
+UNSEEN5_AMENDMENTS = [
+    ("slow down a touch", {"kind": "speed", "speed_max": 2.9}),
+    ("let's go a little slower", {"kind": "speed", "speed_max": 2.9}),
+    ("you're going too fast", {"kind": "speed", "speed_max": 2.9}),
+    ("drop to half speed", {"kind": "speed", "speed": 1.5}),
+    ("go very slowly now", {"kind": "speed", "speed_max": 1.5}),
+    ("two metres a second please", {"kind": "speed", "speed": 2.0}),
+    ("hold it at one metre per second", {"kind": "speed", "speed": 1.0}),
+    ("quicker please", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("step on it a little", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("go a bit faster now", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("easy now, slower", {"kind": "speed", "speed_max": 2.9}),
+    ("take the dirt road now", {"kind": "terrain", "terrain": "dirt road"}),
+    ("let's go on the grass", {"kind": "terrain", "terrain": "grass"}),
+    ("drive on the gravel road instead", {"kind": "terrain", "terrain": "gravel road"}),
+    ("move onto the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    ("don't touch the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("keep off the sand please", {"kind": "terrain", "avoid": "sand"}),
+    ("avoid driving on the gravel", {"kind": "terrain", "avoid": "gravel"}),
+    ("stop when you reach the orange cone", {"kind": "landmark", "stop_at": "orange cone"}),
+    ("park next to the grey van", {"kind": "landmark", "stop_at": "grey van"}),
+    ("finish at the wooden gate", {"kind": "landmark", "stop_at": "wooden gate"}),
+    (
+        "at the fork go left onto the gravel road",
+        {"kind": "landmark", "then_terrain": "gravel road", "turn": "left", "at": "fork"},
+    ),
+    (
+        "past the big tree, take the sandy road",
+        {"kind": "landmark", "then_terrain": "sandy road", "at": "big tree"},
+    ),
+    (
+        "when you see the red barn, get on the grass",
+        {"kind": "landmark", "then_terrain": "grass", "at": "red barn"},
+    ),
+    (
+        "new instructions: take the grass slowly until the yellow tent",
+        {"kind": "instruction", "terrain": "grass", "speed": 1.5, "stop_at": "yellow tent"},
+    ),
+    (
+        "forget all that, drive on the concrete path to the water tower",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "water tower"},
+    ),
+    (
+        "let's do something else, follow the gravel road until the gate",
+        {"kind": "instruction", "terrain": "gravel road", "stop_at": "gate"},
+    ),
+    ("never mind, undo that", {"kind": "cancel"}),
+    ("scratch that", {"kind": "cancel"}),
+    ("what time is it", {"kind": "rejected"}),
+]
+UNSEEN5_CHATTER = [
+    "The bottle needs a new cork stopper.",
+    "The hall was decorated for the winter party.",
+    "A gopher popped its head out of the hole.",
+    "We ate waffles at the harbour cafe.",
+    "Those stoplights change far too slowly.",
+    "Halibut is on the menu tonight.",
+    "The weight of the box surprised everyone.",
+    "The golfer missed an easy putt on the last hole.",
+    "Her whole family came to the wedding.",
+    "It was a woeful result for the home team.",
 ]
