@@ -146,14 +146,17 @@ def false_part(
     data: Path, minutes: float, seed: int, settings: ListenerSettings | None = None
 ) -> dict:
     rng = np.random.default_rng(seed)
-    talk = [_read(data, c) for c in _clips(data, "chatter")]
+    chatter = _clips(data, "chatter")
+    talk = [_read(data, c) for c in chatter]
     placed, t, total = [], 0.5, minutes * 60.0
     while t < total:
-        speech = talk[int(rng.integers(len(talk)))]
+        k = int(rng.integers(len(talk)))
+        speech = talk[k]
         if rng.random() < 0.5:
             speech = mix_at_snr(speech, car_noise(speech.size, rng), 10.0)
-        placed.append(SaidClip(t, Path("chatter"), speech * float(rng.uniform(0.5, 1.0))))
+        placed.append(SaidClip(t, Path(chatter[k]["file"]), speech * float(rng.uniform(0.5, 1.0))))
         t += speech.size / 16_000 + float(rng.uniform(0.3, 2.5))
+    text_of = {c["file"]: c["text"] for c in chatter}
     out = {}
     for name, clips in (("talk", placed), ("noise", [])):
         keywords_only = dataclasses.replace(settings or ListenerSettings(), whisper=False)
@@ -166,8 +169,20 @@ def false_part(
         listener.close()
         released = _released(listener.events, hits, AudioSchedule(clips, seed, rms), settings)
         out[name] = {"minutes": minutes, "false_stops": len(hits), "real_time_factor": wall / total,
-                     "words": sorted({h.word for h in hits}), "released": released}  # fmt: skip
+                     "words": sorted({h.word for h in hits}), "released": released,
+                     "hits": [_where(h, clips, text_of) for h in hits]}  # fmt: skip
     return out
+
+
+def _where(hit: Any, clips: list[SaidClip], text_of: dict[str, str]) -> dict:
+    """A false stop, with the sentence of chatter it was heard in (or the one just before)."""
+    before = [c for c in clips if c.t <= hit.t]
+    said = before[-1] if before else None
+    return {
+        "t": round(hit.t, 2), "word": hit.word,
+        "sentence": text_of.get(str(said.path), "") if said else "",
+        "after_start_s": round(hit.t - said.t, 2) if said else None,
+    }  # fmt: skip
 
 
 def _released(
@@ -308,6 +323,10 @@ def main() -> None:
         for name, row in r.items():
             print(
                 f"| {name} | {row['minutes']:.0f} | {row['false_stops']} | {', '.join(row['words']) or '-'} | {row['released']} | {row['real_time_factor']:.3f} |"
+            )
+        for hit in (h for row in r.values() for h in row["hits"]):
+            print(
+                f"false stop '{hit['word']}' at {hit['t']} s, {hit['after_start_s']} s into: {hit['sentence']}"
             )
         print()
     if "amend" in parts:

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import re
 
-from adverbnav.language.cues import TERRAIN_HEADS
+from adverbnav.language.cues import ADJECTIVE_STOPS, TERRAIN_HEADS, word_set
 from adverbnav.perception.synonyms import HELD_OUT_NAMES, LEXICON, TRAIN_NAMES
 from adverbnav.sim.classes import TERRAIN_MATERIALS
 
@@ -54,7 +54,9 @@ _LEAD = r"(?:(?:no|oh|actually|sorry|wait|okay|ok),?\s+)*"
 CANCEL = re.compile(
     rf"^{_LEAD}(?:cancel(?:\s+that)?|undo(?:\s+(?:that|it|the\s+(?:last|previous)\s+"
     r"(?:change|one|amendment|thing)))?|never\s*mind|scratch\s+that|forget\s+(?:it|that)"
-    r"|(?:ignore|forget)\s+(?:that|what\s+i\s+(?:just\s+)?said))(?:\s+please)?$"
+    r"|(?:ignore|forget)\s+(?:that|what\s+i\s+(?:just\s+)?said)"
+    r"|take\s+(?:that|it)\s+back|put\s+it\s+back(?:\s+the\s+way\s+it\s+was|\s+as\s+it\s+was)?"
+    r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were)(?:\s+please)?$"
 )
 """The whole utterance is a cancel: back to the plan before the last amendment."""
 IGNORE = re.compile(r"^(?:ignore|disregard)\b")
@@ -101,8 +103,14 @@ NEW_PLAN_LEAD = re.compile(rf"^\W*{_NEW_PLAN_WORDS}\b\W*")
 STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
-_PULL_UP = re.compile(rf"\bpull\s+up(?=\s+{STOP_PLACE}\b)")
-""""pull up beside the water tower": a stop there."""
+_PULL_UP = re.compile(rf"\bpull\s+(?:up|over)(?=\s+{STOP_PLACE}\b)")
+""""pull up beside the water tower", "pull over at the tent": a stop there."""
+_FORKS = re.compile(
+    r"\b(?:when|where|once)\s+(?:the\s+)?(road|path|track|trail|lane|way)\s+"
+    r"(?:forks|splits|branches)\b"
+)
+""""when the road forks": at the fork (the noun names what "the left one" is)."""
+_THE_SIDE_ONE = re.compile(r"\b(the|a)\s+(left|right)(?:\s+hand)?\s+one\b")
 
 _TERRAIN_CLASSES = (*TERRAIN_MATERIALS, "road")
 _SURFACE_WORDS = frozenset(
@@ -135,9 +143,15 @@ def only(text: str, phrases: tuple[str, ...]) -> bool:
 def rewrite(text: str) -> str:
     """``text`` (as ``words`` gives it, or lower case) in the editor's grammar: "slow it" is
     "slow down", a negated speed-up is "slower" (or no speed at all), a turn said after the
-    road comes before it, a landmark clause said first loses its comma, "pull up" at a place is
+    road comes before it, "when the road forks ... the left one" is "at the fork ... the left
+    road", a landmark clause said first loses its comma, "pull up" or "pull over" at a place is
     "stop", and other forms of the verbs are the verb."""
     text = _SLOW_IT.sub("slow down", text)
+    fork = _FORKS.search(text)
+    if fork:
+        noun = fork.group(1) if fork.group(1) != "way" else "road"
+        text = _FORKS.sub("at the fork", text)
+        text = _THE_SIDE_ONE.sub(lambda m: f"{m.group(1)} {m.group(2)} {noun}", text)
     text = NOT_FASTER.sub("", text)
     text = _NOT_SO_FAST.sub("slower", text)
     text = _ON_THE_SIDE.sub(lambda m: f"{m.group(1)} {m.group(3)} {m.group(2)}", text)
@@ -146,10 +160,43 @@ def rewrite(text: str) -> str:
     return _VERB_FORM.sub(lambda m: _VERB_FORMS[m.group(1)], text)
 
 
+_NAME_WORDS = frozenset(
+    word
+    for names in (
+        _TERRAIN_CLASSES,
+        *TRAIN_NAMES.values(),
+        *HELD_OUT_NAMES.values(),
+        LEXICON.keys(),
+    )
+    for name in names
+    for word in name.split()
+)
+_TERRAIN_MODIFIERS = (
+    _NAME_WORDS
+    | ADJECTIVE_STOPS
+    | word_set(
+        """
+        old new wide narrow broad main small big little large long short rough smooth dry wet
+        muddy dusty rocky stony sandy grassy gravelly paved unpaved flat steep bumpy soft hard
+        firm loose packed clean open other same nearest closest second third near far middle
+        upper lower higher dark light green brown grey gray yellow white black red blue orange
+        pink purple silver tan
+        """
+    )
+)
+"""Words a terrain phrase may carry before its head: the words of the segmenter's names and
+the lexicon, turn and order words, colours and plain describing adjectives."""
+
+
 def known_terrain(phrase: str) -> bool:
-    """True when the head of ``phrase`` is a surface the robot knows a name for."""
-    head = phrase.split()[-1] if phrase.split() else ""
-    return head in TERRAIN_HEADS or head in _SURFACE_WORDS
+    """True when the head of ``phrase`` is a surface the robot knows a name for and every word
+    before it describes one, so a misheard "win road" or "undo gravel road" is refused."""
+    said = phrase.split()
+    if not said:
+        return False
+    head, before = said[-1], said[:-1]
+    known_head = head in TERRAIN_HEADS or head in _SURFACE_WORDS
+    return known_head and all(w in _TERRAIN_MODIFIERS or w in TERRAIN_HEADS for w in before)
 
 
 def unknown_terrains(legs: list) -> list[str]:

@@ -17,6 +17,7 @@ AMENDMENTS = [
         DATA / "unseen" / "manifest.json",
         DATA / "unseen2" / "manifest.json",
         DATA / "unseen3" / "manifest.json",
+        DATA / "unseen4" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
@@ -234,7 +235,9 @@ def test_asking_for_no_more_speed_changes_nothing(said):
 @pytest.mark.parametrize(
     ("heard", "word"),
     [("Stay up clear on the glass.", "glass"),  # Whisper's hearing of "steer clear of the grass"
-     ("Let's follow the blaster, the wind tree.", "blaster"), ("stay off the carpet", "carpet")],
+     ("Let's follow the blaster, the wind tree.", "blaster"), ("stay off the carpet", "carpet"),
+     ("Win the road for, take the left one.", "win road"),  # "when the road forks, ..."
+     ("take the undo gravel road", "undo gravel road")],
 )  # fmt: skip
 def test_a_terrain_no_world_knows_is_refused_in_one_sentence(heard, word):
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
@@ -246,7 +249,9 @@ def test_a_terrain_no_world_knows_is_refused_in_one_sentence(heard, word):
 
 
 @pytest.mark.parametrize(("said", "terrain"), [("drive on the turf", "turf"),
-                                               ("take the soil road", "soil road")])  # fmt: skip
+                                               ("take the soil road", "soil road"),
+                                               ("take the old dirt road", "old dirt road"),
+                                               ("take the narrow gravel path", "narrow gravel path")])  # fmt: skip
 def test_a_terrain_said_in_words_the_segmenter_knows_is_taken(said, terrain):
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     assert editor.amend(said).applied and editor.leg.terrain[0] == terrain
@@ -254,7 +259,8 @@ def test_a_terrain_said_in_words_the_segmenter_knows_is_taken(said, terrain):
 
 @pytest.mark.parametrize(
     "said", ["actually, undo the last change", "ignore what I just said", "undo the previous one",
-             "forget what I said"],
+             "forget what I said", "no, take that back", "put it back the way it was",
+             "go back to the old plan"],
 )  # fmt: skip
 def test_other_ways_to_cancel_undo_the_last_change(said):
     editor, before = _editor_after_one_change()
@@ -301,3 +307,22 @@ def test_the_lead_words_of_a_new_plan_are_no_terrain_of_it(lead):
         ["gravel road"],
         "water tower",
     )
+
+
+@pytest.mark.parametrize(
+    ("said", "side", "terrain"),
+    [("when the road forks, take the left one", "left", "road"),
+     ("where the path splits take the right one", "right", "path")],
+)  # fmt: skip
+def test_the_left_one_where_the_road_forks_is_a_turn_at_the_fork(said, side, terrain):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(said)
+    assert amendment.applied and amendment.kind == "landmark"
+    assert editor.plan.legs[0].until == "fork"
+    assert (editor.plan.legs[1].turn, editor.plan.legs[1].terrain) == (side, [terrain])
+
+
+def test_pulling_over_at_a_landmark_is_a_stop_there():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend("pull over at the yellow tent")
+    assert amendment.applied and editor.plan.legs[-1].until == "yellow tent"
