@@ -245,7 +245,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--init",
         metavar="WEIGHTS",
         help="start from these lseg-mini weights (an .onnx file, or lseg-mini for the shipped "
-        "ones; same --width and --context) instead of random ones",
+        "ones; the same --context, and the same or a larger --width: a wider network starts "
+        "as the same function) instead of random ones",
     )
     cmd.add_argument(
         "--lr",

@@ -45,6 +45,7 @@ class LSegNet(nn.Module):
         self, embed_dim: int = 64, text_dim: int = EMBED_DIM, width: float = 1.0, context: int = 0
     ) -> None:
         super().__init__()
+        self.width, self.context = width, context
         c1, c2, c3, c4, d2, d1 = (
             max(8, 8 * round(c * width / 8)) for c in (24, 48, 96, 160, 64, 32)
         )

@@ -252,9 +252,9 @@ def train(
         )
     net = LSegNet(settings.embed_dim, width=settings.width, context=settings.context)
     if settings.init is not None:
-        from adverbnav.training.warm_start import load_export
+        from adverbnav.training.warm_start import start_from
 
-        load_export(net, init_path(settings.init), all_images[:64])
+        start_from(net, init_path(settings.init), all_images[:64], settings.seed)
         log(f"starting from the weights in {settings.init}")
     net = net.to(memory_format=torch.channels_last)
     parameters = sum(p.numel() for p in net.parameters() if p.requires_grad)

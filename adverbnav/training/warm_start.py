@@ -10,6 +10,7 @@ batch's statistics. The loaded network therefore starts where the exported one e
 
 from __future__ import annotations
 
+import ast
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +20,7 @@ from torch import nn
 from adverbnav.errors import ConfigError
 from adverbnav.training.network import LSegNet
 
-__all__ = ["load_export"]
+__all__ = ["export_shape", "load_export", "start_from"]
 
 _DIRECT = ("head.weight", "head.bias", "text_proj.weight", "text_proj.bias", "log_scale")
 """Parameters the export keeps under their own names (prefixed ``net.``)."""
@@ -127,3 +128,36 @@ def _measure_norms(net: LSegNet, norms: list[nn.BatchNorm2d], images: np.ndarray
             norm.running_var.copy_(var.float())
             norm.bias.add_(mean.float())
             norm.weight.copy_((var + norm.eps).sqrt().float())
+
+
+def export_shape(path: Path) -> tuple[float, int]:
+    """The ``--width`` and ``--context`` an exported file was trained with (its metadata)."""
+    from adverbnav.perception.lseg_mini import weights_info
+
+    try:
+        settings = ast.literal_eval(weights_info(Path(path)).get("settings", "{}"))
+    except (ValueError, SyntaxError):
+        settings = {}
+    return float(settings.get("width", 1.0)), int(settings.get("context", 0))
+
+
+def start_from(net: LSegNet, path: Path, images: np.ndarray, seed: int = 0) -> None:
+    """``load_export``, and when ``net`` is wider than the export, load it into a network of
+    the export's width first and widen that (``training.widen``) into ``net``."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"--init {path} does not exist; give an lseg-mini .onnx file.")
+    width, context = export_shape(path)
+    if (width, context) == (net.width, net.context):
+        load_export(net, path, images)
+        return
+    if context != net.context or width > net.width:
+        raise ConfigError(
+            f"--init {path} was trained with --width {width:g} --context {context}; give "
+            f"--context {context} and a --width of at least {width:g}."
+        )
+    from adverbnav.training.widen import widen
+
+    narrow = LSegNet(net.head.out_channels, width=width, context=context)
+    load_export(narrow, path, images)
+    widen(narrow, net, seed)
