@@ -8,7 +8,8 @@ said as a command: alone, the speech run short (``max_command_s``) and followed 
 pause (``pause_for(word)``: that long with the VAD's probability under its ``quiet`` level).
 Keyphrase spotting on its own fires on the first word of much ordinary talk; the pause rule
 keeps sentences ("the shop on the way home") from stopping the car and costs about the
-pause of latency.
+pause of latency. A pause that hisses above 3 kHz louder than the word itself is the start of
+the next word ("the old stove"), not a pause.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 
 from adverbnav.errors import DependencyNotInstalled
 
-__all__ = ["DEFAULT_KEYWORDS", "KeywordSettings", "KeywordSpotter"]
+__all__ = ["DEFAULT_KEYWORDS", "KeywordSettings", "KeywordSpotter", "pause_hiss"]
 
 DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-12, "whoa": 1e-12}
 """Safety words and their keyphrase thresholds (lower fires more readily). "whoa" at 1e-12
@@ -46,9 +47,40 @@ class KeywordSettings:
     """A longer pause (four VAD windows) for a word that the start of ordinary sentences
     sounds like: the spotter hears "whoa" in "hold the ..." (s)."""
 
+    max_pause_hiss: float | None = 7.0
+    """A pause whose sound above 3 kHz is this many times the word's (``pause_hiss``) is the
+    hiss of the next word's "s", not quiet: "the old stove" is no "whoa" (None: no check)."""
+
     def pause_for(self, word: str) -> float:
         """The pause that confirms ``word`` (s)."""
         return self.word_pause_s.get(word, self.pause_s)
+
+
+HISS_HZ = 3000.0
+"""Where a fricative's hiss lies and a vowel's (and the car's engine) sound mostly does not."""
+_FRAME = 320
+
+
+def _high_band(samples: np.ndarray) -> np.ndarray:
+    """RMS above ``HISS_HZ`` of each 20 ms frame of 16 kHz ``samples``."""
+    n = samples.size // _FRAME
+    if n == 0:
+        return np.zeros(0)
+    frames = samples[: n * _FRAME].reshape(n, _FRAME) * np.hanning(_FRAME)
+    power = np.abs(np.fft.rfft(frames, axis=1)) ** 2
+    high = np.fft.rfftfreq(_FRAME, 1.0 / 16_000) >= HISS_HZ
+    return np.sqrt(power[:, high].mean(axis=1))
+
+
+def pause_hiss(word: np.ndarray, pause: np.ndarray) -> float:
+    """How much louder above 3 kHz the ``pause`` after a spotted word is than the ``word``'s
+    median frame. A real pause is quiet or the steady noise under the word: at most 4.4 over
+    the 193 stops spotted in the tuning sets, 10 dB car noise included; the "s" of "stove"
+    that the VAD took for quiet after "the old" gave 11-28. The limit, 7, lies between."""
+    said, after = _high_band(word), _high_band(pause)
+    if said.size == 0 or after.size == 0:
+        return 0.0
+    return float(after.mean() / (np.median(said) + 1e-9))
 
 
 def _decoder(keywords: dict[str, float]) -> Any:

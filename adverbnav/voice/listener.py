@@ -41,7 +41,7 @@ from adverbnav.errors import AdverbnavError
 from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
 from adverbnav.voice.amend import Amendment, PlanEditor
 from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS
-from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
+from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter, pause_hiss
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
 
@@ -227,11 +227,21 @@ class Listener:
         spoken = self._t - silence - self._speech_start
         if spoken > ks.max_command_s:
             self._candidate = None
-        elif silence >= pause - 1e-9 and (
-            ended or self._speech_s() >= self.settings.vad.min_speech_s - 1e-9
+        elif (
+            silence >= pause - 1e-9
+            and (ended or self._speech_s() >= self.settings.vad.min_speech_s - 1e-9)
+            and not self._hiss_in_pause(pause)
         ):
             self._candidate = None
             hits.append(self._hit(word, began))
+
+    def _hiss_in_pause(self, pause: float) -> bool:
+        """True when the last ``pause`` seconds hiss like the start of a next word."""
+        limit = self.settings.keywords.max_pause_hiss
+        if limit is None or self._speech_start is None:
+            return False
+        word = self._since(self._speech_start, self._t - pause)
+        return pause_hiss(word, self._since(self._t - pause)) > limit
 
     def _speech_s(self) -> float:
         """How long the open speech run has had speech by the VAD's own measure (s): a run
@@ -269,7 +279,16 @@ class Listener:
             self._recent_n -= self._recent.popleft().size
 
     def _since(self, t0: float, t1: float | None = None) -> np.ndarray:
-        audio = np.concatenate(list(self._recent)) if self._recent else np.zeros(0, np.float32)
+        """The remembered audio from stream time ``t0`` to ``t1`` (or now); only the chunks
+        needed are joined."""
+        need = int(round((self._t - t0) * SAMPLE_RATE))
+        tail, n = [], 0
+        for chunk in reversed(self._recent):
+            if n >= need:
+                break
+            tail.append(chunk)
+            n += chunk.size
+        audio = np.concatenate(tail[::-1]) if tail else np.zeros(0, np.float32)
         first_t = self._t - audio.size / SAMPLE_RATE
         i0 = max(int(round((t0 - first_t) * SAMPLE_RATE)), 0)
         i1 = audio.size if t1 is None else min(int(round((t1 - first_t) * SAMPLE_RATE)), audio.size)

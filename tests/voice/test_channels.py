@@ -11,7 +11,7 @@ from adverbnav.errors import AudioError
 from adverbnav.language.rules import RulesParser
 from adverbnav.voice.amend import PlanEditor
 from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip, parse_say, speech_end
-from adverbnav.voice.keywords import KeywordSpotter
+from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter, pause_hiss
 from adverbnav.voice.listener import Listener, ListenerSettings
 from adverbnav.voice.noise import car_noise, mix_at_snr, pink_noise
 from adverbnav.voice.vad import StreamingVad, VadSettings
@@ -24,9 +24,14 @@ def _read(name: str) -> np.ndarray:
     return sf.read(str(DATA / name), dtype="float32")[0]
 
 
-def _stream(clips: list[SaidClip], end: float, noise_rms: float = 0.005):
-    listener = Listener(PlanEditor(RulesParser().parse("drive on the asphalt road")),
-                        ListenerSettings(whisper=False))  # fmt: skip
+def _stream(
+    clips: list[SaidClip],
+    end: float,
+    noise_rms: float = 0.005,
+    hiss: float | None = KeywordSettings.max_pause_hiss,
+):
+    settings = ListenerSettings(whisper=False, keywords=KeywordSettings(max_pause_hiss=hiss))
+    listener = Listener(PlanEditor(RulesParser().parse("drive on the asphalt road")), settings)
     schedule = AudioSchedule(clips, seed=3, noise_rms=noise_rms)
     hits = []
     for i in range(int(round(end / CHUNK_S))):
@@ -151,3 +156,33 @@ def test_a_word_in_car_noise_is_heard_after_a_minute_of_other_words():
         if e.kind == "start"
     ]
     assert any(clips[-1].t - 0.1 < s < clips[-1].t + 0.5 for s in starts)
+
+
+def test_the_hiss_of_the_next_word_is_no_pause_after_a_spotted_word():
+    # unseen4's "The old stove in the cabin ...": "the old" is spotted as "whoa" and the VAD
+    # takes the "s" of "stove" for 0.12 s of quiet; without the hiss check the car stopped
+    speech = sf.read(str(DATA / "unseen4" / "chat_01.flac"), dtype="float32")[0] * 0.76
+    said = [SaidClip(1.0, Path("chat_01.flac"), speech)]
+    assert [h.word for h in _stream(said, 6.0, hiss=None)[0]] == ["whoa"]
+    assert _stream(said, 6.0)[0] == []
+
+
+@pytest.mark.parametrize("name", ["stop_16.wav", "stop_17.wav", "stop_18.wav", "stop_19.wav"])
+@pytest.mark.parametrize("noisy", [False, True])
+def test_a_whoa_said_alone_passes_the_hiss_check(name, noisy):
+    speech = _read(name)
+    if noisy:
+        speech = mix_at_snr(speech, car_noise(speech.size, np.random.default_rng(2)), 10.0)
+    hits, _ = _stream([SaidClip(2.0, Path(name), speech)], 4.0)
+    assert [h.word for h in hits] == ["whoa"]
+    assert hits[0].t <= 2.0 + CLIPS[name]["speech_end_s"] + 0.3
+
+
+def test_pause_hiss_is_high_for_a_fricative_and_low_for_quiet():
+    rng = np.random.default_rng(0)
+    t = np.arange(1600) / 16_000
+    vowel = (0.3 * np.sin(2 * np.pi * 220 * t)).astype(np.float32)
+    hiss = (0.05 * rng.standard_normal(1920)).astype(np.float32)
+    quiet = pink_noise(1920, rng) * 0.005
+    assert pause_hiss(vowel + 0.001 * rng.standard_normal(1600), hiss) > 7.0
+    assert pause_hiss(vowel + pink_noise(1600, rng) * 0.005, quiet) < 7.0
