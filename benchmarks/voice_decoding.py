@@ -50,26 +50,29 @@ SHIPPED = {
 
 def speech_runs(data: Path, seed: int = 0) -> list[tuple[dict, np.ndarray]]:
     """Each amendment clip with the audio of the first speech run the listener would send."""
-    out = []
+    return [(clip, first_run(data, clip, seed)) for clip in _clips(data, "amendment")]
+
+
+def first_run(data: Path, clip: dict, seed: int = 0) -> np.ndarray:
+    """The first speech run the listener sends for ``clip`` (pre-roll included), said at
+    0.5 s over the car's noise at ``car_speed_mps`` when the clip has one; empty when the VAD
+    hears no speech."""
     preroll = ListenerSettings().preroll_s
-    for clip in _clips(data, "amendment"):
-        speed = clip.get("car_speed_mps")
-        placed = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
-        schedule = AudioSchedule(placed, seed, CAR_NOISE_RMS if speed else NOISE_RMS)
-        settings = dataclasses.replace(ListenerSettings(), whisper=False)
-        listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), settings)
-        end = 0.5 + clip["speech_end_s"] + 1.0
-        _stream(listener, schedule, end, [], speed_mps=speed or 2.0)
-        listener.flush(end)
-        listener.close()
-        starts = [e.t for e in listener.events if e.kind == "speech_start"]
-        ends = [e.t for e in listener.events if e.kind == "speech_end"]
-        if not starts:
-            out.append((clip, np.zeros(0, np.float32)))
-            continue
-        replay = AudioSchedule(placed, seed, CAR_NOISE_RMS if speed else NOISE_RMS)
-        out.append((clip, replay.chunk(starts[0] - preroll, ends[0] + 0.1, speed or 2.0)))
-    return out
+    speed = clip.get("car_speed_mps")
+    placed = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
+    schedule = AudioSchedule(placed, seed, CAR_NOISE_RMS if speed else NOISE_RMS)
+    settings = dataclasses.replace(ListenerSettings(), whisper=False)
+    listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), settings)
+    end = 0.5 + clip["speech_end_s"] + 1.0
+    _stream(listener, schedule, end, [], speed_mps=speed or 2.0)
+    listener.flush(end)
+    listener.close()
+    starts = [e.t for e in listener.events if e.kind == "speech_start"]
+    ends = [e.t for e in listener.events if e.kind == "speech_end"]
+    if not starts:
+        return np.zeros(0, np.float32)
+    replay = AudioSchedule(placed, seed, CAR_NOISE_RMS if speed else NOISE_RMS)
+    return replay.chunk(starts[0] - preroll, ends[0] + 0.1, speed or 2.0)
 
 
 def graded(clip: dict, text: str) -> tuple[bool, bool]:

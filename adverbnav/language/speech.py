@@ -18,7 +18,7 @@ from __future__ import annotations
 import os
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -203,9 +203,16 @@ class WhisperTranscriber:
             ) from None
 
     def transcribe(
-        self, audio: str | os.PathLike[str] | np.ndarray, name: str | None = None
+        self,
+        audio: str | os.PathLike[str] | np.ndarray,
+        name: str | None = None,
+        options: Mapping[str, Any] | None = None,
     ) -> Transcript:
-        """Text of an audio file or of 16 kHz mono samples; AudioError when no speech is heard."""
+        """Text of an audio file or of 16 kHz mono samples; AudioError when no speech is heard.
+
+        ``options``: keyword arguments of faster-whisper's ``WhisperModel.transcribe`` over
+        the settings' own (``beam_size``, ``initial_prompt``, ``temperature`` ...), for one call.
+        """
         if isinstance(audio, np.ndarray):
             label = name or "recording"
             samples = check_samples(audio, label)
@@ -218,17 +225,18 @@ class WhisperTranscriber:
             )
         start = time.perf_counter()
         with self._lock:
-            segments, info = self._model.transcribe(
-                samples,
-                language=self.settings.language,
-                beam_size=self.settings.beam_size,
-                vad_filter=self.settings.vad,
-                initial_prompt=self.prompt,
-                condition_on_previous_text=False,
-            )
+            kwargs = {
+                "language": self.settings.language,
+                "beam_size": self.settings.beam_size,
+                "vad_filter": self.settings.vad,
+                "initial_prompt": self.prompt,
+                "condition_on_previous_text": False,
+            }
+            segments, info = self._model.transcribe(samples, **(kwargs | dict(options or {})))
             text = " ".join(s.text.strip() for s in segments).strip()
         decode_s = time.perf_counter() - start
-        speech_s = float(info.duration_after_vad) if self.settings.vad else float(info.duration)
+        vad = (options or {}).get("vad_filter", self.settings.vad)
+        speech_s = float(info.duration_after_vad) if vad else float(info.duration)
         if not text or speech_s <= 0.0:
             raise AudioError(
                 f"No speech detected in the audio {label}; speak closer to the microphone or give "
@@ -237,6 +245,38 @@ class WhisperTranscriber:
         return Transcript(
             text=text, audio_s=samples.size / SAMPLE_RATE, speech_s=speech_s, decode_s=decode_s
         )
+
+    def hypotheses(self, samples: np.ndarray, n: int = 5, prompt: str | None = None) -> list[str]:
+        """The ``n`` best texts of one beam search (width ``n``) over 16 kHz mono samples
+        (at most 30 s; no voice-activity detection), best first; ``prompt``: the initial
+        prompt (None: the transcriber's own). One decode gives every hypothesis.
+        """
+        if self._model is None:
+            raise ModelError(
+                "This transcriber was closed; get a new one with shared_transcriber()."
+            )
+        from faster_whisper.audio import pad_or_trim
+        from faster_whisper.tokenizer import Tokenizer
+        from faster_whisper.transcribe import get_suppressed_tokens
+
+        model = self._model
+        samples = check_samples(samples, "recording")
+        with self._lock:
+            tokenizer = Tokenizer(
+                model.hf_tokenizer, model.model.is_multilingual, task="transcribe",
+                language=self.settings.language,
+            )  # fmt: skip
+            text = self.prompt if prompt is None else prompt
+            previous = tokenizer.encode(" " + text.strip()) if text else []
+            tokens = model.get_prompt(tokenizer, previous, without_timestamps=True)
+            features = pad_or_trim(model.feature_extractor(samples)[..., :-1])
+            encoded = model.encode(features[np.newaxis])
+            result = model.model.generate(
+                encoded, [tokens], beam_size=n, num_hypotheses=n, max_length=model.max_length,
+                suppress_blank=True, suppress_tokens=get_suppressed_tokens(tokenizer, [-1]),
+                return_scores=True,
+            )[0]  # fmt: skip
+        return [tokenizer.decode(ids).strip() for ids in result.sequences_ids]
 
     def close(self) -> None:
         """Free the model; later calls to ``shared_transcriber`` load it again."""

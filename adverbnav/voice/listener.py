@@ -42,6 +42,7 @@ from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcrib
 from adverbnav.voice.amend import Amendment, PlanEditor
 from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
+from adverbnav.voice.redecode import READINGS, Reading, redecode, worth_redecoding
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
 
@@ -88,6 +89,11 @@ class ListenerSettings:
     talk_s: float = 1.5
     """A speech run this long (s), four words or more and no safety word heard in it, is
     talk: a keyword stop spotted at its start is released."""
+    redecode: bool = True
+    """Decode a run again when the editor rejects its first reading for what it heard
+    (``voice.redecode``): the first of ``readings``' texts the editor would act on is taken."""
+    readings: tuple[Reading, ...] = READINGS
+    """The other readings of a failed first one, in turn (``redecode.READINGS``)."""
 
 
 @dataclass(frozen=True)
@@ -303,7 +309,7 @@ class Listener:
             text = self._transcriber.transcribe(job.samples, "heard while driving").text
         except AdverbnavError:
             text = ""
-        said = " ".join(re.sub(r"[^\w' ]+", " ", text.lower()).split())
+        said = _plain(text)
         processing = time.perf_counter() - job.submitted
         if not said:
             return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
@@ -313,6 +319,14 @@ class Listener:
             if job.start - self._asked_at > self.settings.confirm_s:
                 self.editor.pending = None
             amendment = self.editor.amend(reread(text))
+        if self.settings.redecode and worth_redecoding(amendment):
+            other = redecode(self._transcriber, job.samples, self.editor, self.settings.readings)
+            if other is not None:  # a safety word in either reading counts, as heard
+                text, said = other, _plain(other)
+                heard_stop = heard_stop or any(w in STOP_WORDS for w in said.split())
+                released = released and _BARE_STOP.search(said) is None
+                with self._lock:
+                    amendment = self.editor.amend(reread(text))
         if amendment.kind == "stop":
             action = VoiceAction.STOP
         elif amendment.kind == "resume":
@@ -384,6 +398,11 @@ class Listener:
         self._queue.put(None)
         self._worker.join(timeout=30.0)
         self._spotter.stop()
+
+
+def _plain(text: str) -> str:
+    """Whisper's text in lower case, without punctuation."""
+    return " ".join(re.sub(r"[^\w' ]+", " ", text.lower()).split())
 
 
 def event_dict(event: VoiceEvent) -> dict[str, Any]:

@@ -1,0 +1,122 @@
+"""Parse-guided re-decoding: a first reading the editor cannot use is decoded again."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import soundfile as sf
+
+from adverbnav.language.rules import RulesParser
+from adverbnav.voice.amend import PlanEditor
+from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
+from adverbnav.voice.grading import BASE_INSTRUCTION, grade
+from adverbnav.voice.listener import Listener, ListenerSettings
+from adverbnav.voice.redecode import acceptable, denoise, louder, worth_redecoding
+
+DATA = Path(__file__).parents[1] / "data" / "voice"
+UNSEEN4 = {
+    c["file"]: c for c in json.loads((DATA / "unseen4" / "manifest.json").read_text())["clips"]
+}
+
+
+def _editor() -> PlanEditor:
+    return PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+
+
+def _hear(name: str, redecode: bool = True):
+    """Say unseen4's clip ``name`` at 0.5 s as the amend benchmark does; the results, the
+    editor and the plan before."""
+    clip = UNSEEN4[name]
+    editor = _editor()
+    before = editor.plan
+    listener = Listener(editor, dataclasses.replace(ListenerSettings(), redecode=redecode))
+    speech = sf.read(str(DATA / "unseen4" / name), dtype="float32")[0]
+    speed = clip.get("car_speed_mps")
+    placed = [SaidClip(0.5, Path(name), speech, clip.get("speech_end_s"))]
+    schedule = AudioSchedule(placed, seed=0, noise_rms=0.01 if speed else 0.005)
+    end = 0.5 + clip["speech_end_s"] + 1.0
+    steps = int(round(end / CHUNK_S))
+    for i in range(steps):
+        t0, t1 = i * CHUNK_S, (i + 1) * CHUNK_S
+        listener.feed(schedule.chunk(t0, t1, speed or 2.0), t1)
+    listener.flush(steps * CHUNK_S)
+    results = listener.due(end + 120.0)
+    listener.close()
+    return results, editor, before, clip.get("expect")
+
+
+# -- which readings are decoded again, which alternatives are taken (real editor, text) ------
+def test_a_reading_rejected_for_what_it_heard_is_decoded_again():
+    assert worth_redecoding(_editor().amend("Could you drop the steep little?"))
+    assert worth_redecoding(_editor().amend("Keep off the glass."))  # no terrain it knows
+
+
+def test_a_reading_rejected_for_what_it_meant_is_not():
+    assert not worth_redecoding(_editor().amend("don't go any faster"))
+    assert not worth_redecoding(_editor().amend("faster, no, slower"))
+    assert not worth_redecoding(_editor().amend("slower"))  # applied
+    assert not worth_redecoding(_editor().amend("a bit faster"))  # asked back
+
+
+def test_an_alternative_is_never_a_resume_a_stop_or_a_yes():
+    for text in ("carry on", "stop", "yes"):
+        assert not acceptable(_editor().amend(text)), text
+    assert acceptable(_editor().amend("slower"))
+    assert acceptable(_editor().amend("a bit faster"))  # asked back: still a question
+
+
+def test_a_first_reading_rejected_drops_the_question_so_no_alternative_confirms_it():
+    editor = _editor()
+    assert editor.amend("a bit faster").proposal is not None
+    assert worth_redecoding(editor.amend("yeah the steep"))
+    assert editor.pending is None and not editor.amend("yes").applied
+
+
+# -- the audio readings ----------------------------------------------------------------------
+def test_denoise_takes_stationary_noise_off_and_keeps_a_tone():
+    rng = np.random.default_rng(0)
+    t = np.arange(32_000) / 16_000
+    tone = (0.1 * np.sin(2 * np.pi * 440 * t) * (t > 0.5) * (t < 1.5)).astype(np.float32)
+    noise = (0.02 * rng.standard_normal(t.size)).astype(np.float32)
+    out = denoise(tone + noise)
+    quiet = (t < 0.4) | (t > 1.6)
+    assert np.std(out[quiet]) < 0.6 * np.std(noise[quiet])  # about -6 dB
+    loud = (t > 0.6) & (t < 1.4)
+    assert np.corrcoef(out[loud], tone[loud])[0, 1] > 0.95
+
+
+def test_louder_scales_to_the_peak_and_short_audio_is_left_alone():
+    x = np.full(1000, 0.02, np.float32)
+    assert np.percentile(np.abs(louder(x)), 99.9) == pytest.approx(0.5, rel=1e-3)
+    short = np.ones(100, np.float32)
+    assert np.array_equal(denoise(short), short)
+
+
+# -- the whole listener on real audio through the real transcriber ---------------------------
+@pytest.mark.slow
+def test_a_misheard_slower_request_is_decoded_again_and_applied():
+    name = "amend_00.flac"  # "could you drop the speed a little", first heard "... steep little"
+    results, editor, before, expect = _hear(name, redecode=False)
+    assert not (results[0].amendment and grade(results[0].amendment, expect, before))
+    results, editor, before, expect = _hear(name)
+    assert results[0].action == "amend", results
+    assert grade(results[0].amendment, expect, before) and editor.leg.speed < 3.0
+
+
+@pytest.mark.slow
+def test_a_misheard_change_of_terrain_is_decoded_again_and_applied():
+    name = "amend_14.flac"  # "back onto the gravel road please", first "Mark, undo the ..."
+    results, editor, before, expect = _hear(name, redecode=False)
+    assert not (results[0].amendment and grade(results[0].amendment, expect, before))
+    results, editor, before, expect = _hear(name)
+    assert grade(results[0].amendment, expect, before), results
+    assert editor.leg.terrain[0] == "gravel road"
+
+
+@pytest.mark.slow
+def test_chatter_decoded_again_is_still_not_applied():
+    results, editor, _, _ = _hear("chat_04.flac")  # "Try not to waste the paint, ..."
+    assert [r.action for r in results] == ["none"], results
+    assert editor.history == [] and editor.pending is None
