@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from pathlib import Path
 
@@ -37,6 +38,7 @@ from adverbnav.voice.redecode import (
     OTHER_PROMPT,
     Reading,
     acceptable,
+    choose,
     readings_of,
     worth_redecoding,
 )
@@ -47,22 +49,30 @@ CANDIDATES: tuple[Reading, ...] = (
     Reading("n best, no prompt", prompt=""),
     Reading("n best, other phrases prompt", prompt=OTHER_PROMPT),
     Reading("greedy, denoised", n=1, audio="denoised"),
-    Reading("greedy, louder", n=1, audio="louder"),
 )
-"""Every reading measured; a strategy is one of them, or a cascade of them in turn."""
-STRATEGIES: dict[str, list[tuple[str, int | None]]] = {
-    "beam 5 top 1, amendment prompt": [("n best, amendment prompt", 1)],
-    "n best (5), amendment prompt": [("n best, amendment prompt", None)],
-    "beam 5 top 1, no prompt": [("n best, no prompt", 1)],
-    "n best (5), no prompt": [("n best, no prompt", None)],
-    "n best (5), other phrases prompt": [("n best, other phrases prompt", None)],
-    "greedy, denoised": [("greedy, denoised", None)],
-    "greedy, louder": [("greedy, louder", None)],
-    "n best amendment prompt, then n best no prompt": [
-        ("n best, amendment prompt", None), ("n best, no prompt", None)],
-    "all five in turn": [(r.name, None) for r in CANDIDATES],
+"""Every reading measured; a strategy is one of them, or a cascade of them in turn. (A
+louder copy of the run, ``redecode.louder``, was measured on unseen4 and half of unseen3 and
+fixed nothing the others did not: left out to save time.)"""
+NBEST = {r.name: r.n > 1 for r in CANDIDATES}
+TWO = [("n best, amendment prompt", None), ("n best, no prompt", None)]
+SHOWN = "the two n best in turn, 2 hypotheses agreeing (shipped)"
+"""The strategy whose changes are listed one by one (the one built into the listener)."""
+STRATEGIES: dict[str, tuple[list[tuple[str, int | None]], int | None]] = {
+    "beam 5 top 1, amendment prompt": ([("n best, amendment prompt", 1)], None),
+    "n best (5), amendment prompt": ([("n best, amendment prompt", None)], None),
+    "beam 5 top 1, no prompt": ([("n best, no prompt", 1)], None),
+    "n best (5), no prompt": ([("n best, no prompt", None)], None),
+    "n best (5), other phrases prompt": ([("n best, other phrases prompt", None)], None),
+    "greedy, denoised": ([("greedy, denoised", None)], None),
+    "n best amendment prompt, then n best no prompt": (TWO, None),
+    "all four in turn": ([(r.name, None) for r in CANDIDATES], None),
+    "the two n best in turn, 2 hypotheses agreeing (shipped)": (TWO, 2),
+    "the two n best in turn, 3 hypotheses agreeing": (TWO, 3),
+    "all four in turn, 2 hypotheses agreeing": ([(r.name, None) for r in CANDIDATES], 2),
 }  # fmt: skip
-"""Strategy -> the readings it tries in turn, each with how many of its texts (None: all)."""
+"""Strategy -> the readings it tries in turn, each with how many of its texts (None: all),
+and how many hypotheses must agree on a change (``redecode.choose``; None: the first text
+the editor would act on is taken)."""
 
 
 def _editor(expect: dict) -> PlanEditor:
@@ -85,7 +95,7 @@ def judge(clip: dict, text: str) -> dict:
     }  # fmt: skip
 
 
-def measure(data: Path, clip: dict, transcriber) -> dict:
+def measure(data: Path, clip: dict, transcriber, quick: bool = False) -> dict:
     samples = first_run(data, clip)
     began = time.perf_counter()
     try:
@@ -95,7 +105,10 @@ def measure(data: Path, clip: dict, transcriber) -> dict:
     row = {"first": judge(clip, text), "first_s": time.perf_counter() - began, "readings": {}}
     if not row["first"]["redecode"] or not samples.size:
         return row
-    for reading in CANDIDATES:
+    began = time.perf_counter()
+    transcriber.encoded(samples)  # the n-best readings share one encoding of the run
+    row["encode_s"] = time.perf_counter() - began
+    for reading in CANDIDATES[:2] if quick else CANDIDATES:
         began = time.perf_counter()
         texts = readings_of(transcriber, samples, reading)
         row["readings"][reading.name] = {
@@ -103,17 +116,31 @@ def measure(data: Path, clip: dict, transcriber) -> dict:
     return row
 
 
-def outcome(row: dict, plan: list[tuple[str, int | None]]) -> tuple[dict, float]:
-    """The reading a strategy ends with, and the extra decode seconds it spent."""
+def outcome(
+    row: dict, strategy: tuple[list[tuple[str, int | None]], int | None]
+) -> tuple[dict | None, float]:
+    """The reading a strategy ends with, and the extra decode seconds it spent (None when
+    a reading of the strategy was not measured on this run)."""
+    plan, agree = strategy
     if not row["readings"]:
         return row["first"], 0.0
-    extra = 0.0
+    if any(name not in row["readings"] for name, _ in plan):
+        return None, 0.0
+    extra, encoded, texts = 0.0, False, []
     for name, count in plan:
         reading = row["readings"][name]
+        if NBEST[name] and not encoded:  # the first n-best reading pays the encoding
+            extra, encoded = extra + row.get("encode_s", 0.0), True
         extra += reading["s"]
-        for t in reading["texts"][:count]:
-            if t["acceptable"]:
-                return t, extra
+        texts += reading["texts"][:count]
+        if agree is None:
+            for t in reading["texts"][:count]:
+                if t["acceptable"]:
+                    return t, extra
+            continue
+        chosen = choose([t["text"] for t in texts], _editor(row["expect"]), agree)
+        if chosen is not None:
+            return next(t for t in texts if t["text"] == chosen), extra
     return row["first"], extra
 
 
@@ -127,18 +154,20 @@ def table(rows: dict) -> None:
           f"{sum(1 for r in chat if r['readings'])} chatter); first reading mean "
           f"{sum(r['first_s'] for r in amend + chat) / max(len(amend + chat), 1):.2f} s\n")  # fmt: skip
     print("| strategy | right of amendments | unsafe | chatter acted on | extra s per failed "
-          "first reading, mean / max |")  # fmt: skip
-    print("|---|---|---|---|---|")
-    plans = {"shipped (greedy, amendment prompt)": []} | STRATEGIES
+          "first reading, mean / max | extra / first reading's time |")  # fmt: skip
+    print("|---|---|---|---|---|---|")
+    plans = {"first reading only (as before)": ([], None)} | STRATEGIES
     for name, plan in plans.items():
-        got = [(r, *outcome(r, plan)) for r in amend + chat]
+        got = [(r, o, e) for r in amend + chat for o, e in [outcome(r, plan)] if o is not None]
         extras = [e for r, _, e in got if r["readings"]]
         a = [(r, o) for r, o, _ in got if r["kind"] == "amendment"]
         c = [o for r, o, _ in got if r["kind"] == "chatter"]
         mean = sum(extras) / len(extras) if extras else 0.0
+        ratio = [e / r["first_s"] for r, _, e in got if r["readings"]]
         print(f"| {name} | {sum(o['right'] for _, o in a)} of {len(a)} | "
               f"{sum(o['unsafe'] for _, o in a)} | {sum(o['acted'] for o in c)} of {len(c)} | "
-              f"{mean:.2f} / {max(extras, default=0.0):.2f} |")  # fmt: skip
+              f"{mean:.2f} / {max(extras, default=0.0):.2f} | "
+              f"{sum(ratio) / len(ratio) if ratio else 0.0:.2f}x |")  # fmt: skip
     oracle = sum(
         r["first"]["right"] or any(t["right"] for x in r["readings"].values() for t in x["texts"])
         for r in amend
@@ -147,16 +176,25 @@ def table(rows: dict) -> None:
     by_set: dict[str, list] = {}
     for r in amend:
         by_set.setdefault(r["set"], []).append(r)
-    print("\nper set, right of amendments (shipped -> n best amendment prompt -> cascade "
-          "of two -> all five -> oracle):")  # fmt: skip
+    print("\nper set, right of amendments (first reading -> n best amendment prompt -> the two "
+          "n best in turn -> the same, 2 agreeing -> all four -> oracle):")  # fmt: skip
     for name, rs in by_set.items():
-        cells = [sum(outcome(r, p)[0]["right"] for r in rs) for p in (
-            [], STRATEGIES["n best (5), amendment prompt"],
-            STRATEGIES["n best amendment prompt, then n best no prompt"],
-            STRATEGIES["all five in turn"])]  # fmt: skip
+        cells = [sum((outcome(r, p)[0] or {"right": math.nan})["right"] for r in rs) for p in (
+            ([], None), STRATEGIES["n best (5), amendment prompt"],
+            STRATEGIES["n best amendment prompt, then n best no prompt"], STRATEGIES[SHOWN],
+            STRATEGIES["all four in turn"])]  # fmt: skip
         best = sum(r["first"]["right"] or any(t["right"] for x in r["readings"].values()
                                               for t in x["texts"]) for r in rs)  # fmt: skip
         print(f"  {name}: {' -> '.join(map(str, cells))} -> {best} of {len(rs)}")
+    print(f"\nwhat {SHOWN!r} changes:")
+    for key, r in rows.items():
+        got, _ = outcome(r, STRATEGIES[SHOWN])
+        if got is not None and got is not r["first"]:
+            print(
+                f"  {key} ({r['kind']}{', at speed' if r['at_speed'] else ''}) "
+                f"'{r['said']}': '{r['first']['text']}' -> '{got['text']}' "
+                f"{'right' if got['right'] else 'WRONG'}{' UNSAFE' if got['unsafe'] else ''}"
+            )
 
 
 def main() -> None:
@@ -164,6 +202,7 @@ def main() -> None:
     ap.add_argument("--sets", default="unseen4,unseen3,unseen2,unseen,main")
     ap.add_argument("--cache", default="redecode_cache.json", help="results per run (resumed)")
     ap.add_argument("--chatter", action=argparse.BooleanOptionalAction, default=True)
+    ap.add_argument("--quick", action="store_true", help="only the two n-best readings")
     args = ap.parse_args()
     if "unseen5" in args.sets.split(","):
         raise SystemExit("unseen5 is the held-out set; it is not measured here.")
@@ -184,10 +223,14 @@ def main() -> None:
             key = f"{name}/{clip['file']}"
             if key in rows:
                 continue
-            rows[key] = {"set": name, "kind": kind, "said": clip["text"],
+            rows[key] = {"set": name, "kind": kind, "said": clip["text"], "expect": clip["expect"],
                          "at_speed": "car_speed_mps" in clip,
-                         **measure(data, clip, transcriber)}  # fmt: skip
+                         **measure(data, clip, transcriber, args.quick)}  # fmt: skip
             cache.write_text(json.dumps(rows, indent=1) + "\n")
+    for key, row in rows.items():  # runs cached before the expectation was kept with them
+        if "expect" not in row:
+            said = {c["file"]: c for c in _clips(SETS[row["set"]], "amendment")}
+            row["expect"] = said.get(key.split("/", 1)[1], {}).get("expect", {"kind": "rejected"})
     table({k: r for k, r in rows.items() if r["set"] in args.sets.split(",")})
 
 

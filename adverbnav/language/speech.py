@@ -15,6 +15,7 @@ Enter or a pause after speech stops.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import threading
 import time
@@ -168,6 +169,7 @@ class WhisperTranscriber:
         bias = self.settings.vocabulary_bias
         self.prompt = vocabulary_prompt(self.settings.bias_words) if bias else None
         self._lock = threading.Lock()
+        self._last_encoded: tuple[bytes, Any] | None = None
         self._model = self._load()
 
     def _load(self) -> Any:
@@ -249,18 +251,14 @@ class WhisperTranscriber:
     def hypotheses(self, samples: np.ndarray, n: int = 5, prompt: str | None = None) -> list[str]:
         """The ``n`` best texts of one beam search (width ``n``) over 16 kHz mono samples
         (at most 30 s; no voice-activity detection), best first; ``prompt``: the initial
-        prompt (None: the transcriber's own). One decode gives every hypothesis.
+        prompt (None: the transcriber's own). One decode gives every hypothesis, and the
+        audio's encoding is kept for the next call on the same samples (``encoded``).
         """
-        if self._model is None:
-            raise ModelError(
-                "This transcriber was closed; get a new one with shared_transcriber()."
-            )
-        from faster_whisper.audio import pad_or_trim
         from faster_whisper.tokenizer import Tokenizer
         from faster_whisper.transcribe import get_suppressed_tokens
 
+        encoded = self.encoded(samples)
         model = self._model
-        samples = check_samples(samples, "recording")
         with self._lock:
             tokenizer = Tokenizer(
                 model.hf_tokenizer, model.model.is_multilingual, task="transcribe",
@@ -269,8 +267,6 @@ class WhisperTranscriber:
             text = self.prompt if prompt is None else prompt
             previous = tokenizer.encode(" " + text.strip()) if text else []
             tokens = model.get_prompt(tokenizer, previous, without_timestamps=True)
-            features = pad_or_trim(model.feature_extractor(samples)[..., :-1])
-            encoded = model.encode(features[np.newaxis])
             result = model.model.generate(
                 encoded, [tokens], beam_size=n, num_hypotheses=n, max_length=model.max_length,
                 suppress_blank=True, suppress_tokens=get_suppressed_tokens(tokenizer, [-1]),
@@ -278,9 +274,28 @@ class WhisperTranscriber:
             )[0]  # fmt: skip
         return [tokenizer.decode(ids).strip() for ids in result.sequences_ids]
 
+    def encoded(self, samples: np.ndarray) -> Any:
+        """Whisper's encoder output for 16 kHz mono samples (at most 30 s), computed once for
+        the samples last asked about: the encoder is most of a decode's time."""
+        if self._model is None:
+            raise ModelError(
+                "This transcriber was closed; get a new one with shared_transcriber()."
+            )
+        from faster_whisper.audio import pad_or_trim
+
+        samples = check_samples(samples, "recording")
+        key = hashlib.blake2b(samples.tobytes(), digest_size=16).digest()
+        with self._lock:
+            if self._last_encoded is None or self._last_encoded[0] != key:
+                model = self._model
+                features = pad_or_trim(model.feature_extractor(samples)[..., :-1])
+                self._last_encoded = (key, model.encode(features[np.newaxis]))
+            return self._last_encoded[1]
+
     def close(self) -> None:
         """Free the model; later calls to ``shared_transcriber`` load it again."""
         self._model = None
+        self._last_encoded = None
         _SHARED.pop(self.settings, None)
 
 

@@ -14,6 +14,7 @@ a stop, the car stays held until that "yes" releases it.
     audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
                                       --(whole run, on its end)----> Whisper worker thread
                                                       --> reread --> PlanEditor --> result
+                          (rejected for what it heard: ``redecode``, other readings in turn)
 
 ``feed(chunk, t_end)`` takes audio as it arrives (``t_end``: stream time of the chunk's last
 sample, in simulated or wall seconds) and returns at once with the keyword hits; it never waits
@@ -42,7 +43,7 @@ from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcrib
 from adverbnav.voice.amend import Amendment, PlanEditor
 from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter
-from adverbnav.voice.redecode import READINGS, Reading, redecode, worth_redecoding
+from adverbnav.voice.redecode import RedecodeSettings, redecode, worth_redecoding
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
 
@@ -89,11 +90,9 @@ class ListenerSettings:
     talk_s: float = 1.5
     """A speech run this long (s), four words or more and no safety word heard in it, is
     talk: a keyword stop spotted at its start is released."""
-    redecode: bool = True
-    """Decode a run again when the editor rejects its first reading for what it heard
-    (``voice.redecode``): the first of ``readings``' texts the editor would act on is taken."""
-    readings: tuple[Reading, ...] = READINGS
-    """The other readings of a failed first one, in turn (``redecode.READINGS``)."""
+    redecode: RedecodeSettings | None = field(default_factory=RedecodeSettings)
+    """Decode a run again when the editor rejects its first reading for what it heard, and
+    act on a change enough alternative hypotheses agree on (``voice.redecode``); None: off."""
 
 
 @dataclass(frozen=True)
@@ -319,8 +318,8 @@ class Listener:
             if job.start - self._asked_at > self.settings.confirm_s:
                 self.editor.pending = None
             amendment = self.editor.amend(reread(text))
-        if self.settings.redecode and worth_redecoding(amendment):
-            other = redecode(self._transcriber, job.samples, self.editor, self.settings.readings)
+        if self.settings.redecode is not None and worth_redecoding(amendment):
+            other = redecode(self._transcriber, job.samples, self.editor, self.settings.redecode)
             if other is not None:  # a safety word in either reading counts, as heard
                 text, said = other, _plain(other)
                 heard_stop = heard_stop or any(w in STOP_WORDS for w in said.split())

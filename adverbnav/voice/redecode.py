@@ -26,7 +26,6 @@ Only failed first readings pay the extra decodes.
 from __future__ import annotations
 
 import copy
-from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,7 +39,9 @@ __all__ = [
     "OTHER_PROMPT",
     "READINGS",
     "Reading",
+    "RedecodeSettings",
     "acceptable",
+    "choose",
     "denoise",
     "louder",
     "readings_of",
@@ -155,33 +156,51 @@ def readings_of(
     return transcriber.hypotheses(audio, reading.n, reading.prompt)
 
 
-def alternatives(
-    transcriber: WhisperTranscriber, samples: np.ndarray, readings: tuple[Reading, ...]
-) -> Iterator[tuple[Reading, str]]:
-    """Every text of every reading, in turn (a reading is decoded only when reached)."""
-    for reading in readings:
-        for text in readings_of(transcriber, samples, reading):
-            yield reading, text
+@dataclass(frozen=True)
+class RedecodeSettings:
+    """How a failed first reading is decoded again (``ListenerSettings.redecode``)."""
+
+    readings: tuple[Reading, ...] = READINGS
+    """The other readings, in turn; a later one is decoded only when the earlier ones give
+    no change that enough hypotheses agree on."""
+    agree: int = 2
+    """How many hypotheses (of all the readings decoded so far) must give the same change
+    before it is taken: one lone hypothesis of a beam search finds an amendment in chatter."""
+
+
+def choose(texts: list[str], editor: PlanEditor, agree: int = 2) -> str | None:
+    """Of alternative ``texts`` (best first), the first one whose change of plan at least
+    ``agree`` of them give, the change most of them give winning; None when there is none.
+    Each text is tried on a copy of ``editor``; the real one is left as it is."""
+    votes: dict[tuple, list] = {}
+    for text in texts:
+        if not text.strip():
+            continue
+        trial = copy.copy(editor)
+        trial.history = list(editor.history)
+        amendment = trial.amend(reread(text))
+        if not acceptable(amendment):
+            continue
+        plan = amendment.proposal or amendment.plan
+        key = (amendment.kind, amendment.leg_index, plan.model_dump_json())
+        votes.setdefault(key, [0, text])[0] += 1
+    best = max(votes.values(), key=lambda v: v[0], default=None)  # first of the most voted
+    return best[1] if best is not None and best[0] >= agree else None
 
 
 def redecode(
     transcriber: WhisperTranscriber,
     samples: np.ndarray,
     editor: PlanEditor,
-    readings: tuple[Reading, ...] = READINGS,
+    settings: RedecodeSettings | None = None,
 ) -> str | None:
-    """The first alternative text of ``samples`` that ``editor`` would act on, or None.
-
-    Each text is tried on a copy of the editor; the real one is left as it is.
-    """
-    seen: set[str] = set()
-    for _, text in alternatives(transcriber, samples, readings):
-        key = text.strip().lower()
-        if not key or key in seen:
-            continue
-        seen.add(key)
-        trial = copy.copy(editor)
-        trial.history = list(editor.history)
-        if acceptable(trial.amend(reread(text))):
-            return text
+    """The alternative text of ``samples`` to act on (``choose``), or None: the readings are
+    decoded in turn until one gives a change enough hypotheses agree on."""
+    settings = settings or RedecodeSettings()
+    texts: list[str] = []
+    for reading in settings.readings:
+        texts += readings_of(transcriber, samples, reading)
+        chosen = choose(texts, editor, settings.agree)
+        if chosen is not None:
+            return chosen
     return None

@@ -13,7 +13,14 @@ from adverbnav.voice.amend import PlanEditor
 from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
 from adverbnav.voice.grading import BASE_INSTRUCTION, grade
 from adverbnav.voice.listener import Listener, ListenerSettings
-from adverbnav.voice.redecode import acceptable, denoise, louder, worth_redecoding
+from adverbnav.voice.redecode import (
+    RedecodeSettings,
+    acceptable,
+    choose,
+    denoise,
+    louder,
+    worth_redecoding,
+)
 
 DATA = Path(__file__).parents[1] / "data" / "voice"
 UNSEEN4 = {
@@ -31,7 +38,8 @@ def _hear(name: str, redecode: bool = True):
     clip = UNSEEN4[name]
     editor = _editor()
     before = editor.plan
-    listener = Listener(editor, dataclasses.replace(ListenerSettings(), redecode=redecode))
+    again = RedecodeSettings() if redecode else None
+    listener = Listener(editor, dataclasses.replace(ListenerSettings(), redecode=again))
     speech = sf.read(str(DATA / "unseen4" / name), dtype="float32")[0]
     speed = clip.get("car_speed_mps")
     placed = [SaidClip(0.5, Path(name), speech, clip.get("speech_end_s"))]
@@ -72,6 +80,22 @@ def test_a_first_reading_rejected_drops_the_question_so_no_alternative_confirms_
     assert editor.amend("a bit faster").proposal is not None
     assert worth_redecoding(editor.amend("yeah the steep"))
     assert editor.pending is None and not editor.amend("yes").applied
+
+
+def test_a_change_is_taken_only_when_two_hypotheses_agree_on_it():
+    heard = ["That void, that mode.", "Avoid the mud.", "And avoid the mud."]
+    assert choose(heard, _editor()) == "Avoid the mud."
+    chatter = ["The dirt climbed onto the rock edge.", "The dirt climbed onto the rocky edge."]
+    assert choose(chatter, _editor()) is None  # two different changes, one hypothesis each
+    assert choose(chatter[:1], _editor(), agree=1) == chatter[0]
+
+
+def test_choosing_leaves_the_editor_as_it_was():
+    editor = _editor()
+    editor.amend("slower")
+    plan, history = editor.plan, list(editor.history)
+    assert choose(["Cancel that.", "cancel that"], editor) == "Cancel that."
+    assert editor.plan == plan and editor.history == history
 
 
 # -- the audio readings ----------------------------------------------------------------------
