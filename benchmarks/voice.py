@@ -266,6 +266,7 @@ def amend_part(data: Path, seed: int, settings: ListenerSettings | None = None) 
         actions = [r.action for r in done] + ([result.action] if result is not first else [])
         rows.append({
             "text": clip["text"], "heard": first.text if first else "", "right": ok,
+            "first_reading": first.first_reading if first else None,
             "unsafe": bool(amendment and unsafe(amendment, expect, before)),
             "latency_s": (first.end + first.processing_s - end) if first else None,
             "readback": amendment.readback if amendment else "",
@@ -295,6 +296,9 @@ def main() -> None:
     ap.add_argument("--minutes", type=float, default=10.0, help="talk and noise for 'false'")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", help="write the results here")
+    ap.add_argument(
+        "--no-redecode", action="store_true", help="amendments without re-decoding (as before)"
+    )
     args = ap.parse_args()
     data = SETS[args.set]
     parts = args.parts.split(",")
@@ -330,7 +334,8 @@ def main() -> None:
             )
         print()
     if "amend" in parts:
-        r = results["amend"] = amend_part(data, args.seed)
+        settings = ListenerSettings(redecode=None) if args.no_redecode else None
+        r = results["amend"] = amend_part(data, args.seed, settings)
         print(
             "| amendments | right | unsafe | asked back | at speed: right | spotted as stop "
             "| left held | within 2.5 s | median | max |"
@@ -344,6 +349,10 @@ def main() -> None:
             if not row["right"] or row["held"]:
                 print(f"  {'wrong' if not row['right'] else 'held'}: '{row['text']}' heard "
                       f"'{row['heard']}' -> {row['readback']} ({', '.join(row['actions'])})")  # fmt: skip
+        for row in r["rows"]:
+            if row["first_reading"]:
+                print(f"  decoded again: '{row['text']}' first heard '{row['first_reading']}', "
+                      f"then '{row['heard']}' -> {'right' if row['right'] else 'wrong'}")  # fmt: skip
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1) + "\n")
 

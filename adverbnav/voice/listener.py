@@ -128,6 +128,8 @@ class Utterance:
     action: VoiceAction
     processing_s: float
     keyword: str | None
+    first_reading: str | None = None
+    """Whisper's first text when ``text`` came from decoding the run again (``redecode``)."""
 
 
 @dataclass(frozen=True)
@@ -314,6 +316,7 @@ class Listener:
             return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
         heard_stop = any(w in STOP_WORDS for w in said.split())
         released = bool(job.keyword) and _BARE_STOP.search(said) is None
+        first = None
         with self._lock:
             if job.start - self._asked_at > self.settings.confirm_s:
                 self.editor.pending = None
@@ -321,7 +324,7 @@ class Listener:
         if self.settings.redecode is not None and worth_redecoding(amendment):
             other = redecode(self._transcriber, job.samples, self.editor, self.settings.redecode)
             if other is not None:  # a safety word in either reading counts, as heard
-                text, said = other, _plain(other)
+                first, text, said = text, other, _plain(other)
                 heard_stop = heard_stop or any(w in STOP_WORDS for w in said.split())
                 released = released and _BARE_STOP.search(said) is None
                 with self._lock:
@@ -346,7 +349,9 @@ class Listener:
         else:
             action = VoiceAction.NONE
         processing = time.perf_counter() - job.submitted
-        return Utterance(job.start, job.end, text, amendment, action, processing, job.keyword)
+        return Utterance(
+            job.start, job.end, text, amendment, action, processing, job.keyword, first
+        )
 
     def due(self, t: float, wait: bool = True) -> list[Utterance]:
         """Results whose processing ended by stream time ``t``, in the order spoken.

@@ -3,24 +3,28 @@
 Whisper tiny.en mishears short commands, most of all under the car's noise ("Could you drop
 the steep little?" for "could you drop the speed a little"). When the first (greedy)
 transcript of a speech run names nothing the editor can act on (no speed, terrain or
-landmark; a terrain no world knows; an unclear landmark), the same audio is decoded again in
-other ways, and the first alternative that the editor would act on is taken:
+landmark; a terrain no world knows; an unclear landmark), the same audio is decoded again,
+and a change of plan that several of the new hypotheses agree on is taken:
 
-    first reading --PlanEditor: rejected for what it heard?--> READINGS in turn (n best of a
-    beam search with the amendment prompt, without a prompt, ...) --> the first hypothesis
-    the editor would apply or ask back --> PlanEditor.amend (the real one)
+    first reading --PlanEditor: rejected for what it heard?--> READINGS in turn: the 5 best
+    of a beam search with the amendment prompt, then without a prompt (one encoding of the
+    audio for both) --> ``choose``: the change of plan at least ``agree`` (2) hypotheses
+    give --> PlanEditor.amend (the real one) with that text
 
 What keeps it safe:
 
 - Only a first reading rejected for its *hearing* is decoded again (``worth_redecoding``): a
-  reading that asks for no more speed, contradicts itself or is already applied never is.
+  reading that asks for no more speed, contradicts itself or was applied never is.
 - An alternative must be a change of plan (speed, terrain, landmark, new instruction,
   cancel; ``acceptable``): never a resume, a stop or a "yes". The first reading already
   dropped any question waiting for a yes, so no alternative can confirm a bolder change.
 - An alternative goes through the same ``PlanEditor.amend`` as any reading: a change that
   would make the car faster or prefer what it avoids is asked back ("... ? Say yes.").
+- Two hypotheses must agree on the change: a lone hypothesis of ten finds an amendment in
+  chatter ("The dirt climbed onto the rock edge." for "The goat climbed onto the rocky
+  ledge").
 
-Only failed first readings pay the extra decodes.
+Only failed first readings pay the extra decodes (``benchmarks/voice_redecode.py``).
 """
 
 from __future__ import annotations

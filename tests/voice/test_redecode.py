@@ -127,6 +127,7 @@ def test_a_misheard_slower_request_is_decoded_again_and_applied():
     results, editor, before, expect = _hear(name)
     assert results[0].action == "amend", results
     assert grade(results[0].amendment, expect, before) and editor.leg.speed < 3.0
+    assert results[0].first_reading not in (None, results[0].text)
 
 
 @pytest.mark.slow
@@ -143,4 +144,4 @@ def test_a_misheard_change_of_terrain_is_decoded_again_and_applied():
 def test_chatter_decoded_again_is_still_not_applied():
     results, editor, _, _ = _hear("chat_04.flac")  # "Try not to waste the paint, ..."
     assert [r.action for r in results] == ["none"], results
-    assert editor.history == [] and editor.pending is None
+    assert editor.history == [] and editor.pending is None and results[0].first_reading is None
