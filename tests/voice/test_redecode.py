@@ -23,25 +23,24 @@ from adverbnav.voice.redecode import (
 )
 
 DATA = Path(__file__).parents[1] / "data" / "voice"
-UNSEEN4 = {
-    c["file"]: c for c in json.loads((DATA / "unseen4" / "manifest.json").read_text())["clips"]
-}
 
 
 def _editor() -> PlanEditor:
     return PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
 
 
-def _hear(name: str, redecode: bool = True):
-    """Say unseen4's clip ``name`` at 0.5 s as the amend benchmark does; the results, the
-    editor and the plan before."""
-    clip = UNSEEN4[name]
+def _hear(path: str, redecode: bool = True, speed: float | None = None):
+    """Say the clip ``path`` (set/file) at 0.5 s as the amend benchmark does (under the car's
+    noise at the manifest's speed, or ``speed``); the results, the editor and the plan before."""
+    folder, name = path.split("/")
+    clips = json.loads((DATA / folder / "manifest.json").read_text())["clips"]
+    clip = next(c for c in clips if c["file"] == name)
     editor = _editor()
     before = editor.plan
     again = RedecodeSettings() if redecode else None
     listener = Listener(editor, dataclasses.replace(ListenerSettings(), redecode=again))
-    speech = sf.read(str(DATA / "unseen4" / name), dtype="float32")[0]
-    speed = clip.get("car_speed_mps")
+    speech = sf.read(str(DATA / path), dtype="float32")[0]
+    speed = clip.get("car_speed_mps", speed)
     placed = [SaidClip(0.5, Path(name), speech, clip.get("speech_end_s"))]
     schedule = AudioSchedule(placed, seed=0, noise_rms=0.01 if speed else 0.005)
     end = 0.5 + clip["speech_end_s"] + 1.0
@@ -120,28 +119,31 @@ def test_louder_scales_to_the_peak_and_short_audio_is_left_alone():
 
 # -- the whole listener on real audio through the real transcriber ---------------------------
 @pytest.mark.slow
-def test_a_misheard_slower_request_is_decoded_again_and_applied():
-    name = "amend_00.flac"  # "could you drop the speed a little", first heard "... steep little"
-    results, editor, before, expect = _hear(name, redecode=False)
+def test_a_misheard_avoid_under_the_car_noise_is_decoded_again_and_applied():
+    path = "unseen2/amend_17.flac"  # "avoid the mud" at 3 m/s, first heard "That void, ..."
+    results, _, before, expect = _hear(path, redecode=False)
     assert not (results[0].amendment and grade(results[0].amendment, expect, before))
-    results, editor, before, expect = _hear(name)
+    results, editor, before, expect = _hear(path)
     assert results[0].action == "amend", results
-    assert grade(results[0].amendment, expect, before) and editor.leg.speed < 3.0
+    assert grade(results[0].amendment, expect, before) and "mud" in editor.leg.avoid
     assert results[0].first_reading not in (None, results[0].text)
 
 
 @pytest.mark.slow
 def test_a_misheard_change_of_terrain_is_decoded_again_and_applied():
-    name = "amend_14.flac"  # "back onto the gravel road please", first "Mark, undo the ..."
-    results, editor, before, expect = _hear(name, redecode=False)
+    path = "unseen4/amend_14.flac"  # "back onto the gravel road please", first "Mark, undo ..."
+    results, _, before, expect = _hear(path, redecode=False)
     assert not (results[0].amendment and grade(results[0].amendment, expect, before))
-    results, editor, before, expect = _hear(name)
+    results, editor, before, expect = _hear(path)
     assert grade(results[0].amendment, expect, before), results
     assert editor.leg.terrain[0] == "gravel road"
 
 
 @pytest.mark.slow
 def test_chatter_decoded_again_is_still_not_applied():
-    results, editor, _, _ = _hear("chat_04.flac")  # "Try not to waste the paint, ..."
+    # "The goat climbed onto the rocky ledge." at 3 m/s, first heard "The dirt climbed onto
+    # the rockhead edge." (no terrain it knows); one hypothesis says "the rock edge", another
+    # "the rocky edge": no two agree, so nothing is applied
+    results, editor, _, _ = _hear("unseen3/chat_07.flac", speed=3.0)
     assert [r.action for r in results] == ["none"], results
     assert editor.history == [] and editor.pending is None and results[0].first_reading is None
