@@ -55,9 +55,9 @@ louder copy of the run, ``redecode.louder``, was measured on unseen4 and half of
 fixed nothing the others did not: left out to save time.)"""
 NBEST = {r.name: r.n > 1 for r in CANDIDATES}
 TWO = [("n best, amendment prompt", None), ("n best, no prompt", None)]
-SHOWN = "the two n best in turn, 2 hypotheses agreeing (shipped)"
+SHOWN = "the two n best in turn, 2 agreeing, at most 9 words (shipped)"
 """The strategy whose changes are listed one by one (the one built into the listener)."""
-STRATEGIES: dict[str, tuple[list[tuple[str, int | None]], int | None]] = {
+STRATEGIES: dict[str, tuple] = {
     "beam 5 top 1, amendment prompt": ([("n best, amendment prompt", 1)], None),
     "n best (5), amendment prompt": ([("n best, amendment prompt", None)], None),
     "beam 5 top 1, no prompt": ([("n best, no prompt", 1)], None),
@@ -66,13 +66,14 @@ STRATEGIES: dict[str, tuple[list[tuple[str, int | None]], int | None]] = {
     "greedy, denoised": ([("greedy, denoised", None)], None),
     "n best amendment prompt, then n best no prompt": (TWO, None),
     "all four in turn": ([(r.name, None) for r in CANDIDATES], None),
-    "the two n best in turn, 2 hypotheses agreeing (shipped)": (TWO, 2),
-    "the two n best in turn, 3 hypotheses agreeing": (TWO, 3),
-    "all four in turn, 2 hypotheses agreeing": ([(r.name, None) for r in CANDIDATES], 2),
+    "the two n best in turn, 2 hypotheses agreeing": (TWO, 2, None),
+    "the two n best in turn, 3 hypotheses agreeing": (TWO, 3, None),
+    "all four in turn, 2 hypotheses agreeing": ([(r.name, None) for r in CANDIDATES], 2, None),
+    "the two n best in turn, 2 agreeing, at most 9 words (shipped)": (TWO, 2, 9),
 }  # fmt: skip
 """Strategy -> the readings it tries in turn, each with how many of its texts (None: all),
-and how many hypotheses must agree on a change (``redecode.choose``; None: the first text
-the editor would act on is taken)."""
+how many hypotheses must agree on a change (``redecode.choose``; None: the first text the
+editor would act on is taken), and the longest alternative taken (words; None: any)."""
 
 
 def _editor(expect: dict) -> PlanEditor:
@@ -116,12 +117,10 @@ def measure(data: Path, clip: dict, transcriber, quick: bool = False) -> dict:
     return row
 
 
-def outcome(
-    row: dict, strategy: tuple[list[tuple[str, int | None]], int | None]
-) -> tuple[dict | None, float]:
+def outcome(row: dict, strategy: tuple) -> tuple[dict | None, float]:
     """The reading a strategy ends with, and the extra decode seconds it spent (None when
     a reading of the strategy was not measured on this run)."""
-    plan, agree = strategy
+    plan, agree, longest = (*strategy, None)[:3]
     if not row["readings"]:
         return row["first"], 0.0
     if any(name not in row["readings"] for name, _ in plan):
@@ -138,7 +137,7 @@ def outcome(
                 if t["acceptable"]:
                     return t, extra
             continue
-        chosen = choose([t["text"] for t in texts], _editor(row["expect"]), agree)
+        chosen = choose([t["text"] for t in texts], _editor(row["expect"]), agree, longest)
         if chosen is not None:
             return next(t for t in texts if t["text"] == chosen), extra
     return row["first"], extra
@@ -177,7 +176,7 @@ def table(rows: dict) -> None:
     for r in amend:
         by_set.setdefault(r["set"], []).append(r)
     print("\nper set, right of amendments (first reading -> n best amendment prompt -> the two "
-          "n best in turn -> the same, 2 agreeing -> all four -> oracle):")  # fmt: skip
+          "n best in turn -> shipped (2 agreeing, <= 9 words) -> all four -> oracle):")  # fmt: skip
     for name, rs in by_set.items():
         cells = [sum((outcome(r, p)[0] or {"right": math.nan})["right"] for r in rs) for p in (
             ([], None), STRATEGIES["n best (5), amendment prompt"],

@@ -9,7 +9,7 @@ and a change of plan that several of the new hypotheses agree on is taken:
     first reading --PlanEditor: rejected for what it heard?--> READINGS in turn: the 5 best
     of a beam search with the amendment prompt, then without a prompt (one encoding of the
     audio for both) --> ``choose``: the change of plan at least ``agree`` (2) hypotheses
-    give --> PlanEditor.amend (the real one) with that text
+    give (alternatives of at most 9 words) --> PlanEditor.amend (the real one) with that text
 
 What keeps it safe:
 
@@ -20,9 +20,9 @@ What keeps it safe:
   dropped any question waiting for a yes, so no alternative can confirm a bolder change.
 - An alternative goes through the same ``PlanEditor.amend`` as any reading: a change that
   would make the car faster or prefer what it avoids is asked back ("... ? Say yes.").
-- Two hypotheses must agree on the change: a lone hypothesis of ten finds an amendment in
-  chatter ("The dirt climbed onto the rock edge." for "The goat climbed onto the rocky
-  ledge").
+- Two hypotheses must agree on the change, in a text of at most 9 words: a lone hypothesis
+  of ten finds an amendment in chatter ("The dirt climbed onto the rock edge." for "The goat
+  climbed onto the rocky ledge"), and so do two of a long sentence.
 
 Only failed first readings pay the extra decodes (``benchmarks/voice_redecode.py``).
 """
@@ -170,15 +170,22 @@ class RedecodeSettings:
     agree: int = 2
     """How many hypotheses (of all the readings decoded so far) must give the same change
     before it is taken: one lone hypothesis of a beam search finds an amendment in chatter."""
+    max_words: int = 9
+    """Longest alternative taken (words): the readings are for short commands; in a sentence
+    of ten words or more the hypotheses find a terrain word too easily ("The top on the field
+    in the lovely new moment of valley.")."""
 
 
-def choose(texts: list[str], editor: PlanEditor, agree: int = 2) -> str | None:
+def choose(
+    texts: list[str], editor: PlanEditor, agree: int = 2, max_words: int | None = 9
+) -> str | None:
     """Of alternative ``texts`` (best first), the first one whose change of plan at least
     ``agree`` of them give, the change most of them give winning; None when there is none.
-    Each text is tried on a copy of ``editor``; the real one is left as it is."""
+    A text of more than ``max_words`` words is no candidate. Each text is tried on a copy of
+    ``editor``; the real one is left as it is."""
     votes: dict[tuple, list] = {}
     for text in texts:
-        if not text.strip():
+        if not text.strip() or (max_words is not None and len(text.split()) > max_words):
             continue
         trial = copy.copy(editor)
         trial.history = list(editor.history)
@@ -204,7 +211,7 @@ def redecode(
     texts: list[str] = []
     for reading in settings.readings:
         texts += readings_of(transcriber, samples, reading)
-        chosen = choose(texts, editor, settings.agree)
+        chosen = choose(texts, editor, settings.agree, settings.max_words)
         if chosen is not None:
             return chosen
     return None
