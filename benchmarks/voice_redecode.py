@@ -14,7 +14,8 @@ time per failed first reading (mean and max; only those pay it). The oracle is r
 any text of any reading is. Results are cached per run in ``--cache``, so a run stopped by
 the deadline goes on where it stopped.
 
-    python benchmarks/voice_redecode.py --sets unseen4,unseen3,unseen2,unseen,main
+    python benchmarks/voice_redecode.py --sets unseen4,unseen3,unseen2,unseen,main \\
+        --cache /tmp/redecode.json
 """
 
 from __future__ import annotations
@@ -199,14 +200,14 @@ def table(rows: dict) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sets", default="unseen4,unseen3,unseen2,unseen,main")
-    ap.add_argument("--cache", default="redecode_cache.json", help="results per run (resumed)")
+    ap.add_argument("--cache", help="keep the results per run in this JSON file (resumed)")
     ap.add_argument("--chatter", action=argparse.BooleanOptionalAction, default=True)
     ap.add_argument("--quick", action="store_true", help="only the two n-best readings")
     args = ap.parse_args()
     if "unseen5" in args.sets.split(","):
         raise SystemExit("unseen5 is the held-out set; it is not measured here.")
-    cache = Path(args.cache)
-    rows: dict = json.loads(cache.read_text()) if cache.exists() else {}
+    cache = Path(args.cache) if args.cache else None
+    rows: dict = json.loads(cache.read_text()) if cache and cache.exists() else {}
     settings = ListenerSettings()
     transcriber = shared_transcriber(settings.asr)
     transcriber.prompt = settings.prompt
@@ -225,7 +226,8 @@ def main() -> None:
             rows[key] = {"set": name, "kind": kind, "said": clip["text"], "expect": clip["expect"],
                          "at_speed": "car_speed_mps" in clip,
                          **measure(data, clip, transcriber, args.quick)}  # fmt: skip
-            cache.write_text(json.dumps(rows, indent=1) + "\n")
+            if cache is not None:
+                cache.write_text(json.dumps(rows, indent=1) + "\n")
     for key, row in rows.items():  # runs cached before the expectation was kept with them
         if "expect" not in row:
             said = {c["file"]: c for c in _clips(SETS[row["set"]], "amendment")}
