@@ -14,6 +14,7 @@ a stop, the car stays held until that "yes" releases it.
     audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
                                       --(whole run, on its end)----> Whisper worker thread
                                                       --> reread --> PlanEditor --> result
+                          (rejected for what it heard: ``redecode``, other readings in turn)
 
 ``feed(chunk, t_end)`` takes audio as it arrives (``t_end``: stream time of the chunk's last
 sample, in simulated or wall seconds) and returns at once with the keyword hits; it never waits
@@ -40,8 +41,9 @@ import numpy as np
 from adverbnav.errors import AdverbnavError
 from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
 from adverbnav.voice.amend import Amendment, PlanEditor
-from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS
+from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS, words
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter, pause_hiss
+from adverbnav.voice.redecode import RedecodeSettings, redecode, worth_redecoding
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
 
@@ -88,6 +90,9 @@ class ListenerSettings:
     talk_s: float = 1.5
     """A speech run this long (s), four words or more and no safety word heard in it, is
     talk: a keyword stop spotted at its start is released."""
+    redecode: RedecodeSettings | None = field(default_factory=RedecodeSettings)
+    """Decode a run again when the editor rejects its first reading for what it heard, and
+    act on a change enough alternative hypotheses agree on (``voice.redecode``); None: off."""
 
 
 @dataclass(frozen=True)
@@ -123,6 +128,8 @@ class Utterance:
     action: VoiceAction
     processing_s: float
     keyword: str | None
+    first_reading: str | None = None
+    """Whisper's first text when ``text`` came from decoding the run again (``redecode``)."""
 
 
 @dataclass(frozen=True)
@@ -322,16 +329,30 @@ class Listener:
             text = self._transcriber.transcribe(job.samples, "heard while driving").text
         except AdverbnavError:
             text = ""
-        said = " ".join(re.sub(r"[^\w' ]+", " ", text.lower()).split())
+        said = words(text)
         processing = time.perf_counter() - job.submitted
         if not said:
             return Utterance(job.start, job.end, text, None, "none", processing, job.keyword)
         heard_stop = any(w in STOP_WORDS for w in said.split())
         released = bool(job.keyword) and _BARE_STOP.search(said) is None
+        first = None
         with self._lock:
             if job.start - self._asked_at > self.settings.confirm_s:
                 self.editor.pending = None
             amendment = self.editor.amend(reread(text))
+        again = self.settings.redecode
+        if (
+            again is not None
+            and worth_redecoding(amendment)
+            and time.perf_counter() - job.submitted <= again.start_within_s
+        ):
+            other = redecode(self._transcriber, job.samples, self.editor, again)
+            if other is not None:  # a safety word in either reading counts, as heard
+                first, text, said = text, other, words(other)
+                heard_stop = heard_stop or any(w in STOP_WORDS for w in said.split())
+                released = released and _BARE_STOP.search(said) is None
+                with self._lock:
+                    amendment = self.editor.amend(reread(text))
         if amendment.kind == "stop":
             action = VoiceAction.STOP
         elif amendment.kind == "resume":
@@ -352,7 +373,9 @@ class Listener:
         else:
             action = VoiceAction.NONE
         processing = time.perf_counter() - job.submitted
-        return Utterance(job.start, job.end, text, amendment, action, processing, job.keyword)
+        return Utterance(
+            job.start, job.end, text, amendment, action, processing, job.keyword, first
+        )
 
     def due(self, t: float, wait: bool = True) -> list[Utterance]:
         """Results whose processing ended by stream time ``t``, in the order spoken.
