@@ -47,7 +47,10 @@ __all__ = [
 
 STOP_WORDS = ("stop", "halt", "wait", "whoa")
 RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
-CONFIRM_PHRASES = ("yes", "yeah", "yep", "yup", "confirm", "confirmed", "do it", "correct")
+CONFIRM_PHRASES = (
+    "yes", "yeah", "yep", "yup", "confirm", "confirmed", "do it", "correct", "yes it is",
+    "that's right", "that is right", "that's correct", "sure",
+)  # fmt: skip
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
 _LEAD = r"(?:(?:no|oh|actually|sorry|wait|okay|ok),?\s+)*"
 """Words a cancel may start with ("actually, undo the last change")."""

@@ -326,3 +326,10 @@ def test_pulling_over_at_a_landmark_is_a_stop_there():
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     amendment = editor.amend("pull over at the yellow tent")
     assert amendment.applied and editor.plan.legs[-1].until == "yellow tent"
+
+
+@pytest.mark.parametrize("yes", ["yes, it is", "that's right", "yes, that's correct", "sure"])
+def test_other_ways_to_say_yes_confirm_a_change_asked_back(yes):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend("a bit faster").proposal is not None
+    assert editor.amend(yes).confirmed and editor.plan.legs[0].speed > 3.0
