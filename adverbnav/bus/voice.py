@@ -86,7 +86,7 @@ class BusVoice:
     def _new_events(self) -> list[dict[str, Any]]:
         """The listener's new events as run events: t, kind, detail (the text or the action),
         source 'voice' and the rest of the record."""
-        from adverbnav.voice.listener import event_dict
+        from adverbnav.voice.events import event_dict
 
         events = self.loop.listener.events
         fresh = []

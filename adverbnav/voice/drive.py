@@ -27,8 +27,9 @@ import numpy as np
 from adverbnav.language.speech import SAMPLE_RATE
 from adverbnav.messages import Status
 from adverbnav.voice.amend import PlanEditor
+from adverbnav.voice.events import VoiceAction, event_dict
 from adverbnav.voice.feed import CHUNK_S, AudioSchedule, SaidClip
-from adverbnav.voice.listener import Listener, ListenerSettings, VoiceAction, event_dict
+from adverbnav.voice.listener import Listener, ListenerSettings
 
 __all__ = ["MicrophoneFeed", "VoiceConfig", "VoiceLoop"]
 

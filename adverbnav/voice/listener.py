@@ -33,21 +33,28 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass, field
-from enum import StrEnum
-from typing import Any
 
 import numpy as np
 
 from adverbnav.errors import AdverbnavError
 from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
-from adverbnav.voice.amend import Amendment, PlanEditor
+from adverbnav.voice.amend import PlanEditor
+from adverbnav.voice.events import KeywordHit, Utterance, VoiceAction, VoiceEvent, event_dict
 from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS, words
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter, pause_hiss
 from adverbnav.voice.redecode import RedecodeSettings, redecode, worth_redecoding
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
 
-__all__ = ["KeywordHit", "Listener", "ListenerSettings", "Utterance", "VoiceAction", "VoiceEvent"]
+__all__ = [
+    "KeywordHit",
+    "Listener",
+    "ListenerSettings",
+    "Utterance",
+    "VoiceAction",
+    "VoiceEvent",
+    "event_dict",
+]
 
 BIAS = ("slower", "faster", "half speed", "a bit", "cancel that", "never mind", "carry on",
         "metres per second", "left road", "right road", "fork", "dirt road", "gravel road")  # fmt: skip
@@ -93,58 +100,6 @@ class ListenerSettings:
     redecode: RedecodeSettings | None = field(default_factory=RedecodeSettings)
     """Decode a run again when the editor rejects its first reading for what it heard, and
     act on a change enough alternative hypotheses agree on (``voice.redecode``); None: off."""
-
-
-@dataclass(frozen=True)
-class KeywordHit:
-    """A safety word spotted: the stream time of the chunk it ended in, and processing (s)."""
-
-    word: str
-    t: float
-    processing_s: float
-
-
-class VoiceAction(StrEnum):
-    """What an utterance or a keyword hit did to the drive."""
-
-    AMEND = "amend"
-    STOP = "stop"
-    RESUME = "resume"
-    RELEASE = "release"
-    """A stop spotted in a change of plan (or in long talk): the brake released."""
-    ASK = "ask"
-    """A bolder change asked back; it applies on a spoken yes."""
-    NONE = "none"
-
-
-@dataclass(frozen=True)
-class Utterance:
-    """One speech run understood by the Whisper channel and what it did to the plan."""
-
-    start: float
-    end: float
-    text: str
-    amendment: Amendment | None
-    action: VoiceAction
-    processing_s: float
-    keyword: str | None
-    first_reading: str | None = None
-    """Whisper's first text when ``text`` came from decoding the run again (``redecode``)."""
-
-
-@dataclass(frozen=True)
-class VoiceEvent:
-    """A line of the run's voice log: what was heard, by which channel, and what it did."""
-
-    kind: str
-    """speech_start, speech_end, keyword, utterance."""
-    t: float
-    channel: str
-    text: str = ""
-    action: str = ""
-    readback: str = ""
-    speech_end: float | None = None
-    processing_s: float | None = None
 
 
 @dataclass
@@ -426,8 +381,3 @@ class Listener:
         self._queue.put(None)
         self._worker.join(timeout=30.0)
         self._spotter.stop()
-
-
-def event_dict(event: VoiceEvent) -> dict[str, Any]:
-    """A VoiceEvent as a plain dict for events.json."""
-    return {"source": "voice", **{k: v for k, v in event.__dict__.items() if v not in (None, "")}}
