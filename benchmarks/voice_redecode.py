@@ -204,8 +204,8 @@ def main() -> None:
     ap.add_argument("--chatter", action=argparse.BooleanOptionalAction, default=True)
     ap.add_argument("--quick", action="store_true", help="only the two n-best readings")
     args = ap.parse_args()
-    if "unseen5" in args.sets.split(","):
-        raise SystemExit("unseen5 is the held-out set; it is not measured here.")
+    if "unseen6" in args.sets.split(","):
+        raise SystemExit("unseen6 is the held-out set; it is not measured here.")
     cache = Path(args.cache) if args.cache else None
     rows: dict = json.loads(cache.read_text()) if cache and cache.exists() else {}
     settings = ListenerSettings()

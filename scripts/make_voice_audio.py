@@ -33,6 +33,9 @@ down", "when the road forks, take the left one", "start over: ...", "no, take th
 same shape: 8 more voice/variant pairs, other chatter (stopper, hall, gopher, waffles, stoplights,
 halibut, weight, golfer, whole, woeful) and 30 other amendments ("step on it a little", "keep off
 the sand please", "scratch that").
+``--set unseen6`` writes a seventh held-out set to ``tests/data/voice/unseen6/`` (FLAC), in the
+same shape, its phrases written blind by a helper that had not seen the parser (chatter: shop,
+Hal, salt, gate, Noah, goal, "Carrie, on", eight, ago, stock).
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -43,6 +46,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen3  # the third held-out set
     python scripts/make_voice_audio.py --set unseen4  # the fourth held-out set
     python scripts/make_voice_audio.py --set unseen5  # the fifth held-out set
+    python scripts/make_voice_audio.py --set unseen6  # the sixth held-out set
 """
 
 from __future__ import annotations
@@ -355,6 +359,7 @@ HELD_OUT = {
     "unseen3": ((3, 2), (5, 1)),
     "unseen4": ((7, 3), (1, 6)),
     "unseen5": ((3, 5), (7, 2)),
+    "unseen6": ((5, 3), (3, 6)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen5.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen6.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -350,4 +350,135 @@ UNSEEN5_CHATTER = [
     "The golfer missed an easy putt on the last hole.",
     "Her whole family came to the wedding.",
     "It was a woeful result for the home team.",
+]
+
+
+# The sixth held-out set (written 2026-12-23/24, before any change it measures). Its phrases
+# were written blind by a helper session that was shown the plan and the expectation format
+# but not the parser, its tests or the other sets; the lead only spelt "2.5 m/s" as it is said
+# ("2.5 metres per second"). Voice/variant pairs, rates and pitches are used in no set above.
+UNSEEN6_VOICES = (
+    ("en-us+grandpa", 166, 51),
+    ("en-gb-x-rp+iven2", 179, 38),
+    ("en-029+steph2", 151, 63),
+    ("en-gb-scotland+Alex", 189, 43),
+    ("en-us-nyc+quincy", 171, 58),
+    ("en-gb-x-gbclan+antonio", 157, 37),
+    ("en-gb-x-gbcwmd+rob", 197, 61),
+    ("en+Hugo", 147, 47),
+)
+UNSEEN6_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 0),
+    ("halt", 2),
+    ("halt", 4),
+    ("halt", 6),
+    ("wait", 1),
+    ("wait", 3),
+    ("wait", 5),
+    ("wait", 7),
+    ("whoa", 0),
+    ("whoa", 3),
+    ("whoa", 5),
+    ("whoa", 6),
+]
+
+UNSEEN6_RESUMES = [
+    ("okay, go ahead", 1),
+    ("right, carry on then", 2),
+    ("you can continue now", 3),
+    ("all clear, go", 4),
+    ("fine, continue please", 6),
+    ("okay you're good to go", 7),
+]
+
+UNSEEN6_CONFIRMS = [
+    "yes",
+    "yeah",
+    "yep, that's right",
+    "correct",
+    "that's it",
+    "yes please",
+    "uh huh, exactly",
+    "affirmative",
+]
+
+UNSEEN6_AMENDMENTS = [
+    # speed (11)
+    ("okay, slow down a bit", {"kind": "speed", "speed_max": 2.9}),
+    ("could you go a little slower please", {"kind": "speed", "speed_max": 2.9}),
+    ("hey, too quick, take it slower", {"kind": "speed", "speed_max": 2.9}),
+    ("speed up a bit", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    (
+        "you can go a touch faster if you like",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    ("do two meters per second from here", {"kind": "speed", "speed": 2.0}),
+    ("um, drop to 2.5 metres per second", {"kind": "speed", "speed": 2.5}),
+    ("half speed for now, please", {"kind": "speed", "speed": 1.5}),
+    ("really slowly through here, okay?", {"kind": "speed", "speed_max": 1.5}),
+    ("just crawl along this bit", {"kind": "speed", "speed_max": 1.5}),
+    ("bump it up to 3.5 metres a second", {"kind": "speed", "speed": 3.5}),
+    # terrain (7)
+    ("take the gravel road now instead", {"kind": "terrain", "terrain": "gravel road"}),
+    ("hey, switch over to the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
+    ("stay on the grass if you can", {"kind": "terrain", "terrain": "grass"}),
+    ("um, hop onto the concrete path please", {"kind": "terrain", "terrain": "concrete path"}),
+    ("keep off the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("please avoid the tall grass", {"kind": "terrain", "avoid": "tall grass"}),
+    ("don't drive through the water, okay", {"kind": "terrain", "avoid": "water"}),
+    # landmark (6)
+    ("okay, stop when you reach the water tower", {"kind": "landmark", "stop_at": "water tower"}),
+    ("pull up next to the red barn, please", {"kind": "landmark", "stop_at": "red barn"}),
+    ("park by the green tractor", {"kind": "landmark", "stop_at": "green tractor"}),
+    (
+        "when you get to the old oak tree, take the dirt road",
+        {"kind": "landmark", "at": "old oak tree", "then_terrain": "dirt road"},
+    ),
+    (
+        "at the fork, go left onto the gravel road",
+        {"kind": "landmark", "at": "fork", "then_terrain": "gravel road", "turn": "left"},
+    ),
+    (
+        "turn right onto the grass at the wooden fence",
+        {"kind": "landmark", "at": "wooden fence", "then_terrain": "grass", "turn": "right"},
+    ),
+    # whole new instruction (3)
+    (
+        "forget the car, follow the dirt road to the windmill",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "windmill"},
+    ),
+    (
+        "change of plan, drive slowly on the grass until the scarecrow",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "scarecrow", "speed": 1.5},
+    ),
+    (
+        "new route: take the concrete path and stop at the tool shed",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "tool shed"},
+    ),
+    # cancel (2)
+    ("oops, undo that last change", {"kind": "cancel"}),
+    ("scratch that, ignore what I just said", {"kind": "cancel"}),
+    # rejected (1)
+    ("did anyone remember to bring the sunscreen?", {"kind": "rejected"}),
+]
+
+UNSEEN6_CHATTER = [
+    "Did you see the shop by the station sells cheap batteries?",
+    "Hal said the spare tyres are in the back of the van.",
+    "Pass me the salt, these chips are really bland.",
+    "Close the gate behind you or the sheep get out.",
+    "Noah left his jacket on the bench again.",
+    "We scored a goal in the last minute on Sunday.",
+    "Carrie, on Monday can you book the big van?",
+    "I'll meet you at eight by the greenhouse.",
+    "I replaced that sensor two weeks ago.",
+    "We're running low on stock of zip ties.",
 ]
