@@ -51,8 +51,10 @@ def widen(narrow: LSegNet, wide: LSegNet, seed: int = 0) -> None:
     """Load ``narrow``'s weights into ``wide`` (the same ``context``, at least as many channels
     in every block) so that ``wide`` computes what ``narrow`` does."""
     rng = np.random.default_rng(seed)
+    # Block -> for each of its wide output channels, the narrow channel it copies; and the
+    # block's narrow channel count.
     chosen: dict[str, np.ndarray] = {"image": np.arange(3)}
-    """Block -> for each of its wide output channels, the narrow channel it copies."""
+    narrow_channels: dict[str, int] = {"image": 3}
     blocks = _blocks(narrow)
     if [p for p, _ in blocks] != [p for p, _ in _blocks(wide)]:
         raise ValueError("widen needs two networks with the same number of blocks")
@@ -67,13 +69,11 @@ def widen(narrow: LSegNet, wide: LSegNet, seed: int = 0) -> None:
                 picks = np.arange(n_old)
             else:
                 picks = np.concatenate([np.arange(n_old), rng.integers(0, n_old, n_new - n_old)])
-            chosen[path] = picks
+            chosen[path], narrow_channels[path] = picks, n_old
             columns, shares, offset = [], [], 0
             for source in inputs:
                 source_picks = chosen[source]
-                n_source = (
-                    3 if source == "image" else _conv_and_norm(narrow, source)[0].out_channels
-                )
+                n_source = narrow_channels[source]
                 raw = rng.uniform(0.5, 1.5, source_picks.size)
                 totals = np.bincount(source_picks, weights=raw, minlength=n_source)
                 columns.append(source_picks + offset)

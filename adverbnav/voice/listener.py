@@ -202,8 +202,9 @@ class Listener:
         limit = self.settings.keywords.max_pause_hiss
         if limit is None or self._speech_start is None:
             return False
-        word = self._since(self._speech_start, self._t - pause)
-        return pause_hiss(word, self._since(self._t - pause)) > limit
+        run = self._since(self._speech_start)
+        split = max(run.size - int(round(pause * SAMPLE_RATE)), 0)
+        return pause_hiss(run[:split], run[split:]) > limit
 
     def _speech_s(self) -> float:
         """How long the open speech run has had speech by the VAD's own measure (s): a run
