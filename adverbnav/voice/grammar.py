@@ -49,19 +49,21 @@ STOP_WORDS = ("stop", "halt", "wait", "whoa")
 RESUME_PHRASES = ("carry on", "continue", "go on", "go ahead", "keep going", "resume", "go")
 CONFIRM_PHRASES = (
     "yes", "yeah", "yep", "yup", "confirm", "confirmed", "do it", "correct", "yes it is",
-    "that's right", "that is right", "that's correct", "sure",
+    "that's right", "that is right", "that's correct", "sure", "affirmative",
 )  # fmt: skip
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
-_LEAD = r"(?:(?:no|oh|actually|sorry|wait|okay|ok),?\s+)*"
+_LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok),?\s+)*"
 """Words a cancel may start with ("actually, undo the last change")."""
-CANCEL = re.compile(
-    rf"^{_LEAD}(?:cancel(?:\s+that)?|undo(?:\s+(?:that|it|the\s+(?:last|previous)\s+"
-    r"(?:change|one|amendment|thing)))?|never\s*mind|scratch\s+that|forget\s+(?:it|that)"
+_ONE_CANCEL = (
+    r"(?:cancel(?:\s+that)?|undo(?:\s+(?:it|(?:that|the)(?:\s+(?:last|previous)\s+"
+    r"(?:change|one|amendment|thing))?))?|never\s*mind|scratch\s+that|forget\s+(?:it|that)"
     r"|(?:ignore|forget)\s+(?:that|what\s+i\s+(?:just\s+)?said)"
     r"|take\s+(?:that|it)\s+back|put\s+it\s+back(?:\s+the\s+way\s+it\s+was|\s+as\s+it\s+was)?"
-    r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were)(?:\s+please)?$"
+    r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were)"
 )
-"""The whole utterance is a cancel: back to the plan before the last amendment."""
+CANCEL = re.compile(rf"^{_LEAD}{_ONE_CANCEL}(?:\s+{_ONE_CANCEL})*(?:\s+please)?$")
+"""The whole utterance is a cancel, said once or twice over ("scratch that, ignore what I
+just said"): back to the plan before the last amendment."""
 IGNORE = re.compile(r"^(?:ignore|disregard)\b")
 """An utterance that starts as a retraction: never read as a change when it is no clear
 cancel (Whisper's "Ignore what time goes to sand." for "ignore what I just said")."""
@@ -106,8 +108,11 @@ NEW_PLAN_LEAD = re.compile(rf"^\W*{_NEW_PLAN_WORDS}\b\W*")
 STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
-_PULL_UP = re.compile(rf"\bpull\s+(?:up|over)(?=\s+{STOP_PLACE}\b)")
-""""pull up beside the water tower", "pull over at the tent": a stop there."""
+_PULL_UP = re.compile(rf"\b(?:pull\s+(?:up|over)|finish|end\s+up)(?=\s+{STOP_PLACE}\b)")
+""""pull up beside the water tower", "pull over at the tent", "finish at the gate": a stop
+there."""
+_PAST_FIRST = re.compile(r"^past\b")
+""""past the big tree, take the sandy road": after it."""
 _FORKS = re.compile(
     r"\b(?:when|where|once)\s+(?:the\s+)?(road|path|track|trail|lane|way)\s+"
     r"(?:forks|splits|branches)\b"
@@ -131,8 +136,9 @@ that mean one of them ("soil" for dirt, "sward" for grass)."""
 
 
 def words(text: str) -> str:
-    """Lower case, punctuation to spaces, whitespace squeezed."""
-    return " ".join(re.sub(r"[^\w'/ ]+", " ", text.lower()).split())
+    """Lower case, punctuation to spaces (a decimal point between digits kept: "2.5"),
+    whitespace squeezed."""
+    return " ".join(re.sub(r"(?!(?<=\d)\.(?=\d))[^\w'/ ]+", " ", text.lower()).split())
 
 
 def only(text: str, phrases: tuple[str, ...]) -> bool:
@@ -147,8 +153,8 @@ def rewrite(text: str) -> str:
     """``text`` (as ``words`` gives it, or lower case) in the editor's grammar: "slow it" is
     "slow down", a negated speed-up is "slower" (or no speed at all), a turn said after the
     road comes before it, "when the road forks ... the left one" is "at the fork ... the left
-    road", a landmark clause said first loses its comma, "pull up" or "pull over" at a place is
-    "stop", and other forms of the verbs are the verb."""
+    road", a landmark clause said first loses its comma ("past" first is "after"), "pull up",
+    "pull over", "finish" or "end up" at a place is "stop", and other forms of the verbs are the verb."""
     text = _SLOW_IT.sub("slow down", text)
     fork = _FORKS.search(text)
     if fork:
@@ -158,7 +164,7 @@ def rewrite(text: str) -> str:
     text = NOT_FASTER.sub("", text)
     text = _NOT_SO_FAST.sub("slower", text)
     text = _ON_THE_SIDE.sub(lambda m: f"{m.group(1)} {m.group(3)} {m.group(2)}", text)
-    text = _LEAD_PLACE.sub(r"\1 ", text)
+    text = _LEAD_PLACE.sub(r"\1 ", _PAST_FIRST.sub("after", text))
     text = _PULL_UP.sub("stop", text)
     return _VERB_FORM.sub(lambda m: _VERB_FORMS[m.group(1)], text)
 

@@ -18,6 +18,8 @@ AMENDMENTS = [
         DATA / "unseen2" / "manifest.json",
         DATA / "unseen3" / "manifest.json",
         DATA / "unseen4" / "manifest.json",
+        DATA / "unseen5" / "manifest.json",
+        DATA / "unseen6" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
@@ -333,3 +335,45 @@ def test_other_ways_to_say_yes_confirm_a_change_asked_back(yes):
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     assert editor.amend("a bit faster").proposal is not None
     assert editor.amend(yes).confirmed and editor.plan.legs[0].speed > 3.0
+
+
+@pytest.mark.parametrize(
+    ("said", "speed"),
+    [("Drop to 2.5 metres per second.", 2.5), ("go 1.5 m/s", 1.5), ("two point five", None)],
+)
+def test_a_decimal_speed_keeps_its_point(said, speed):
+    # unseen6: "2.5" was read as "2 5", a change to 5 m/s (refused: above the maximum).
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(said)
+    if speed is None:
+        assert not amendment.applied
+    else:
+        assert amendment.applied and amendment.plan.legs[0].speed == pytest.approx(speed)
+
+
+@pytest.mark.parametrize(
+    "said", ["Oops, undo that last change.", "Scratch that, ignore what I just said.", "undo that"]
+)
+def test_cancels_said_twice_over_or_with_that_last_cancel(said):
+    editor, _ = _editor_after_one_change()
+    before = editor.history[-1][0]
+    asked = editor.amend(said)  # undoing "slower" is bolder: asked back
+    assert asked.kind == "cancel" and asked.proposal is not None
+    amendment = editor.amend("yes")
+    assert amendment.applied and amendment.plan == before
+
+
+def test_finish_at_stops_there_and_past_a_place_first_is_after_it():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend("finish at the wooden gate").plan.legs[-1].until == "wooden gate"
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    turn = editor.amend("past the big tree, take the sandy road")
+    assert turn.plan.legs[0].until == "big tree"
+    assert turn.plan.legs[1].terrain[0] == "sandy road"
+
+
+def test_affirmative_confirms_a_change_asked_back():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend("a bit faster").proposal is not None
+    assert editor.amend("Affirmative.").applied
+
