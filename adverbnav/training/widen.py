@@ -51,10 +51,9 @@ def widen(narrow: LSegNet, wide: LSegNet, seed: int = 0) -> None:
     """Load ``narrow``'s weights into ``wide`` (the same ``context``, at least as many channels
     in every block) so that ``wide`` computes what ``narrow`` does."""
     rng = np.random.default_rng(seed)
-    # Block -> for each of its wide output channels, the narrow channel it copies; and the
-    # block's narrow channel count.
+    # Block -> for each of its wide output channels, the narrow channel it copies (its first
+    # entries are every narrow channel in order, so its maximum + 1 is the narrow count).
     chosen: dict[str, np.ndarray] = {"image": np.arange(3)}
-    narrow_channels: dict[str, int] = {"image": 3}
     blocks = _blocks(narrow)
     if [p for p, _ in blocks] != [p for p, _ in _blocks(wide)]:
         raise ValueError("widen needs two networks with the same number of blocks")
@@ -69,11 +68,11 @@ def widen(narrow: LSegNet, wide: LSegNet, seed: int = 0) -> None:
                 picks = np.arange(n_old)
             else:
                 picks = np.concatenate([np.arange(n_old), rng.integers(0, n_old, n_new - n_old)])
-            chosen[path], narrow_channels[path] = picks, n_old
+            chosen[path] = picks
             columns, shares, offset = [], [], 0
             for source in inputs:
                 source_picks = chosen[source]
-                n_source = narrow_channels[source]
+                n_source = int(source_picks.max()) + 1
                 raw = rng.uniform(0.5, 1.5, source_picks.size)
                 totals = np.bincount(source_picks, weights=raw, minlength=n_source)
                 columns.append(source_picks + offset)

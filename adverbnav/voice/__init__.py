@@ -9,7 +9,8 @@ Modules: ``noise`` (engine, wind and pink noise), ``vad`` (streaming Silero VAD)
 (safety-word spotting), ``reread`` (Whisper's near misses back to amendment phrases),
 ``amend`` (text heard while driving -> plan edits, with the safety check), ``redecode`` (a
 first reading the editor cannot use decoded again), ``events`` (hits, utterances and log
-lines as values), ``listener`` (the two channels), ``feed`` (clips at simulated times), ``drive`` (the listener
-inside a run: a stop brakes from the simulator substep it is heard in), ``options`` (``--say`` /
-``--listen`` to a ``VoiceConfig``, shared by ``run``, ``demo`` and ``drive``).
+lines as values), ``listener`` (the two channels), ``feed`` (clips at simulated times),
+``drive`` (the listener inside a run: a stop brakes from the simulator substep it is heard
+in), ``options`` (``--say`` / ``--listen`` to a ``VoiceConfig``, shared by ``run``, ``demo``
+and ``drive``).
 """
