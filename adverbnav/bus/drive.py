@@ -142,28 +142,16 @@ class DriveNode:
 
     # -- main thread
     def run(self, out_dir: Path | None = None) -> tuple[dict[str, Any], Path | None]:
-        s, topics = self.settings, self.settings.topics
         self.node = node = Node("adverbnav")
         folder = new_run_folder(out_dir, "drive")
         self.bag = BagWriter(folder.partial / "run.mcap", background=True) if folder else None
         self.rows: list[list[Any]] = []
         self.events: list[dict[str, Any]] = []
-        self.pub = {
-            "cmd": node.publisher(topics.cmd_vel, "geometry_msgs/msg/Twist"),
-            "status": node.publisher(topics.status, "std_msgs/msg/String"),
-            "plan": node.publisher(topics.plan, "std_msgs/msg/String", LATCHED),
-            "events": node.publisher(topics.events, "std_msgs/msg/String"),
-            "overlay": node.publisher(topics.overlay, "sensor_msgs/msg/Image", SENSOR),
-            "grid": node.publisher(topics.grid, "nav_msgs/msg/OccupancyGrid"),
-            "estimate": node.publisher(topics.estimate, "nav_msgs/msg/Odometry"),
-        }
-        if s.ackermann:
-            self.pub["ackermann"] = node.publisher(
-                topics.ackermann, "ackermann_msgs/msg/AckermannDriveStamped"
-            )
+        self.pub: dict[str, Any] = {}
         cause = None
         try:
             try:
+                self._advertise(node)
                 self._setup(node)
                 cause = self._loop()
             except KeyboardInterrupt:
@@ -185,9 +173,28 @@ class DriveNode:
             return summary, None
         return summary, self._write(folder, summary)
 
+    def _advertise(self, node: Node) -> None:
+        """The publishers, made inside the run's guard: a Ctrl-C while they are being made
+        still ends in zero commands on those already there and a run folder."""
+        s, topics = self.settings, self.settings.topics
+        self.pub["cmd"] = node.publisher(topics.cmd_vel, "geometry_msgs/msg/Twist")
+        self.pub |= {
+            "status": node.publisher(topics.status, "std_msgs/msg/String"),
+            "plan": node.publisher(topics.plan, "std_msgs/msg/String", LATCHED),
+            "events": node.publisher(topics.events, "std_msgs/msg/String"),
+            "overlay": node.publisher(topics.overlay, "sensor_msgs/msg/Image", SENSOR),
+            "grid": node.publisher(topics.grid, "nav_msgs/msg/OccupancyGrid"),
+            "estimate": node.publisher(topics.estimate, "nav_msgs/msg/Odometry"),
+        }
+        if s.ackermann:
+            self.pub["ackermann"] = node.publisher(
+                topics.ackermann, "ackermann_msgs/msg/AckermannDriveStamped"
+            )
+
     def _zero(self, t: float) -> None:
-        """The stop command on every command topic."""
-        self.pub["cmd"].publish(zero_twist())
+        """The stop command on every command topic there is."""
+        if "cmd" in self.pub:
+            self.pub["cmd"].publish(zero_twist())
         if "ackermann" in self.pub:
             state = self.pilot.last_state
             self.pub["ackermann"].publish(zero_ackermann(t, self.settings.pilot.vehicle, state))
