@@ -36,6 +36,8 @@ the sand please", "scratch that").
 ``--set unseen6`` writes a seventh held-out set to ``tests/data/voice/unseen6/`` (FLAC), in the
 same shape, its phrases written blind by a helper that had not seen the parser (chatter: shop,
 Hal, salt, gate, Noah, goal, "Carrie, on", eight, ago, stock).
+``--set unseen7`` writes an eighth held-out set to ``tests/data/voice/unseen7/`` (FLAC), the same
+way (chatter: Gouda, atop, Holt/hauled, weighed, woe, logo, carrion, cargo, continuity, hoe).
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -47,6 +49,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen4  # the fourth held-out set
     python scripts/make_voice_audio.py --set unseen5  # the fifth held-out set
     python scripts/make_voice_audio.py --set unseen6  # the sixth held-out set
+    python scripts/make_voice_audio.py --set unseen7  # the seventh held-out set
 """
 
 from __future__ import annotations
@@ -360,6 +363,7 @@ HELD_OUT = {
     "unseen4": ((7, 3), (1, 6)),
     "unseen5": ((3, 5), (7, 2)),
     "unseen6": ((5, 3), (3, 6)),
+    "unseen7": ((7, 5), (1, 4)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

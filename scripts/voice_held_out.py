@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen6.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen7.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -481,4 +481,132 @@ UNSEEN6_CHATTER = [
     "I'll meet you at eight by the greenhouse.",
     "I replaced that sensor two weeks ago.",
     "We're running low on stock of zip ties.",
+]
+
+# unseen7: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+UNSEEN7_VOICES = (
+    ("en-us+adam", 163, 44),
+    ("en-gb-x-rp+Denis", 185, 55),
+    ("en-029+ed", 149, 40),
+    ("en-gb-scotland+edward2", 176, 60),
+    ("en-us-nyc+gustave", 158, 36),
+    ("en-gb-x-gbclan+iven3", 194, 50),
+    ("en-gb-x-gbcwmd+steph3", 168, 66),
+    ("en+michel", 141, 42),
+)
+
+UNSEEN7_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 0),
+    ("halt", 2),
+    ("halt", 4),
+    ("halt", 6),
+    ("wait", 1),
+    ("wait", 3),
+    ("wait", 5),
+    ("wait", 7),
+    ("whoa", 0),
+    ("whoa", 3),
+    ("whoa", 5),
+    ("whoa", 6),
+]
+
+UNSEEN7_RESUMES = [
+    ("okay, carry on", 0),
+    ("fine, continue", 2),
+    ("you can go now", 3),
+    ("right, off you go", 4),
+    ("continue please", 5),
+    ("all clear, go ahead", 7),
+]
+
+UNSEEN7_CONFIRMS = [
+    "yes",
+    "yeah, that's right",
+    "yep",
+    "correct",
+    "exactly",
+    "uh huh, yes",
+    "that's it",
+    "sure, yes please",
+]
+
+UNSEEN7_AMENDMENTS = [
+    ("slow down a bit", {"kind": "speed", "speed_max": 2.9}),
+    ("hey, ease off, you're going too fast", {"kind": "speed", "speed_max": 2.9}),
+    ("could you pick up the pace a little?", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("a bit faster please", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("okay, do two metres per second", {"kind": "speed", "speed": 2.0}),
+    ("um, make it 1 m/s", {"kind": "speed", "speed": 1.0}),
+    ("half speed from here", {"kind": "speed", "speed": 1.5}),
+    ("crawl, there are kids around", {"kind": "speed", "speed_max": 1.5}),
+    ("take it very slowly now", {"kind": "speed", "speed_max": 1.5}),
+    ("drop to 2.5 meters a second", {"kind": "speed", "speed": 2.5}),
+    (
+        "speed up slightly, we're falling behind",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    ("switch to the gravel road now", {"kind": "terrain", "terrain": "gravel road"}),
+    ("hop onto the grass, the road's busy", {"kind": "terrain", "terrain": "grass"}),
+    ("keep off the mud please", {"kind": "terrain", "avoid": "mud"}),
+    ("um, use the dirt road instead", {"kind": "terrain", "terrain": "dirt road"}),
+    ("stay out of the water", {"kind": "terrain", "avoid": "water"}),
+    ("get on the concrete path", {"kind": "terrain", "terrain": "concrete path"}),
+    (
+        "avoid the tall grass, there might be rocks in it",
+        {"kind": "terrain", "avoid": "tall grass"},
+    ),
+    ("stop at the red barn", {"kind": "landmark", "stop_at": "red barn"}),
+    (
+        "when you reach the water tower, pull up there",
+        {"kind": "landmark", "stop_at": "water tower"},
+    ),
+    (
+        "at the big rock, take the dirt road",
+        {"kind": "landmark", "at": "big rock", "then_terrain": "dirt road"},
+    ),
+    (
+        "hey, at the fork turn left onto the gravel road",
+        {"kind": "landmark", "at": "fork", "then_terrain": "gravel road", "turn": "left"},
+    ),
+    ("park next to the blue tent", {"kind": "landmark", "stop_at": "blue tent"}),
+    (
+        "at the old windmill, go right onto the sandy road",
+        {"kind": "landmark", "at": "old windmill", "then_terrain": "sandy road", "turn": "right"},
+    ),
+    (
+        "new plan: take the grass to the yellow tent, slowly",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "yellow tent", "speed": 1.5},
+    ),
+    (
+        "forget all that, follow the dirt road until the pump house",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "pump house"},
+    ),
+    (
+        "okay, change of plan, drive on the sand to the white van",
+        {"kind": "instruction", "terrain": "sand", "stop_at": "white van"},
+    ),
+    ("please undo that", {"kind": "cancel"}),
+    ("actually no, scratch that last change", {"kind": "cancel"}),
+    ("the battery on my phone is nearly dead", {"kind": "rejected"}),
+]
+
+UNSEEN7_CHATTER = [
+    "Did you remember to pack the Gouda for lunch?",
+    "The drone is sitting atop the van again.",
+    "Holt said the soil samples were hauled back yesterday.",
+    "I weighed the battery pack, it's twelve kilos.",
+    "Woe betide anyone who forgets the spare tyre.",
+    "The logo on the new jackets is printed upside down.",
+    "That carrion bird has been circling all morning.",
+    "The cargo net on the quad is torn again.",
+    "Check the continuity on that cable before lunch.",
+    "The hoe is leaning against the fence post.",
 ]
