@@ -1,0 +1,99 @@
+"""Sort FlightGear's ground photographs into material folders, an evaluation family never trained on.
+
+FlightGear (Debian ``flightgear-data-base``, GPL-2+, the FlightGear team) ships photo-based
+ground textures under ``Textures/Terrain/`` and ``Textures/Runway/``. Most show land from the
+air (fields, towns, forests), so only the ones that show one ground material close enough to
+drive on are kept, by name (:data:`MATERIALS`, chosen by looking at the pictures). They are
+written as PNG (at most 512 px a side) to ``OUT/<material>/`` with ``OUT/SOURCE.txt`` naming the
+source and licence: a ``dir:OUT`` family for ``benchmarks/perception_real.py``. No shipped
+weights saw any of them, so its figures are unseen ones. Materials it has no photograph of
+(concrete, mud, water) keep the built-in ``train`` textures in those frames.
+
+    python -m adverbnav.training.import_flightgear /usr/share/games/flightgear/Textures OUT
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+__all__ = ["MATERIALS", "SOURCE", "sort_textures"]
+
+SOURCE = "FlightGear ground textures (the FlightGear team, GPL-2+; Debian flightgear-data-base)"
+
+MATERIALS: dict[str, tuple[str, ...]] = {
+    "grass": (
+        "Terrain/airport-grass.png", "Terrain/airport-grass-summer.png",
+        "Terrain/airport-grass-summer2.png", "Terrain/airport_grass2.png", "Terrain/grass.png",
+        "Terrain/grass10b.png", "Terrain/grass10c.png", "Terrain/grass_green_hires.png",
+        "Terrain/grass_green_hires-autumn.png", "Terrain/grass_hires.png",
+        "Terrain/grass-caribbean.png", "Terrain/iceland_grass.png", "Runway/grass_rwy.png",
+    ),
+    "tall grass": (
+        "Terrain/pampas-grass.png", "Terrain/pampas-grass-hires.png",
+        "Terrain/savanna-grass2.png", "Terrain/dry_pasture4.png",
+    ),
+    "dirt road": (
+        "Terrain/dirtrock.png", "Terrain/dirtrock_dark.png", "Terrain/gravel_brown.png",
+        "Runway/dirt_rwy.png", "Runway/lakebed_taxiway.png", "Terrain/wash.png",
+    ),
+    "gravel road": ("Terrain/gravel.png", "Terrain/gravel_gray.png", "Terrain/gravel_red.png"),
+    "sandy road": (
+        "Terrain/california-sand.png", "Terrain/sand4.png", "Terrain/sand5.png",
+        "Terrain/sand6_hires.png", "Terrain/sand_hires.png", "Terrain/sand-hawaii4.png",
+    ),
+    "asphalt road": ("Terrain/asphalt.png",),
+}  # fmt: skip
+"""Material -> FlightGear files (relative to ``Textures/``) that show it from close by."""
+
+
+def sort_textures(textures: Path, out: Path) -> dict[str, int]:
+    """Write the PNGs of :data:`MATERIALS` found under ``textures``; the count per material."""
+    import cv2
+    import numpy as np
+    from PIL import Image
+
+    counts: dict[str, int] = {}
+    for material, files in MATERIALS.items():
+        folder = out / material.replace(" ", "_")
+        for name in files:
+            path = textures / name
+            if not path.is_file():
+                continue
+            with Image.open(path) as img:
+                rgb = np.asarray(img.convert("RGB"))
+            scale = 512 / max(rgb.shape[:2])
+            if scale < 1:
+                rgb = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+            folder.mkdir(parents=True, exist_ok=True)
+            cv2.imwrite(str(folder / Path(name).name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+            counts[material] = counts.get(material, 0) + 1
+    if counts:
+        (out / "SOURCE.txt").write_text(SOURCE + "\n")
+    return counts
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("textures", type=Path, help="FlightGear's Textures folder")
+    parser.add_argument("out", type=Path, help="folder to write one sub-folder per material into")
+    args = parser.parse_args(argv)
+    if not (args.textures / "Terrain").is_dir():
+        print(
+            f"{args.textures} has no Terrain folder; install flightgear-data-base and pass "
+            "/usr/share/games/flightgear/Textures.",
+            file=sys.stderr,
+        )
+        return 2
+    counts = sort_textures(args.textures, args.out)
+    if not counts:
+        print(f"No FlightGear ground texture was found under {args.textures}.", file=sys.stderr)
+        return 2
+    for material, count in sorted(counts.items()):
+        print(f"{material:14s} {count}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
