@@ -80,12 +80,12 @@ def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple[float, boo
 
     Every variant sees the same class map and so the same blob: the check runs at most once
     per frame."""
-    leads: list[float] = []
+    verdicts: list = []
 
-    def check(blob: np.ndarray) -> float:
-        if not leads:
-            leads.append(lookalikes(image, blob))
-        return leads[0]
+    def check(blob: np.ndarray):
+        if not verdicts:
+            verdicts.append(lookalikes(image, blob))
+        return verdicts[0]
 
     return [check if with_check else None for _, _, with_check in variants]
 

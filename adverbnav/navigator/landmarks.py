@@ -33,7 +33,7 @@ from adverbnav.perception.landmarks import (
     Sighting,
     find_blob,
 )
-from adverbnav.perception.lookalike import LookalikeCheck
+from adverbnav.perception.lookalike import LookalikeCheck, Verdict
 from adverbnav.perception.postprocess import PooledResult
 from adverbnav.perception.segmenter import Segmenter
 
@@ -104,7 +104,7 @@ class LandmarkTracker:
         if self.check_lookalikes:
             lookalikes = self._lookalike_check(landmark)
 
-            def check(blob: np.ndarray) -> float:
+            def check(blob: np.ndarray) -> Verdict:
                 return lookalikes(image, blob)
 
         seen = self.detector.update(

@@ -11,7 +11,8 @@ A blob can be another object the segmenter takes for the landmark (a blue tent f
 car). Given a check (``adverbnav.perception.lookalike.LookalikeCheck``) the detector asks it,
 on the frames where a blob would count, for the share of the blob on which the landmark
 out-scores the other objects the segmenter knows; the blob counts only when that share reaches
-``min_lead``.
+``min_lead``. The blob's top edge is then the top of the part the landmark wins against those
+objects and the sky, so that sky taken with a tower does not hide how tall it stands.
 
 A blob whose bottom edge lies on or above the horizon shows no ground contact (a sign whose
 thin pole the segmenter misses, a tank on legs). Given the object's typical height
@@ -36,6 +37,7 @@ from adverbnav.errors import ConfigError
 
 if TYPE_CHECKING:
     from adverbnav.geometry.camera import Camera
+    from adverbnav.perception.lookalike import Verdict
 
 __all__ = [
     "LandmarkDetector",
@@ -197,8 +199,10 @@ def _describe(
     scores: np.ndarray | None,
     height_m: float | None,
     min_height_share: float,
+    top: np.ndarray | None = None,
 ) -> Sighting:
-    """The :class:`Sighting` of a blob's mask (None: no blob; see :func:`find_blob`)."""
+    """The :class:`Sighting` of a blob's mask (None: no blob; see :func:`find_blob`); ``top``,
+    a part of the blob, gives its top edge instead."""
     if blob is None:
         return Sighting(0, (math.nan, math.nan), (math.nan, math.nan), math.inf)
     rows, cols = np.nonzero(blob)
@@ -227,8 +231,9 @@ def _describe(
             distance = float(math.hypot(*ground))
             source = "contact"
         if height_m is not None:
-            top_row = int(rows.min())
-            u_top = float(cols[rows == top_row].mean())
+            top_rows, top_cols = (rows, cols) if top is None else np.nonzero(top)
+            top_row = int(top_rows.min())
+            u_top = float(top_cols[top_rows == top_row].mean())
             # the ray through the upper edge of the top row, in camera pixels
             top_ray = camera.rays((u_top + 0.5) * sx - 0.5, top_row * sy - 0.5)[0]
             too_short = (
@@ -299,7 +304,7 @@ class LandmarkDetector:
         camera: Camera | None = None,
         scores: np.ndarray | None = None,
         height_m: float | None = None,
-        check: Callable[[np.ndarray], float] | None = None,
+        check: Callable[[np.ndarray], Verdict] | None = None,
     ) -> LandmarkEvent | None:
         """Add one frame; the event when the landmark fires in it, else None.
 
@@ -308,8 +313,9 @@ class LandmarkDetector:
         ``height_m``: the landmark's typical height (``typical_height_m(query)``), for blobs
         above the horizon or too short for their bottom edge's distance (see
         :func:`find_blob`); without it a blob above the horizon has no distance.
-        ``check(blob mask) -> lead`` (a :class:`LookalikeCheck` bound to the frame) is asked
-        on the frames where the blob would otherwise count; without it there is no such gate.
+        ``check(blob mask) -> Verdict`` (a :class:`LookalikeCheck` bound to the frame) is asked
+        on the frames where the blob would otherwise count; the blob then needs its lead, and its
+        top edge is that of the part the landmark owns. Without it there is no such gate.
         """
         cfg = self.settings
         if self._query is not None and query_index != self._query:
@@ -327,8 +333,15 @@ class LandmarkDetector:
             camera is None or sighting.distance_m <= cfg.max_distance_m
         )
         if seen and check is not None:
-            sighting = replace(sighting, lead=float(check(blob)))
-            seen = sighting.counts(cfg, class_map.size)
+            verdict = check(blob)
+            if verdict.own is not None and height_m is not None:
+                sighting = _describe(
+                    blob, camera, scores, height_m, cfg.min_height_share, top=verdict.own
+                )
+            sighting = replace(sighting, lead=float(verdict.lead))
+            seen = sighting.counts(cfg, class_map.size) and (
+                camera is None or sighting.distance_m <= cfg.max_distance_m
+            )
         self.last_sighting = sighting
         self._window.append(seen)
         self._unseen = 0 if seen else self._unseen + 1

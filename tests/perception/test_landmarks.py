@@ -13,7 +13,7 @@ from adverbnav.perception.landmarks import (
     find_blob,
     typical_height_m,
 )
-from adverbnav.perception.lookalike import LOOKALIKES, LookalikeCheck, named_object
+from adverbnav.perception.lookalike import LOOKALIKES, SKY, LookalikeCheck, Verdict, named_object
 
 H, W = 240, 320
 
@@ -240,12 +240,15 @@ def test_the_lookalike_check_measures_where_the_landmark_beats_every_other_objec
     image = np.zeros((H, W, 3), np.uint8)
     blob = np.zeros((H, W), bool)
     blob[100:140, :] = True  # every column: the tent wins three quarters of it
-    assert check(image, blob) == pytest.approx(0.25, abs=0.01)
+    verdict = check(image, blob)
+    assert verdict.lead == pytest.approx(0.25, abs=0.01)
     ((shape, queries),) = segmenter.calls
-    assert shape[:2] == (H // 2, W // 2) and queries == ["car", *check.rivals]
+    assert shape[:2] == (H // 2, W // 2) and queries == ["car", *check.rivals, SKY]
+    assert verdict.own is not None and verdict.own.shape == blob.shape
+    assert not verdict.own[:, : W // 2].any() and verdict.own[100:140, W - 40 :].all()
     blob[:] = False
     blob[100:140, W - 40 :] = True  # only the landmark's columns
-    assert check(image, blob) == 1.0
+    assert check(image, blob).lead == 1.0
 
 
 def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
@@ -256,7 +259,7 @@ def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
     def lookalike(lead):
         def check(blob):
             asked.append(int(blob.sum()))
-            return lead
+            return Verdict(lead, blob)
 
         return check
 
@@ -271,6 +274,36 @@ def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
     assert len(asked) == 2  # a blob too small to count is never checked
     with pytest.raises(ConfigError, match="min_lead"):
         LandmarkSettings(min_lead=1.5)
+
+
+def test_a_tower_that_took_the_sky_above_it_is_placed_by_the_part_it_owns():
+    """Sky given to a far water tower up to the frame's top hides its top edge, and its bottom
+    cell, spilled below the horizon, says 8 m. The part the check says the tower owns (the sky
+    given back) stands far too short for 8 m, so its top edge places it, beyond 15 m."""
+    camera = Camera()
+    height = typical_height_m("water tower")
+    tower = _floating_panel(camera, 40.0, 10.0, 0.0)
+    rows = np.nonzero(tower.any(axis=1))[0]
+    cols = np.nonzero(tower.any(axis=0))[0]
+    near_v = int(camera.ground_to_pixel(np.array([[8.0, 0.0]]))[0][1] - 0.5)
+    spilled = tower.copy()
+    spilled[: rows.min(), cols.min() : cols.max() + 1] = 2  # the sky above it
+    spilled[rows.max() : near_v + 1, cols.min() : cols.max() + 1] = 2  # one cell too low
+    settings = LandmarkSettings(k=1, m=1)
+    alone = LandmarkDetector(settings)
+    assert alone.update(spilled, 2, camera, height_m=height) is not None
+    assert alone.last_sighting.distance_m < 10.0
+
+    def sky_given_back(blob):
+        own = blob.copy()
+        own[: rows.min()] = False
+        return Verdict(1.0, own)
+
+    checked = LandmarkDetector(settings)
+    assert checked.update(spilled, 2, camera, height_m=height, check=sky_given_back) is None
+    assert checked.last_sighting.distance_from == "top"
+    assert checked.last_sighting.distance_m > settings.max_distance_m
+    assert checked.last_sighting.pixels == int((spilled == 2).sum())  # its size is the blob's
 
 
 def tent_frame():
@@ -299,7 +332,8 @@ def test_lseg_mini_does_not_take_a_blue_tent_for_a_parked_car_beside_the_other_o
     image, tent = tent_frame()
     assert tent.sum() > 500
     segmenter = LSegMini()
-    assert LookalikeCheck(segmenter, "parked car")(image, tent) < LandmarkSettings().min_lead
-    assert LookalikeCheck(segmenter, "blue tent")(image, tent) > 0.9
+    assert LookalikeCheck(segmenter, "parked car")(image, tent).lead < LandmarkSettings().min_lead
+    tent_verdict = LookalikeCheck(segmenter, "blue tent")(image, tent)
+    assert tent_verdict.lead > 0.9 and tent_verdict.own.sum() > 0.9 * tent.sum()
     sedan = LookalikeCheck(segmenter, "sedan")  # named through the segmenter's own encoder
     assert "parked car" not in sedan.rivals and "blue tent" in sedan.rivals
