@@ -356,8 +356,12 @@ def noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
             continue
         if word in NP_STOP or word in NOT_LANDMARK_HEADS and not phrase:
             nounlike = (word in VERBS and word not in CORE_STOP) or word in ADJECTIVE_STOPS
+            rest = text[match.end() :]
             trailing = (
-                bool(phrase) and word in TRAILING_NOUNS and not next_is_noun(text[match.end() :])
+                bool(phrase)
+                and word in TRAILING_NOUNS
+                and not next_is_noun(rest)
+                and not (word == "turn" and _SIDE_NEXT.match(rest))
             )
             if not (nounlike and next_is_noun(text[match.end() :])) and not trailing:
                 break
@@ -371,6 +375,10 @@ def noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
         phrase.pop()
     text_phrase = normalize_phrase(" ".join(phrase))
     return text_phrase, used
+
+
+_SIDE_NEXT = re.compile(r"\s*(?:left|right)\b")
+"""A side after "turn" makes it the verb: "at the fork turn left" is no landmark "fork turn"."""
 
 
 def next_is_noun(rest: str) -> bool:

@@ -52,12 +52,14 @@ CONFIRM_PHRASES = (
     "that's right", "that is right", "that's correct", "sure", "affirmative",
 )  # fmt: skip
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
-_LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok),?\s+)*"
+_LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok|please|hey),?\s+)*"
 """Words a cancel may start with ("actually, undo the last change")."""
+_LAST_CHANGE = r"(?:last|previous|latest)\s+(?:change|one|amendment|thing)"
 _ONE_CANCEL = (
-    r"(?:cancel(?:\s+that)?|undo(?:\s+(?:it|(?:that|the)(?:\s+(?:last|previous)\s+"
-    r"(?:change|one|amendment|thing))?))?|never\s*mind|scratch\s+that|forget\s+(?:it|that)"
-    r"|(?:ignore|forget)\s+(?:that|what\s+i\s+(?:just\s+)?said)"
+    r"(?:(?:cancel|undo|scratch|forget|ignore)\s+"
+    rf"(?:(?:the|my)\s+{_LAST_CHANGE}|that(?:\s+{_LAST_CHANGE})?|{_LAST_CHANGE})"
+    r"|cancel|undo(?:\s+it)?|never\s*mind|forget\s+it"
+    r"|(?:ignore|forget)\s+what\s+i\s+(?:just\s+)?said"
     r"|take\s+(?:that|it)\s+back|put\s+it\s+back(?:\s+the\s+way\s+it\s+was|\s+as\s+it\s+was)?"
     r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were)"
 )
@@ -111,6 +113,13 @@ STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
 _PULL_UP = re.compile(rf"\b(?:pull\s+(?:up|over)|finish|end\s+up)(?=\s+{STOP_PLACE}\b)")
 """"pull up beside the water tower", "pull over at the tent", "finish at the gate": a stop
 there."""
+_PLACE_THEN_STOP = re.compile(
+    r"^(?:at|when|once)\s+(?:you\s+(?:reach|get\s+to|see|come\s+to|arrive\s+at)\s+)?"
+    r"(?P<place>(?:(?!\b(?:and|then|take|go|drive|turn|keep|stay)\b)[^,])+?),?\s+"
+    r"(?:stop|halt|park|pull\s+(?:up|over))(?:\s+(?:it|right))?"
+    r"(?:\s+(?:there|here))?(?:\s+please)?\W*$"
+)
+""""when you reach the water tower, pull up there": a stop at the place said first."""
 _PAST_FIRST = re.compile(r"^past\b")
 """"past the big tree, take the sandy road": after it."""
 _FORKS = re.compile(
@@ -153,7 +162,8 @@ def rewrite(text: str) -> str:
     """``text`` (as ``words`` gives it, or lower case) in the editor's grammar: "slow it" is
     "slow down", a negated speed-up is "slower" (or no speed at all), a turn said after the
     road comes before it, "when the road forks ... the left one" is "at the fork ... the left
-    road", a landmark clause said first loses its comma ("past" first is "after"), "pull up",
+    road", a landmark clause said first loses its comma ("past" first is "after") or, before a
+    bare stop, becomes "stop at" it, "pull up",
     "pull over", "finish" or "end up" at a place is "stop", and other forms of the verbs are
     the verb."""
     text = _SLOW_IT.sub("slow down", text)
@@ -165,6 +175,7 @@ def rewrite(text: str) -> str:
     text = NOT_FASTER.sub("", text)
     text = _NOT_SO_FAST.sub("slower", text)
     text = _ON_THE_SIDE.sub(lambda m: f"{m.group(1)} {m.group(3)} {m.group(2)}", text)
+    text = _PLACE_THEN_STOP.sub(r"stop at \g<place>", text)
     text = _LEAD_PLACE.sub(r"\1 ", _PAST_FIRST.sub("after", text))
     text = _PULL_UP.sub("stop", text)
     return _VERB_FORM.sub(lambda m: _VERB_FORMS[m.group(1)], text)

@@ -181,3 +181,10 @@ def _check_contract(text: str) -> None:
         return
     assert isinstance(plan, Plan)
     assert Plan.from_json(plan.to_json()) == plan
+
+
+def test_turn_after_a_place_is_the_verb_and_a_turn_alone_stays_a_landmark(parser):
+    plan = parser.parse("drive on the asphalt road, at the barn turn left onto the gravel road")
+    assert plan.legs[0].until == "barn"
+    assert plan.legs[1].turn == "left" and plan.legs[1].terrain == ["gravel road"]
+    assert parser.parse("stop at the sharp turn").legs[-1].until == "sharp turn"
