@@ -14,14 +14,17 @@ along the distance driven (the odometer) and says when the car is level with it.
 - Level means the forward coordinate, not the range: a landmark 5 m ahead and 5 m to the side
   is passed after 5 m.
 - While a leg's landmark is unsighted, the later legs' landmarks are watched too
-  (:class:`LookAhead`): one of them seen first ends the legs before its own.
+  (:class:`LookAhead`): one of them seen first ends the legs before its own. Since one such
+  sighting skips a whole leg, it must be near (``look_ahead_m``) and, given the object's
+  typical height, tall enough for that distance: a far rock whose bottom cell spills below
+  the horizon reads 10 m by its bottom edge, but stands far too short for it.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -32,6 +35,7 @@ from adverbnav.perception.landmarks import (
     LandmarkSettings,
     Sighting,
     find_blob,
+    typical_height_m,
 )
 from adverbnav.perception.lookalike import LookalikeCheck, Verdict
 from adverbnav.perception.postprocess import PooledResult
@@ -55,6 +59,12 @@ class TrackSettings:
     """Sightings this near refine where a sighted landmark stands (m)."""
     sightings: int = 5
     """Latest trusted sightings whose median places a tracked landmark."""
+    look_ahead_m: float = 15.0
+    """Farthest a later leg's landmark may be sighted to skip the legs before it (m)."""
+
+    def look_ahead(self) -> TrackSettings:
+        """The settings of a later leg's tracker: the range gate at ``look_ahead_m``."""
+        return replace(self, detector=replace(self.detector, max_distance_m=self.look_ahead_m))
 
 
 class LandmarkTracker:
@@ -62,7 +72,8 @@ class LandmarkTracker:
 
     ``forward_offset_m``: how far ahead of the rear axle the car's front is (distances end
     there). ``check_lookalikes`` off skips the look-alike check (for a segmenter handed the
-    true labels, which cannot take one object for another).
+    true labels, which cannot take one object for another). ``typical_heights`` gives the
+    detector the landmark's typical height (the later legs' trackers: see the module doc).
     """
 
     def __init__(
@@ -72,12 +83,14 @@ class LandmarkTracker:
         forward_offset_m: float,
         settings: TrackSettings | None = None,
         check_lookalikes: bool = True,
+        typical_heights: bool = False,
     ) -> None:
         self.camera = camera
         self.segmenter = segmenter
         self.forward_offset_m = forward_offset_m
         self.settings = settings or TrackSettings()
         self.check_lookalikes = check_lookalikes
+        self.typical_heights = typical_heights
         self._lookalikes: LookalikeCheck | None = None
         self.reset()
 
@@ -107,8 +120,9 @@ class LandmarkTracker:
             def check(blob: np.ndarray) -> Verdict:
                 return lookalikes(image, blob)
 
+        height = typical_height_m(landmark) if self.typical_heights else None
         seen = self.detector.update(
-            pooled.class_map, query_index, self.camera, pooled.confidence, check=check
+            pooled.class_map, query_index, self.camera, pooled.confidence, height, check
         )
         if seen is not None:
             self.placed_at = odometer + self.ahead(seen)

@@ -96,3 +96,29 @@ def test_a_blue_tent_taken_for_the_parked_car_is_not_sighted():
     tracker.reset()
     events = [tracker.update(image, pooled, 1, "blue tent", 0.0) for _ in range(3)]
     assert events[-1] is not None and tracker.placed_at is not None
+
+
+def test_a_later_legs_tracker_skips_only_for_a_near_landmark_tall_enough_for_its_distance():
+    """A far sculpture-sized blob read 10 m away by its bottom edge, but only 0.4 m tall
+    there, skips no leg (seed 2 of the voice study: a rock 25 m away); the same blob 2 m tall
+    does, and one 30 m away is beyond the look-ahead range even when tall enough."""
+    camera = Camera()
+    settings = TrackSettings().look_ahead()
+    assert settings.detector.max_distance_m == TrackSettings().look_ahead_m == 15.0
+
+    def fires(distance_m, height_m):
+        tracker = LandmarkTracker(
+            camera, create("oracle"), FRONT_M, settings, check_lookalikes=False,
+            typical_heights=True,
+        )  # fmt: skip
+        blob = landmark_map(camera, distance_m, width_px=20, height_m=height_m)
+        return any(
+            tracker.update(BLANK, blob, 1, "animal sculpture", 0.0) is not None for _ in range(5)
+        )
+
+    assert not fires(10.0, 0.4)
+    assert fires(10.0, 2.0)
+    assert not fires(30.0, 2.0)
+    plain = LandmarkTracker(camera, create("oracle"), FRONT_M, check_lookalikes=False)
+    short = landmark_map(camera, 10.0, width_px=20, height_m=0.4)
+    assert any(plain.update(BLANK, short, 1, "animal sculpture", 0.0) for _ in range(5))
