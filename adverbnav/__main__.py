@@ -1,5 +1,3 @@
-import sys
+from adverbnav.cli import run
 
-from adverbnav.cli import main
-
-sys.exit(main())
+run()

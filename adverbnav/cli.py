@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -322,5 +323,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
+def run() -> None:
+    """The program's entry point: exit with ``main``'s code. A Ctrl-C that lands while that code
+    is being returned, or during the interpreter's shutdown after it, would end the process by
+    SIGINT instead (or print a traceback from a library's exit hook); once the run is over it is
+    ignored, so two quick Ctrl-Cs still exit 130 with the folder written or left out whole."""
+    try:
+        code = main()
+    except KeyboardInterrupt:
+        code = 130
+    while True:
+        try:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            break
+        except KeyboardInterrupt:
+            code = 130
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()
