@@ -342,6 +342,10 @@ def normalize(text: str) -> str:
     return re.sub(r"[ \t\r\f\v]+", " ", text).strip()
 
 
+_SIDE_NEXT = re.compile(r"\s*(?:left|right)\b")
+"""A side after "turn" makes it the verb: "at the fork turn left" is no landmark "fork turn"."""
+
+
 def noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
     """The noun phrase at the start of ``text`` and the number of characters it used."""
     phrase: list[str] = []
@@ -363,7 +367,7 @@ def noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
                 and not next_is_noun(rest)
                 and not (word == "turn" and _SIDE_NEXT.match(rest))
             )
-            if not (nounlike and next_is_noun(text[match.end() :])) and not trailing:
+            if not (nounlike and next_is_noun(rest)) and not trailing:
                 break
         if word.isdigit() and not phrase:
             break
@@ -375,10 +379,6 @@ def noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
         phrase.pop()
     text_phrase = normalize_phrase(" ".join(phrase))
     return text_phrase, used
-
-
-_SIDE_NEXT = re.compile(r"\s*(?:left|right)\b")
-"""A side after "turn" makes it the verb: "at the fork turn left" is no landmark "fork turn"."""
 
 
 def next_is_noun(rest: str) -> bool:

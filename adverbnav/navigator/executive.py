@@ -91,7 +91,7 @@ class Navigator:
         tracker_args = (camera, segmenter, front, s.landmarks, check_lookalikes)
         self.landmarks = LandmarkTracker(*tracker_args)
         ahead_args = (camera, segmenter, front, s.landmarks.look_ahead(), check_lookalikes)
-        self.later = LookAhead(lambda: LandmarkTracker(*ahead_args, typical_heights=True))
+        self.later = LookAhead(lambda: LandmarkTracker(*ahead_args))
         self.estimate = StateEstimate(self.vehicle, self.mhe, s.dt, s.attitude_projection)
         self.turns = TurnWatch(s.fork_passed_frames, g)
         self.heading = Heading(self.fan, g, s.terrain_confirm_frames, self.turns)

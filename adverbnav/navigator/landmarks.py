@@ -61,10 +61,14 @@ class TrackSettings:
     """Latest trusted sightings whose median places a tracked landmark."""
     look_ahead_m: float = 15.0
     """Farthest a later leg's landmark may be sighted to skip the legs before it (m)."""
+    typical_heights: bool = False
+    """Give the detector the landmark's typical height (the later legs' trackers)."""
 
     def look_ahead(self) -> TrackSettings:
-        """The settings of a later leg's tracker: the range gate at ``look_ahead_m``."""
-        return replace(self, detector=replace(self.detector, max_distance_m=self.look_ahead_m))
+        """The settings of a later leg's tracker: the range gate at ``look_ahead_m`` and the
+        typical height (see the module doc)."""
+        detector = replace(self.detector, max_distance_m=self.look_ahead_m)
+        return replace(self, detector=detector, typical_heights=True)
 
 
 class LandmarkTracker:
@@ -72,8 +76,7 @@ class LandmarkTracker:
 
     ``forward_offset_m``: how far ahead of the rear axle the car's front is (distances end
     there). ``check_lookalikes`` off skips the look-alike check (for a segmenter handed the
-    true labels, which cannot take one object for another). ``typical_heights`` gives the
-    detector the landmark's typical height (the later legs' trackers: see the module doc).
+    true labels, which cannot take one object for another).
     """
 
     def __init__(
@@ -83,14 +86,12 @@ class LandmarkTracker:
         forward_offset_m: float,
         settings: TrackSettings | None = None,
         check_lookalikes: bool = True,
-        typical_heights: bool = False,
     ) -> None:
         self.camera = camera
         self.segmenter = segmenter
         self.forward_offset_m = forward_offset_m
         self.settings = settings or TrackSettings()
         self.check_lookalikes = check_lookalikes
-        self.typical_heights = typical_heights
         self._lookalikes: LookalikeCheck | None = None
         self.reset()
 
@@ -120,7 +121,7 @@ class LandmarkTracker:
             def check(blob: np.ndarray) -> Verdict:
                 return lookalikes(image, blob)
 
-        height = typical_height_m(landmark) if self.typical_heights else None
+        height = typical_height_m(landmark) if self.settings.typical_heights else None
         seen = self.detector.update(
             pooled.class_map, query_index, self.camera, pooled.confidence, height, check
         )

@@ -117,7 +117,7 @@ class LookalikeCheck:
         inside = cv2.resize(blob.astype(np.uint8), grid, interpolation=cv2.INTER_NEAREST) > 0
         if not inside.any():
             return Verdict(1.0, None)
-        lead = float(beats_rivals[inside].mean()) if self.rivals else 1.0
+        lead = float(beats_rivals[inside].mean())
         wins = (beats_rivals & (mine > sky)).astype(np.uint8)
         back = (blob.shape[1], blob.shape[0])
         own = blob & (cv2.resize(wins, back, interpolation=cv2.INTER_NEAREST) > 0)

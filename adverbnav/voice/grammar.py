@@ -163,9 +163,8 @@ def rewrite(text: str) -> str:
     "slow down", a negated speed-up is "slower" (or no speed at all), a turn said after the
     road comes before it, "when the road forks ... the left one" is "at the fork ... the left
     road", a landmark clause said first loses its comma ("past" first is "after") or, before a
-    bare stop, becomes "stop at" it, "pull up",
-    "pull over", "finish" or "end up" at a place is "stop", and other forms of the verbs are
-    the verb."""
+    bare stop, becomes "stop at" it, "pull up", "pull over", "finish" or "end up" at a place
+    is "stop", and other forms of the verbs are the verb."""
     text = _SLOW_IT.sub("slow down", text)
     fork = _FORKS.search(text)
     if fork:

@@ -108,9 +108,8 @@ def test_a_later_legs_tracker_skips_only_for_a_near_landmark_tall_enough_for_its
 
     def fires(distance_m, height_m):
         tracker = LandmarkTracker(
-            camera, create("oracle"), FRONT_M, settings, check_lookalikes=False,
-            typical_heights=True,
-        )  # fmt: skip
+            camera, create("oracle"), FRONT_M, settings, check_lookalikes=False
+        )
         blob = landmark_map(camera, distance_m, width_px=20, height_m=height_m)
         return any(
             tracker.update(BLANK, blob, 1, "animal sculpture", 0.0) is not None for _ in range(5)
