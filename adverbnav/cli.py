@@ -8,8 +8,10 @@ Each area of the package owns its subcommands in a small ``commands`` module tha
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import json
+import os
 import signal
 import sys
 from collections.abc import Sequence
@@ -327,7 +329,8 @@ def run() -> None:
     """The program's entry point: exit with ``main``'s code. A Ctrl-C that lands while that code
     is being returned, or during the interpreter's shutdown after it, would end the process by
     SIGINT instead (or print a traceback from a library's exit hook); once the run is over it is
-    ignored, so two quick Ctrl-Cs still exit 130 with the folder written or left out whole."""
+    ignored, so two quick Ctrl-Cs still exit 130 with the folder written or left out whole.
+    After an interrupt the process ends without the interpreter's teardown (below)."""
     try:
         code = main()
     except KeyboardInterrupt:
@@ -338,6 +341,15 @@ def run() -> None:
             break
         except KeyboardInterrupt:
             code = 130
+    if code == 130:
+        # A second Ctrl-C can land in the run's cleanup and leave a native thread (ONNX
+        # Runtime's, CasADi's) running; the interpreter's teardown would then abort on it
+        # ("terminate called without an active exception"). What the run keeps is on disk
+        # by now, so the process ends here, without that teardown.
+        with contextlib.suppress(OSError, ValueError):
+            sys.stdout.flush()
+            sys.stderr.flush()
+        os._exit(130)
     sys.exit(code)
 
 
