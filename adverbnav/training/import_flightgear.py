@@ -18,6 +18,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from adverbnav.training.texture_files import copy_listed
+
 __all__ = ["MATERIALS", "SOURCE", "sort_textures"]
 
 SOURCE = "FlightGear ground textures (the FlightGear team, GPL-2+; Debian flightgear-data-base)"
@@ -50,28 +52,7 @@ MATERIALS: dict[str, tuple[str, ...]] = {
 
 def sort_textures(textures: Path, out: Path) -> dict[str, int]:
     """Write the PNGs of :data:`MATERIALS` found under ``textures``; the count per material."""
-    import cv2
-    import numpy as np
-    from PIL import Image
-
-    counts: dict[str, int] = {}
-    for material, files in MATERIALS.items():
-        folder = out / material.replace(" ", "_")
-        for name in files:
-            path = textures / name
-            if not path.is_file():
-                continue
-            with Image.open(path) as img:
-                rgb = np.asarray(img.convert("RGB"))
-            scale = 512 / max(rgb.shape[:2])
-            if scale < 1:
-                rgb = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-            folder.mkdir(parents=True, exist_ok=True)
-            cv2.imwrite(str(folder / Path(name).name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-            counts[material] = counts.get(material, 0) + 1
-    if counts:
-        (out / "SOURCE.txt").write_text(SOURCE + "\n")
-    return counts
+    return copy_listed(textures, MATERIALS, out, SOURCE)
 
 
 def main(argv: list[str] | None = None) -> int:

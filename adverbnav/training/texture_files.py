@@ -1,0 +1,51 @@
+"""Write ground photographs from a game's or simulator's data into ``dir:`` texture folders.
+
+Shared by the importers (FlightGear, SuperTuxKart, TORCS): each picks which of its source's
+files show one material close up; this reads them (PNG, JPEG, SGI ``.rgb`` through Pillow),
+scales them to at most 512 px a side and writes ``OUT/<material>/<name>.png`` with
+``OUT/SOURCE.txt`` naming the source and licence, which the weights' metadata copies.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+__all__ = ["copy_listed", "write_texture"]
+
+_MAX_SIDE = 512
+
+
+def write_texture(source: Path, folder: Path) -> bool:
+    """Write ``source`` as a PNG of at most 512 px a side into ``folder``; False if unreadable."""
+    import cv2
+    import numpy as np
+    from PIL import Image
+
+    try:
+        with Image.open(source) as img:
+            rgb = np.asarray(img.convert("RGB"))
+    except (OSError, ValueError):
+        return False
+    scale = _MAX_SIDE / max(rgb.shape[:2])
+    if scale < 1:
+        rgb = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    folder.mkdir(parents=True, exist_ok=True)
+    cv2.imwrite(str(folder / (source.stem + ".png")), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+    return True
+
+
+def copy_listed(
+    root: Path, materials: Mapping[str, Iterable[str]], out: Path, source: str
+) -> dict[str, int]:
+    """Write the files ``materials`` names (relative to ``root``); the count per material."""
+    counts: dict[str, int] = {}
+    for material, files in materials.items():
+        folder = out / material.replace(" ", "_")
+        for name in files:
+            path = root / name
+            if path.is_file() and write_texture(path, folder):
+                counts[material] = counts.get(material, 0) + 1
+    if counts:
+        (out / "SOURCE.txt").write_text(source + "\n")
+    return counts
