@@ -17,7 +17,6 @@ repository; anything trained on them carries their licence's attribution in its 
 from __future__ import annotations
 
 import argparse
-import hashlib
 import io
 import re
 import sys
@@ -25,6 +24,8 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
+
+from adverbnav.training.texture_files import split_of
 
 __all__ = ["material_of", "sort_textures"]
 
@@ -57,11 +58,6 @@ def material_of(name: str) -> str | None:
     return next((material for material, rule in _RULES if rule.search(stem)), None)
 
 
-def _split(name: str, heldout_share: float) -> str:
-    digest = int(hashlib.sha256(name.encode()).hexdigest()[:8], 16) / 0xFFFFFFFF
-    return "heldout" if digest < heldout_share else "train"
-
-
 def sort_textures(archive: Path, out: Path, heldout_share: float = 0.25) -> dict[str, int]:
     """Write the sorted PNGs; returns the count per ``split/material``."""
     import cv2
@@ -81,7 +77,7 @@ def sort_textures(archive: Path, out: Path, heldout_share: float = 0.25) -> dict
             scale = 512 / max(rgb.shape[:2])
             if scale < 1:
                 rgb = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-            key = f"{_split(name, heldout_share)}/{material}"
+            key = f"{split_of(name, heldout_share)}/{material}"
             folder = out / key.replace(" ", "_")
             folder.mkdir(parents=True, exist_ok=True)
             stem = name.split(".")[0].replace(" ", "_")

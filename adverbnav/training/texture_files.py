@@ -8,16 +8,23 @@ scales them to at most 512 px a side and writes ``OUT/<material>/<name>.png`` wi
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-__all__ = ["copy_listed", "write_texture"]
+__all__ = ["copy_listed", "split_of", "write_texture"]
 
 _MAX_SIDE = 512
 
 
-def write_texture(source: Path, folder: Path) -> bool:
-    """Write ``source`` as a PNG of at most 512 px a side into ``folder``; False if unreadable."""
+def split_of(name: str, heldout_share: float) -> str:
+    """``heldout`` for about ``heldout_share`` of names (a stable hash of the name), else ``train``."""
+    digest = int(hashlib.sha256(name.encode()).hexdigest()[:8], 16) / 0xFFFFFFFF
+    return "heldout" if digest < heldout_share else "train"
+
+
+def write_texture(source: Path, folder: Path, stem: str | None = None) -> bool:
+    """Write ``source`` as ``folder/<stem>.png``, at most 512 px a side; False if unreadable."""
     import cv2
     import numpy as np
     from PIL import Image
@@ -31,7 +38,7 @@ def write_texture(source: Path, folder: Path) -> bool:
     if scale < 1:
         rgb = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
     folder.mkdir(parents=True, exist_ok=True)
-    cv2.imwrite(str(folder / (source.stem + ".png")), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+    cv2.imwrite(str(folder / f"{stem or source.stem}.png"), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
     return True
 
 
