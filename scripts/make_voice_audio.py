@@ -38,6 +38,9 @@ same shape, its phrases written blind by a helper that had not seen the parser (
 Hal, salt, gate, Noah, goal, "Carrie, on", eight, ago, stock).
 ``--set unseen7`` writes an eighth held-out set to ``tests/data/voice/unseen7/`` (FLAC), the same
 way (chatter: Gouda, atop, Holt/hauled, weighed, woe, logo, carrion, cargo, continuity, hoe).
+``--set unseen8`` writes a ninth held-out set to ``tests/data/voice/unseen8/`` (FLAC), the same
+way (chatter: halter, waist, goslings, stomach, woven, Haldane, Gordon, contingency, Wayne,
+caravan).
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -50,6 +53,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen5  # the fifth held-out set
     python scripts/make_voice_audio.py --set unseen6  # the sixth held-out set
     python scripts/make_voice_audio.py --set unseen7  # the seventh held-out set
+    python scripts/make_voice_audio.py --set unseen8  # the eighth held-out set
 """
 
 from __future__ import annotations
@@ -364,6 +368,7 @@ HELD_OUT = {
     "unseen5": ((3, 5), (7, 2)),
     "unseen6": ((5, 3), (3, 6)),
     "unseen7": ((7, 5), (1, 4)),
+    "unseen8": ((3, 7), (5, 5)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

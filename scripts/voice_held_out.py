@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen7.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen8.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -609,4 +609,138 @@ UNSEEN7_CHATTER = [
     "The cargo net on the quad is torn again.",
     "Check the continuity on that cable before lunch.",
     "The hoe is leaning against the fence post.",
+]
+
+
+# unseen8: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+UNSEEN8_VOICES = (
+    ("en-us+victor", 170, 46),
+    ("en-gb-x-rp+sandro", 152, 52),
+    ("en-029+Marco", 181, 38),
+    ("en-gb-scotland+f3", 160, 64),
+    ("en-us-nyc+Henrique", 188, 45),
+    ("en-gb-x-gbclan+m2", 147, 57),
+    ("en-gb-x-gbcwmd+pablo", 173, 41),
+    ("en+pedro", 199, 68),
+)
+
+UNSEEN8_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 0),
+    ("halt", 2),
+    ("halt", 4),
+    ("halt", 6),
+    ("wait", 1),
+    ("wait", 3),
+    ("wait", 5),
+    ("wait", 7),
+    ("whoa", 0),
+    ("whoa", 1),
+    ("whoa", 2),
+    ("whoa", 3),
+]
+
+UNSEEN8_RESUMES = [
+    ("okay, you can go now", 2),
+    ("go ahead, it's clear", 1),
+    ("carry on", 5),
+    ("right, carry on then", 4),
+    ("fine, continue", 7),
+    ("please continue", 6),
+]
+
+UNSEEN8_CONFIRMS = [
+    "yes",
+    "yeah",
+    "yep, that's right",
+    "correct",
+    "yes please",
+    "uh huh, exactly",
+    "affirmative",
+    "that's the one",
+]
+
+UNSEEN8_AMENDMENTS = [
+    # speed (11)
+    ("okay slow down a little", {"kind": "speed", "speed_max": 2.9}),
+    ("hey, ease off a bit, that's too fast", {"kind": "speed", "speed_max": 2.9}),
+    ("could you go a touch slower please", {"kind": "speed", "speed_max": 2.9}),
+    ("speed up a bit", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("um, you can be a little quicker", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("do two metres per second", {"kind": "speed", "speed": 2.0}),
+    ("drop to one meter a second", {"kind": "speed", "speed": 1.0}),
+    ("half speed please", {"kind": "speed", "speed": 1.5}),
+    ("just crawl along here", {"kind": "speed", "speed_max": 1.5}),
+    ("very slowly now, kids around", {"kind": "speed", "speed_max": 1.5}),
+    ("bump it up to three and a half meters per second", {"kind": "speed", "speed": 3.5}),
+    # terrain (7)
+    ("stay on the grass if you can", {"kind": "terrain", "terrain": "grass"}),
+    ("hey, switch to the dirt road now", {"kind": "terrain", "terrain": "dirt road"}),
+    ("keep off the mud", {"kind": "terrain", "avoid": "mud"}),
+    ("um, take the concrete path instead", {"kind": "terrain", "terrain": "concrete path"}),
+    ("please avoid the water", {"kind": "terrain", "avoid": "water"}),
+    ("move over onto the sandy road", {"kind": "terrain", "terrain": "sandy road"}),
+    ("don't drive through the tall grass", {"kind": "terrain", "avoid": "tall grass"}),
+    # landmark (6)
+    ("stop at the water tower", {"kind": "landmark", "stop_at": "water tower"}),
+    ("okay, pull up by the red barn", {"kind": "landmark", "stop_at": "red barn"}),
+    (
+        "when you reach the big rock take the dirt road",
+        {"kind": "landmark", "at": "big rock", "then_terrain": "dirt road"},
+    ),
+    (
+        "at the fork in the road turn left onto the gravel road",
+        {
+            "kind": "landmark",
+            "at": "fork in the road",
+            "then_terrain": "gravel road",
+            "turn": "left",
+        },
+    ),
+    (
+        "at the old windmill, hop onto the grass",
+        {"kind": "landmark", "at": "old windmill", "then_terrain": "grass"},
+    ),
+    (
+        "hey, at the cattle grid turn right onto the concrete path",
+        {"kind": "landmark", "at": "cattle grid", "then_terrain": "concrete path", "turn": "right"},
+    ),
+    # whole new instruction (3)
+    (
+        "new plan: take the grass to the yellow tent and stop there",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "yellow tent"},
+    ),
+    (
+        "change of plan, go slowly along the dirt road to the green shed",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "green shed", "speed": 1.5},
+    ),
+    (
+        "actually, follow the concrete path all the way to the pump house",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "pump house"},
+    ),
+    # cancel (2)
+    ("oops, scratch that", {"kind": "cancel"}),
+    ("never mind, undo what I just said", {"kind": "cancel"}),
+    # not an instruction (1)
+    ("I wonder how long the battery lasts on this thing", {"kind": "rejected"}),
+]
+
+UNSEEN8_CHATTER = [
+    "My cousin bought a new halter for the pony.",
+    "Tie the jacket around your waist so it doesn't drag.",
+    "The goslings were down by the pond again this morning.",
+    "My stomach has been odd all day.",
+    "That basket is woven from willow, isn't it?",
+    "Haldane's book is still on my desk.",
+    "Gordon said the tractor needs new tyres.",
+    "The contingency budget is nearly spent already.",
+    "Wayne fixed the fence by the ditch yesterday.",
+    "The caravan park is full this weekend.",
 ]
