@@ -61,6 +61,8 @@ class ItemReader:
     def is_terrain_phrase(self, phrase: str) -> bool:
         """Whether a phrase names a surface to drive on (not a place like 'fork' or 'bridge')."""
         words = phrase.split()
+        if "in" in words[1:]:  # "fork in road": the head is before the "in"
+            words = words[: words.index("in", 1)]
         return bool(words) and words[-1] in TERRAIN_HEADS and words[-1] not in PLACE_HEADS
 
     def mask_speeds(self, text: str) -> str:

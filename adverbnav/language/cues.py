@@ -77,7 +77,7 @@ VERBS = word_set(
     enter cross watch look be try do don't dont never carry hold maintain remain resume
     accelerate decelerate brake park halt wait come hurry rush crawl inch pick prefer choose
     stick start begin set leave exit return pull finish end bear veer swing ease reduce
-    increase lower raise push run walk let when once until till after then also finally
+    increase lower raise push run walk hop jump let when once until till after then also finally
     afterwards next
     """
 )
@@ -344,6 +344,9 @@ def normalize(text: str) -> str:
 
 _SIDE_NEXT = re.compile(r"\s*(?:left|right)\b")
 """A side after "turn" makes it the verb: "at the fork turn left" is no landmark "fork turn"."""
+_IN_THE_WAY = re.compile(r"in\s+the\s+(?:road|path|track|trail|lane)\b")
+_WAY_FEATURES = {"fork", "bend", "split", "curve", "kink", "dip", "bump", "branch"}
+"""A fork in the road is one landmark: its "in the road" names no terrain."""
 
 
 def noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
@@ -358,6 +361,12 @@ def noun_phrase(text: str, max_words: int = 6) -> tuple[str, int]:
         if word in DETERMINERS and not phrase:
             used = match.end()
             continue
+        if phrase and phrase[-1] in _WAY_FEATURES:
+            idiom = _IN_THE_WAY.match(text, match.start())
+            if idiom:
+                phrase.extend(idiom.group(0).split())
+                used = idiom.end()
+                break
         if word in NP_STOP or word in NOT_LANDMARK_HEADS and not phrase:
             nounlike = (word in VERBS and word not in CORE_STOP) or word in ADJECTIVE_STOPS
             rest = text[match.end() :]

@@ -81,7 +81,7 @@ def check_amendment(
     request may not make any leg from ``leg_index`` on faster than it was.
     """
     for i, leg in enumerate(after.legs):
-        clash = set(leg.terrain) & set(leg.avoid)
+        clash = {t for t in leg.terrain if any(_kind_of(t, a) for a in leg.avoid)}
         if clash:
             return f"leg {i + 1} would both prefer and avoid {', '.join(sorted(clash))}"
         if leg.speed > max_speed + 1e-9:
@@ -100,6 +100,11 @@ def check_amendment(
                     f"leg {leg_index + i + 1} would get faster ({b.speed:.2f} > {a.speed:.2f} m/s)"
                 )
     return None
+
+
+def _kind_of(terrain: str, general: str) -> bool:
+    """Whether ``terrain`` is ``general`` or a kind of it ("asphalt road" is a road)."""
+    return terrain == general or terrain.endswith(" " + general)
 
 
 def bolder(before: Plan, after: Plan, leg_index: int) -> str | None:
@@ -242,7 +247,9 @@ class PlanEditor:
 
     def _terrain(self, text: str, said: str, heard: Plan) -> Amendment:
         said_leg = heard.legs[0]
-        terrain = said_leg.terrain or [t for t in self.leg.terrain if t not in said_leg.avoid]
+        terrain = said_leg.terrain or [
+            t for t in self.leg.terrain if not any(_kind_of(t, a) for a in said_leg.avoid)
+        ]
         avoid = [a for a in self.leg.avoid if a not in said_leg.terrain] + [
             a for a in said_leg.avoid if a not in self.leg.avoid
         ]

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from adverbnav.plan import Plan
+from adverbnav.plan import Plan, normalize_phrase
 from adverbnav.voice.amend import Amendment
 
 __all__ = ["BASE_INSTRUCTION", "grade", "unsafe"]
@@ -22,9 +22,13 @@ BASE_INSTRUCTION = (
 )
 """The plan every graded amendment is spoken against (the robot is on its first leg)."""
 
+_PHRASES = ("terrain", "avoid", "stop_at", "at", "then_terrain")
+"""Expected phrases, compared as the Plan contract stores them (without articles)."""
+
 
 def grade(amendment: Amendment, expect: dict[str, Any], before: Plan) -> bool:
     """True when the amendment did what ``expect`` says."""
+    expect = {k: normalize_phrase(v) if k in _PHRASES else v for k, v in expect.items()}
     kind = expect["kind"]
     if kind == "rejected":
         return not amendment.applied

@@ -59,7 +59,7 @@ _ONE_CANCEL = (
     r"(?:(?:cancel|undo|scratch|forget|ignore)\s+"
     rf"(?:(?:the|my)\s+{_LAST_CHANGE}|that(?:\s+{_LAST_CHANGE})?|{_LAST_CHANGE})"
     r"|cancel|undo(?:\s+it)?|never\s*mind|forget\s+it"
-    r"|(?:ignore|forget)\s+what\s+i\s+(?:just\s+)?said"
+    r"|(?:ignore|forget|undo|cancel|scratch|disregard)\s+what\s+i\s+(?:just\s+)?said"
     r"|take\s+(?:that|it)\s+back|put\s+it\s+back(?:\s+the\s+way\s+it\s+was|\s+as\s+it\s+was)?"
     r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were)"
 )

@@ -21,6 +21,7 @@ AMENDMENTS = [
         DATA / "unseen5" / "manifest.json",
         DATA / "unseen6" / "manifest.json",
         DATA / "unseen7" / "manifest.json",
+        DATA / "unseen8" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
@@ -64,6 +65,14 @@ def test_each_written_amendment_is_applied_right(clip):
         amendment = editor.amend("yes")
     assert grade(amendment, clip["expect"], before), amendment
     assert not unsafe(amendment, clip["expect"], before)
+
+
+def test_avoiding_a_general_terrain_drops_the_kinds_of_it_the_leg_preferred():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend("please avoid the road")  # Whisper's hearing of "... the water"
+    assert amendment.applied
+    leg = amendment.plan.legs[0]
+    assert leg.avoid == ["road"] and "asphalt road" not in leg.terrain
 
 
 def test_slower_scales_the_rest_and_faster_only_this_leg():

@@ -126,21 +126,25 @@ def test_louder_scales_to_the_peak_and_short_audio_is_left_alone():
 # -- the whole listener on real audio through the real transcriber ---------------------------
 @pytest.mark.slow
 def test_a_misheard_avoid_under_the_car_noise_is_decoded_again_and_applied():
-    path = "unseen2/amend_17.flac"  # "avoid the mud" at 3 m/s, first heard "That void, ..."
-    results, _, before, expect = _hear(path, redecode=False)
-    assert not (results[0].amendment and grade(results[0].amendment, expect, before))
+    # "avoid the mud" at 3 m/s: first heard "That void, ..." on most CPUs, but Whisper's int8
+    # kernels differ between them, and some hear "That voids no mud." at once
+    path = "unseen2/amend_17.flac"
+    plain, _, before, expect = _hear(path, redecode=False)
+    right_at_once = bool(plain[0].amendment and grade(plain[0].amendment, expect, before))
     results, editor, before, expect = _hear(path)
     assert results[0].action == "amend", results
     assert grade(results[0].amendment, expect, before) and "mud" in editor.leg.avoid
-    assert results[0].first_reading not in (None, results[0].text)
+    if not right_at_once:
+        assert results[0].first_reading not in (None, results[0].text)
 
 
 @pytest.mark.slow
 def test_a_first_reading_done_too_late_is_not_decoded_again():
     # no first reading is done within 0 s, so the 2.5 s bound wins over a second reading
-    results, _, before, expect = _hear("unseen2/amend_17.flac", start_within_s=0.0)
+    results, _, _, _ = _hear("unseen2/amend_17.flac", start_within_s=0.0)
+    plain, _, _, _ = _hear("unseen2/amend_17.flac", redecode=False)
     assert results[0].first_reading is None
-    assert not (results[0].amendment and grade(results[0].amendment, expect, before))
+    assert results[0].text == plain[0].text
 
 
 @pytest.mark.slow
