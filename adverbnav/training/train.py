@@ -398,7 +398,8 @@ def texture_sources(families: Sequence[str]) -> str:
         "train": "scikit-image photographs (grass, gravel, brick; BSD-3) + procedural noise",
         "heldout": "other crops of scikit-image photographs and the Moon (BSD-3) + noise",
     }
-    return "; ".join(f"{f}: {described.get(f) or _folder_source(f[4:])}" for f in families)
+    unique = dict.fromkeys(families)  # a family named twice is a share, not a second source
+    return "; ".join(f"{f}: {described.get(f) or _folder_source(f[4:])}" for f in unique)
 
 
 def _folder_source(folder: str) -> str:

@@ -62,6 +62,7 @@ def test_weights_metadata_names_a_folders_source(tmp_path) -> None:
     (tmp_path / "photos").mkdir()
     assert "their own licence" in texture_sources([f"dir:{tmp_path / 'photos'}"])
     (tmp_path / "photos" / "SOURCE.txt").write_text("Someone's photos, CC0\n")
-    assert texture_sources(["train", f"dir:{tmp_path / 'photos'}"]).endswith(
-        "Someone's photos, CC0"
-    )
+    shares = ["train", "train", f"dir:{tmp_path / 'photos'}", f"dir:{tmp_path / 'photos'}"]
+    described = texture_sources(shares)
+    assert described.endswith("Someone's photos, CC0")
+    assert described.count("scikit-image") == 1 and described.count("CC0") == 1
