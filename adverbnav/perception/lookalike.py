@@ -22,7 +22,9 @@ if TYPE_CHECKING:
     from adverbnav.perception.segmenter import Segmenter
     from adverbnav.perception.text_encoder import TextEncoder
 
-__all__ = ["LOOKALIKES", "NAMING_SIMILARITY", "SKY", "LookalikeCheck", "Verdict", "named_object"]
+__all__ = [
+    "LOOKALIKES", "NAMING_SIMILARITY", "SKY", "TALL_GROUND", "LookalikeCheck", "Verdict", "named_object",
+]  # fmt: skip
 
 LOOKALIKES: tuple[str, ...] = (
     "parked car", "animal sculpture", "red barn", "water tower", "stop sign", "orange cone",
@@ -30,6 +32,10 @@ LOOKALIKES: tuple[str, ...] = (
 )  # fmt: skip
 """The upright objects ``lseg-mini`` was trained to name (its training table's canonical
 names): the rivals a landmark's blob must beat to count (see :class:`LookalikeCheck`)."""
+
+TALL_GROUND: tuple[str, ...] = ("tall grass",)
+"""Ground that stands up like an object: also a rival, since tall grass and a bush beside it
+were the blobs most often taken for a fallen tree on the false-trigger drives."""
 
 SKY = "sky"
 """The query the landmark's own extent must also beat (see :class:`Verdict`)."""
@@ -103,7 +109,7 @@ class LookalikeCheck:
         own = named_object(landmark, objects, encoder)
         self.segmenter = segmenter
         self.landmark = landmark
-        self.rivals = [o for o in objects if o != own and o != landmark]
+        self.rivals = [o for o in (*objects, *TALL_GROUND) if o != own and o != landmark]
 
     def __call__(self, image: np.ndarray, blob: np.ndarray) -> Verdict:
         image = np.asarray(image)

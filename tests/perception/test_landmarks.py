@@ -13,7 +13,14 @@ from adverbnav.perception.landmarks import (
     find_blob,
     typical_height_m,
 )
-from adverbnav.perception.lookalike import LOOKALIKES, SKY, LookalikeCheck, Verdict, named_object
+from adverbnav.perception.lookalike import (
+    LOOKALIKES,
+    SKY,
+    TALL_GROUND,
+    LookalikeCheck,
+    Verdict,
+    named_object,
+)
 
 H, W = 240, 320
 
@@ -236,7 +243,8 @@ def test_the_lookalike_check_measures_where_the_landmark_beats_every_other_objec
     segmenter = _ScriptedSegmenter(tent_share=0.75)
     check = LookalikeCheck(segmenter, "car")
     assert "parked car" not in check.rivals and "blue tent" in check.rivals
-    assert len(check.rivals) == len(LOOKALIKES) - 1
+    assert len(check.rivals) == len(LOOKALIKES) - 1 + len(TALL_GROUND)
+    assert "tall grass" in check.rivals
     image = np.zeros((H, W, 3), np.uint8)
     blob = np.zeros((H, W), bool)
     blob[100:140, :] = True  # every column: the tent wins three quarters of it
@@ -324,6 +332,41 @@ def tent_frame():
     }  # fmt: skip
     frame = Renderer(World(parse_scenario(scenario)), Camera()).render(18.0, 0.0, 0.0)
     return frame.image, frame.labels == CLASS_IDS["blue tent"]
+
+
+def _frame_on_tall_grass(objects):
+    """A rendered frame along an asphalt road through tall grass, and its label map."""
+    from adverbnav.sim.render import Renderer
+    from adverbnav.sim.world import World, parse_scenario
+
+    scenario = {
+        "name": "tall_grass",
+        "bounds": [-10, -20, 60, 20],
+        "background": {"material": "tall grass"},
+        "roads": [{"id": "main", "material": "asphalt road", "width_m": 4.0,
+                   "points": [[-5, 0], [55, 0]]}],
+        "objects": objects,
+        "start": {"along": {"road": "main", "s_m": 5}},
+        "goal": {"along": {"road": "main", "s_m": 50}},
+    }  # fmt: skip
+    frame = Renderer(World(parse_scenario(scenario)), Camera()).render(18.0, 0.0, 0.0)
+    return frame.image, frame.labels
+
+
+def test_lseg_mini_does_not_take_tall_grass_for_a_fallen_tree_but_finds_one_lying_in_it():
+    from adverbnav.perception.lseg_mini import LSegMini
+    from adverbnav.sim.classes import CLASS_IDS
+
+    segmenter = LSegMini()
+    image, labels = _frame_on_tall_grass([])
+    grass = labels == CLASS_IDS["tall grass"]  # both sides of the road, up to the horizon
+    assert grass.sum() > 500
+    assert LookalikeCheck(segmenter, "fallen tree")(image, grass).lead < 0.2
+    tree = {"kind": "fallen tree", "along": {"road": "main", "s_m": 30, "offset_m": 4.0}}
+    image, labels = _frame_on_tall_grass([tree])
+    trunk = labels == CLASS_IDS["fallen tree"]
+    assert trunk.sum() > 200
+    assert LookalikeCheck(segmenter, "fallen tree")(image, trunk).lead > LandmarkSettings().min_lead
 
 
 def test_lseg_mini_does_not_take_a_blue_tent_for_a_parked_car_beside_the_other_objects():
