@@ -314,35 +314,16 @@ def test_a_tower_that_took_the_sky_above_it_is_placed_by_the_part_it_owns():
     assert checked.last_sighting.pixels == int((spilled == 2).sum())  # its size is the blob's
 
 
-def tent_frame():
-    """A rendered frame of a blue tent beside a road, 12 m ahead, and the tent's true pixels."""
-    from adverbnav.sim.classes import CLASS_IDS
+def _road_frame(background: str, objects: list[dict]):
+    """A rendered frame along an asphalt road through ``background``, 12 m before the objects
+    placed at 30 m, and its label map."""
     from adverbnav.sim.render import Renderer
     from adverbnav.sim.world import World, parse_scenario
 
     scenario = {
-        "name": "tent",
+        "name": "road_frame",
         "bounds": [-10, -20, 60, 20],
-        "background": {"material": "grass"},
-        "roads": [{"id": "main", "material": "asphalt road", "width_m": 4.0,
-                   "points": [[-5, 0], [55, 0]]}],
-        "objects": [{"kind": "blue tent", "along": {"road": "main", "s_m": 30, "offset_m": 4.5}}],
-        "start": {"along": {"road": "main", "s_m": 5}},
-        "goal": {"along": {"road": "main", "s_m": 50}},
-    }  # fmt: skip
-    frame = Renderer(World(parse_scenario(scenario)), Camera()).render(18.0, 0.0, 0.0)
-    return frame.image, frame.labels == CLASS_IDS["blue tent"]
-
-
-def _frame_on_tall_grass(objects):
-    """A rendered frame along an asphalt road through tall grass, and its label map."""
-    from adverbnav.sim.render import Renderer
-    from adverbnav.sim.world import World, parse_scenario
-
-    scenario = {
-        "name": "tall_grass",
-        "bounds": [-10, -20, 60, 20],
-        "background": {"material": "tall grass"},
+        "background": {"material": background},
         "roads": [{"id": "main", "material": "asphalt road", "width_m": 4.0,
                    "points": [[-5, 0], [55, 0]]}],
         "objects": objects,
@@ -353,17 +334,26 @@ def _frame_on_tall_grass(objects):
     return frame.image, frame.labels
 
 
+def tent_frame():
+    """A rendered frame of a blue tent beside a road, 12 m ahead, and the tent's true pixels."""
+    from adverbnav.sim.classes import CLASS_IDS
+
+    tent = {"kind": "blue tent", "along": {"road": "main", "s_m": 30, "offset_m": 4.5}}
+    image, labels = _road_frame("grass", [tent])
+    return image, labels == CLASS_IDS["blue tent"]
+
+
 def test_lseg_mini_does_not_take_tall_grass_for_a_fallen_tree_but_finds_one_lying_in_it():
     from adverbnav.perception.lseg_mini import LSegMini
     from adverbnav.sim.classes import CLASS_IDS
 
     segmenter = LSegMini()
-    image, labels = _frame_on_tall_grass([])
+    image, labels = _road_frame("tall grass", [])
     grass = labels == CLASS_IDS["tall grass"]  # both sides of the road, up to the horizon
     assert grass.sum() > 500
     assert LookalikeCheck(segmenter, "fallen tree")(image, grass).lead < 0.2
     tree = {"kind": "fallen tree", "along": {"road": "main", "s_m": 30, "offset_m": 4.0}}
-    image, labels = _frame_on_tall_grass([tree])
+    image, labels = _road_frame("tall grass", [tree])
     trunk = labels == CLASS_IDS["fallen tree"]
     assert trunk.sum() > 200
     assert LookalikeCheck(segmenter, "fallen tree")(image, trunk).lead > LandmarkSettings().min_lead
