@@ -21,9 +21,9 @@ engine and wind noise beneath, clips placed at known times. Parts:
 The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
 result time on the stop clips is printed beside the keyword latency.
 
-``--set unseen``, ``unseen2`` ... ``unseen8`` run the same parts on the clips of
-``tests/data/voice/unseen/`` ... ``unseen8/`` (other voices, rates, pitches, chatter and
-amendments; unseen8 is the held-out one).
+``--set unseen``, ``unseen2`` ... ``unseen9`` run the same parts on the clips of
+``tests/data/voice/unseen/`` ... ``unseen9/`` (other voices, rates, pitches, chatter and
+amendments; unseen9 is the held-out one).
 
     python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
     python benchmarks/voice.py --set unseen    # the held-out set
@@ -54,7 +54,17 @@ from adverbnav.voice.noise import car_noise, mix_at_snr
 VOICE_DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "voice"
 SETS = {"main": VOICE_DATA} | {
     k: VOICE_DATA / k
-    for k in ("unseen", "unseen2", "unseen3", "unseen4", "unseen5", "unseen6", "unseen7", "unseen8")
+    for k in (
+        "unseen",
+        "unseen2",
+        "unseen3",
+        "unseen4",
+        "unseen5",
+        "unseen6",
+        "unseen7",
+        "unseen8",
+        "unseen9",
+    )
 }
 SUBSTEP = PlantConfig().substep_s
 """A stop brakes from the simulator substep its hit is processed in (``VoiceLoop.step_sim``)."""

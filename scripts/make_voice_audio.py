@@ -41,6 +41,8 @@ way (chatter: Gouda, atop, Holt/hauled, weighed, woe, logo, carrion, cargo, cont
 ``--set unseen8`` writes a ninth held-out set to ``tests/data/voice/unseen8/`` (FLAC), the same
 way (chatter: halter, waist, goslings, stomach, woven, Haldane, Gordon, contingency, Wayne,
 caravan).
+``--set unseen9`` writes a tenth held-out set to ``tests/data/voice/unseen9/`` (FLAC), the same
+way (chatter: Walt, stomp, weights, Joe, stoat, malted, Kate, whole, spot, wade).
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -54,6 +56,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen6  # the sixth held-out set
     python scripts/make_voice_audio.py --set unseen7  # the seventh held-out set
     python scripts/make_voice_audio.py --set unseen8  # the eighth held-out set
+    python scripts/make_voice_audio.py --set unseen9  # the ninth held-out set
 """
 
 from __future__ import annotations
@@ -369,6 +372,7 @@ HELD_OUT = {
     "unseen6": ((5, 3), (3, 6)),
     "unseen7": ((7, 5), (1, 4)),
     "unseen8": ((3, 7), (5, 5)),
+    "unseen9": ((5, 7), (3, 2)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen8.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen9.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -743,4 +743,139 @@ UNSEEN8_CHATTER = [
     "The contingency budget is nearly spent already.",
     "Wayne fixed the fence by the ditch yesterday.",
     "The caravan park is full this weekend.",
+]
+
+
+# unseen9: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+UNSEEN9_VOICES = (
+    ("en-us+marcelo", 165, 50),
+    ("en-gb-x-rp+miguel", 176, 44),
+    ("en-029+boris", 158, 52),
+    ("en-gb-scotland+Diogo", 184, 40),
+    ("en-us-nyc+Mario", 150, 60),
+    ("en-gb-x-gbclan+Nguyen", 170, 48),
+    ("en-gb-x-gbcwmd+kaukovalta", 162, 58),
+    ("en+grandma", 155, 66),
+)
+
+UNSEEN9_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 1),
+    ("halt", 3),
+    ("halt", 5),
+    ("halt", 7),
+    ("wait", 0),
+    ("wait", 2),
+    ("wait", 4),
+    ("wait", 6),
+    ("whoa", 4),
+    ("whoa", 5),
+    ("whoa", 6),
+    ("whoa", 7),
+]
+
+UNSEEN9_RESUMES = [
+    ("go", 3),
+    ("carry on", 0),
+    ("okay, keep going", 6),
+    ("continue please", 2),
+    ("right, off you go", 5),
+    ("you can move again now", 1),
+]
+
+UNSEEN9_CONFIRMS = [
+    "yes",
+    "yeah",
+    "yep, that's right",
+    "correct",
+    "yes please",
+    "that's the one",
+    "aye, that's right",
+    "absolutely",
+]
+
+UNSEEN9_AMENDMENTS = [
+    ("Okay, go two metres per second now.", {"kind": "speed", "speed": 2.0}),
+    ("Hey, slow down a bit, would you?", {"kind": "speed", "speed_max": 2.9}),
+    ("Take it at half speed for a while.", {"kind": "speed", "speed": 1.5}),
+    ("Um, can you do two and a half metres a second?", {"kind": "speed", "speed": 2.5}),
+    ("Just crawl along very slowly through here.", {"kind": "speed", "speed_max": 1.5}),
+    (
+        "Speed up a little, you're doing fine.",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    ("Drop your speed to one metre per second.", {"kind": "speed", "speed": 1.0}),
+    ("Go a bit faster, please.", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("Right, make it three point five m per s.", {"kind": "speed", "speed": 3.5}),
+    ("Ease off, mate, go slower.", {"kind": "speed", "speed_max": 2.9}),
+    ("Stick to the grass where you can.", {"kind": "terrain", "terrain": "grass"}),
+    ("Keep out of the mud, please.", {"kind": "terrain", "avoid": "mud"}),
+    ("Hey, avoid the tall grass, it hides rocks.", {"kind": "terrain", "avoid": "tall grass"}),
+    ("Um, I'd rather you use the dirt road.", {"kind": "terrain", "terrain": "dirt road"}),
+    ("Don't drive through the water.", {"kind": "terrain", "avoid": "water"}),
+    (
+        "Prefer the concrete path whenever there is one.",
+        {"kind": "terrain", "terrain": "concrete path"},
+    ),
+    (
+        "Okay, keep away from the sandy road, it's far too soft.",
+        {"kind": "terrain", "avoid": "sandy road"},
+    ),
+    ("Pull up when you get to the red barn.", {"kind": "landmark", "stop_at": "red barn"}),
+    (
+        "Okay, at the water tower, switch to the dirt road.",
+        {"kind": "landmark", "at": "water tower", "then_terrain": "dirt road"},
+    ),
+    (
+        "When you see the fallen tree, turn left onto the grass.",
+        {"kind": "landmark", "at": "fallen tree", "then_terrain": "grass", "turn": "left"},
+    ),
+    (
+        "Um, park beside the blue tent, that's where we finish.",
+        {"kind": "landmark", "stop_at": "blue tent"},
+    ),
+    (
+        "Once you pass the green shed, take a right onto the concrete path.",
+        {"kind": "landmark", "at": "green shed", "then_terrain": "concrete path", "turn": "right"},
+    ),
+    ("Finish up at the orange cone, please.", {"kind": "landmark", "stop_at": "orange cone"}),
+    (
+        "New plan: drive slowly on the dirt road until you reach the green shed.",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "green shed", "speed": 1.5},
+    ),
+    (
+        "Change of plan, follow the concrete path to the blue tent.",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "blue tent"},
+    ),
+    (
+        "Forget that, take the grass at two metres a second as far as the big rock.",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "big rock", "speed": 2.0},
+    ),
+    (
+        "Okay, new plan, go along the gravel road and park at the water tower.",
+        {"kind": "instruction", "terrain": "gravel road", "stop_at": "water tower"},
+    ),
+    ("Sorry, ignore my last instruction.", {"kind": "cancel"}),
+    ("Hmm, no, put it back the way it was.", {"kind": "cancel"}),
+    ("Did anyone remember to bring the spare batteries?", {"kind": "rejected"}),
+]
+
+UNSEEN9_CHATTER = [
+    "Walt, could you pass me the flask from the van?",
+    "Stomp your boots off before you get back in the truck.",
+    "Weights for the trailer are in the blue folder, I think.",
+    "Joe, have you seen my sunglasses anywhere this morning?",
+    "Stoat tracks all over the mud here, look at them.",
+    "Malted milk biscuits are in the glovebox if you want one.",
+    "I told her, Kate, we should book the campsite early.",
+    "Whole team's meeting at the cafe at six, apparently.",
+    "Spot on, that's exactly the photo I wanted for the report.",
+    "Wade through it if you like, I'm staying on the bank.",
 ]
