@@ -14,11 +14,10 @@ weights saw any of them, so its figures are unseen ones. Materials it has no pho
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-from adverbnav.training.texture_files import copy_listed
+from adverbnav.training.texture_files import copy_listed, run_import
 
 __all__ = ["MATERIALS", "SOURCE", "sort_textures"]
 
@@ -56,24 +55,11 @@ def sort_textures(textures: Path, out: Path) -> dict[str, int]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("textures", type=Path, help="FlightGear's Textures folder")
-    parser.add_argument("out", type=Path, help="folder to write one sub-folder per material into")
-    args = parser.parse_args(argv)
-    if not (args.textures / "Terrain").is_dir():
-        print(
-            f"{args.textures} has no Terrain folder; install flightgear-data-base and pass "
-            "/usr/share/games/flightgear/Textures.",
-            file=sys.stderr,
-        )
-        return 2
-    counts = sort_textures(args.textures, args.out)
-    if not counts:
-        print(f"No FlightGear ground texture was found under {args.textures}.", file=sys.stderr)
-        return 2
-    for material, count in sorted(counts.items()):
-        print(f"{material:14s} {count}")
-    return 0
+    return run_import(
+        argv, __doc__, sort_textures, source_name="FlightGear",
+        source_help="FlightGear's Textures folder", marker="Terrain",
+        install="install flightgear-data-base and pass /usr/share/games/flightgear/Textures",
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

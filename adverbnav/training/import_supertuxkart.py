@@ -13,11 +13,10 @@ before any weights were scored on them); they are written as PNG to ``OUT/<mater
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-from adverbnav.training.texture_files import copy_listed
+from adverbnav.training.texture_files import copy_listed, run_import
 
 __all__ = ["MATERIALS", "SOURCE", "sort_textures"]
 
@@ -57,24 +56,11 @@ def sort_textures(data: Path, out: Path) -> dict[str, int]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("data", type=Path, help="SuperTuxKart's data folder")
-    parser.add_argument("out", type=Path, help="folder to write one sub-folder per material into")
-    args = parser.parse_args(argv)
-    if not (args.data / "textures").is_dir():
-        print(
-            f"{args.data} has no textures folder; install supertuxkart-data and pass "
-            "/usr/share/games/supertuxkart/data.",
-            file=sys.stderr,
-        )
-        return 2
-    counts = sort_textures(args.data, args.out)
-    if not counts:
-        print(f"No SuperTuxKart ground texture was found under {args.data}.", file=sys.stderr)
-        return 2
-    for material, count in sorted(counts.items()):
-        print(f"{material:14s} {count}")
-    return 0
+    return run_import(
+        argv, __doc__, sort_textures, source_name="SuperTuxKart",
+        source_help="SuperTuxKart's data folder", marker="textures",
+        install="install supertuxkart-data and pass /usr/share/games/supertuxkart/data",
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

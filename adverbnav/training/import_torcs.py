@@ -16,13 +16,12 @@ in ``heldout``. Our other photo sources have little or no asphalt; TORCS has doz
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import re
 import sys
 from pathlib import Path
 
-from adverbnav.training.texture_files import split_of, write_texture
+from adverbnav.training.texture_files import run_import, split_of, write_texture
 
 __all__ = ["SOURCE", "material_of", "sort_textures"]
 
@@ -82,24 +81,12 @@ def sort_textures(torcs: Path, out: Path, heldout_share: float = 0.25) -> dict[s
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("torcs", type=Path, help="TORCS's data folder (/usr/share/games/torcs)")
-    parser.add_argument("out", type=Path, help="folder to write train/ and heldout/ into")
-    parser.add_argument("--heldout-share", type=float, default=0.25)
-    args = parser.parse_args(argv)
-    if not (args.torcs / "tracks").is_dir():
-        print(
-            f"{args.torcs} has no tracks folder; install torcs-data and pass /usr/share/games/torcs.",
-            file=sys.stderr,
-        )
-        return 2
-    counts = sort_textures(args.torcs, args.out, args.heldout_share)
-    if not counts:
-        print(f"No TORCS ground texture was found under {args.torcs}.", file=sys.stderr)
-        return 2
-    for key, count in sorted(counts.items()):
-        print(f"{key:28s} {count}")
-    return 0
+    return run_import(
+        argv, __doc__, sort_textures, source_name="TORCS",
+        source_help="TORCS's data folder (/usr/share/games/torcs)", marker="tracks",
+        install="install torcs-data and pass /usr/share/games/torcs",
+        out_help="folder to write train/ and heldout/ into", heldout_share=0.25, width=28,
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -8,11 +8,13 @@ scales them to at most 512 px a side and writes ``OUT/<material>/<name>.png`` wi
 
 from __future__ import annotations
 
+import argparse
 import hashlib
-from collections.abc import Iterable, Mapping
+import sys
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
-__all__ = ["copy_listed", "split_of", "write_texture"]
+__all__ = ["copy_listed", "run_import", "split_of", "write_texture"]
 
 _MAX_SIDE = 512
 
@@ -56,3 +58,38 @@ def copy_listed(
     if counts:
         (out / "SOURCE.txt").write_text(source + "\n")
     return counts
+
+
+def run_import(
+    argv: list[str] | None,
+    doc: str,
+    sort: Callable[..., dict[str, int]],
+    *,
+    source_name: str,
+    source_help: str,
+    marker: str,
+    install: str,
+    out_help: str = "folder to write one sub-folder per material into",
+    heldout_share: float | None = None,
+    width: int = 14,
+) -> int:
+    """An importer's command line: ``SOURCE OUT`` (and ``--heldout-share`` where the importer
+    splits), refused in one sentence unless ``SOURCE/marker`` is a folder; prints the counts
+    ``sort(source, out)`` returns and exits 2 when it found nothing."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("source", type=Path, help=source_help)
+    parser.add_argument("out", type=Path, help=out_help)
+    if heldout_share is not None:
+        parser.add_argument("--heldout-share", type=float, default=heldout_share)
+    args = parser.parse_args(argv)
+    if not (args.source / marker).is_dir():
+        print(f"{args.source} has no {marker} folder; {install}.", file=sys.stderr)
+        return 2
+    split = {} if heldout_share is None else {"heldout_share": args.heldout_share}
+    counts = sort(args.source, args.out, **split)
+    if not counts:
+        print(f"No {source_name} ground texture was found under {args.source}.", file=sys.stderr)
+        return 2
+    for key, count in sorted(counts.items()):
+        print(f"{key:{width}s} {count}")
+    return 0
