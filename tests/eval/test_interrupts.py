@@ -9,7 +9,7 @@ import pytest
 
 from tests.processes import alive, ctrl_c, descendants, finish, start, wait_until
 
-ARGS = ("eval-seg", "--dataset", "sim:3000", "--segmenters", "oracle", "--size", "64x48",
+ARGS = ("eval-seg", "--dataset", "sim:200000", "--segmenters", "oracle", "--size", "64x48",
         "--workers", "2", "--out", "scores")  # fmt: skip
 
 
