@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen9.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen10.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -878,4 +878,154 @@ UNSEEN9_CHATTER = [
     "Whole team's meeting at the cafe at six, apparently.",
     "Spot on, that's exactly the photo I wanted for the report.",
     "Wade through it if you like, I'm staying on the bank.",
+]
+
+
+# unseen10: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+UNSEEN10_VOICES = (
+    ("en-us+travis", 168, 47),
+    ("en-gb-x-rp+m3", 157, 53),
+    ("en-029+iven", 174, 45),
+    ("en-gb-scotland+m1", 150, 56),
+    ("en-us-nyc+caleb", 181, 42),
+    ("en-gb-x-gbclan+f2", 163, 62),
+    ("en-gb-x-gbcwmd+iven4", 146, 49),
+    ("en+klatt3", 178, 38),
+)
+
+UNSEEN10_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 1),
+    ("halt", 2),
+    ("halt", 5),
+    ("halt", 6),
+    ("wait", 0),
+    ("wait", 3),
+    ("wait", 4),
+    ("wait", 7),
+    ("whoa", 1),
+    ("whoa", 3),
+    ("whoa", 4),
+    ("whoa", 6),
+]
+
+UNSEEN10_RESUMES = [
+    ("alright, go ahead", 4),
+    ("that's fine, carry on", 7),
+    ("continue", 1),
+    ("path's clear, keep going", 2),
+    ("okay, go", 6),
+    ("sorry about that, carry on driving", 0),
+]
+
+UNSEEN10_CONFIRMS = [
+    "yes",
+    "yeah, do that",
+    "yes, that's what I meant",
+    "yep",
+    "right, yes",
+    "that's correct",
+    "mm-hm, yes",
+    "yes, exactly",
+]
+
+UNSEEN10_AMENDMENTS = [
+    # speed (10)
+    ("Let's bring it down a notch.", {"kind": "speed", "speed_max": 2.9}),
+    ("You're a bit quick there, back off some.", {"kind": "speed", "speed_max": 2.9}),
+    ("Can we go slower on this stretch?", {"kind": "speed", "speed_max": 2.9}),
+    (
+        "Open it up a bit, you can go faster here.",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    (
+        "Could you go a little quicker than this?",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    ("Make it one and a half metres per second.", {"kind": "speed", "speed": 1.5}),
+    ("Set the speed to two metres a second, please.", {"kind": "speed", "speed": 2.0}),
+    ("Cut your speed in half.", {"kind": "speed", "speed": 1.5}),
+    ("Inch along very slowly past the sheep.", {"kind": "speed", "speed_max": 1.5}),
+    (
+        "Three metres a second is too much, try two and a half.",
+        {"kind": "speed", "speed": 2.5},
+    ),
+    # terrain (7)
+    ("Get yourself onto the gravel road.", {"kind": "terrain", "terrain": "gravel road"}),
+    (
+        "Could you drive on the dirt road rather than the tarmac?",
+        {"kind": "terrain", "terrain": "dirt road"},
+    ),
+    (
+        "Move across onto the concrete path for a bit.",
+        {"kind": "terrain", "terrain": "concrete path"},
+    ),
+    ("Try the sandy road instead of this one.", {"kind": "terrain", "terrain": "sandy road"}),
+    ("Mind the mud, keep well clear of it.", {"kind": "terrain", "avoid": "mud"}),
+    ("No going through the water, please.", {"kind": "terrain", "avoid": "water"}),
+    (
+        "Careful, give the tall grass a wide berth.",
+        {"kind": "terrain", "avoid": "tall grass"},
+    ),
+    # landmark (6)
+    (
+        "Pull in next to the white van when you get there.",
+        {"kind": "landmark", "stop_at": "white van"},
+    ),
+    ("Let's finish at the old windmill.", {"kind": "landmark", "stop_at": "old windmill"}),
+    ("Stop once you're level with the scarecrow.", {"kind": "landmark", "stop_at": "scarecrow"}),
+    (
+        "At the cattle grid, bear left onto the dirt road.",
+        {"kind": "landmark", "at": "cattle grid", "then_terrain": "dirt road", "turn": "left"},
+    ),
+    (
+        "Once you're past the pump house, follow the grass.",
+        {"kind": "landmark", "at": "pump house", "then_terrain": "grass"},
+    ),
+    (
+        "When you come to the fork, go right along the sandy road.",
+        {"kind": "landmark", "at": "fork", "then_terrain": "sandy road", "turn": "right"},
+    ),
+    # whole new instruction (4)
+    (
+        "Scrap the old route: take the dirt road slowly and stop at the scarecrow.",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "scarecrow", "speed": 1.5},
+    ),
+    (
+        "Different plan now, head along the grass to the tool shed.",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "tool shed"},
+    ),
+    (
+        "Let's start again: gravel road at two metres a second, ending at the red barn.",
+        {"kind": "instruction", "terrain": "gravel road", "stop_at": "red barn", "speed": 2.0},
+    ),
+    (
+        "Right, here's the new plan, follow the concrete path and finish by the green tractor.",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "green tractor"},
+    ),
+    # cancel (2)
+    ("Sorry, my mistake, take that last one back.", {"kind": "cancel"}),
+    ("Leave it as it was, forget I said anything.", {"kind": "cancel"}),
+    # not an instruction (1)
+    ("Has anyone got a pen? I need to write down this reading.", {"kind": "rejected"}),
+]
+
+UNSEEN10_CHATTER = [
+    "The altimeter on the drone says forty metres.",
+    "The soil here looks much darker than yesterday's plot.",
+    "Harry, on the way back can you grab the tripod?",
+    "Did you charge the spare laptop last night?",
+    "Weigh the sample bags before you seal them.",
+    "I reckon we'll be finished by about four.",
+    "Mr Stott said the field is ours until June.",
+    "Look at that buzzard circling over the hedge.",
+    "Whoops, I dropped the lens cap in the grass.",
+    "My boots are soaked, I should have worn the wellies.",
 ]
