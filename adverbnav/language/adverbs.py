@@ -59,6 +59,9 @@ __all__ = [
     "parse_number",
 ]
 
+_TO_NUMBER = re.compile(r"[\s,]*(?:(?:down|up)\s+)?(?:to\s+)?")
+"""What may stand between a change of speed and the number it goes to."""
+
 
 def parse_number(text: str) -> float | None:
     """'2.5' -> 2.5, 'two point five' -> 2.5, 'one and a half' -> 1.5, 'half a' -> 0.5."""
@@ -219,9 +222,16 @@ class SpeedLexicon:
         return mentions
 
     def find(self, text: str, current: float | None = None) -> SpeedMention | None:
-        """The first speed mention in ``text``, or None."""
+        """The first speed mention in ``text``, or None. A change followed by the number it
+        goes to ("drop your speed to 1 metre per second") is that number, not the change."""
         mentions = self.find_all(text, current)
-        return mentions[0] if mentions else None
+        if not mentions:
+            return None
+        first = mentions[0]
+        goes_to = len(mentions) > 1 and mentions[1].adverb is None and first.adverb is not None
+        if goes_to and _TO_NUMBER.fullmatch(text[first.end : mentions[1].start]):
+            return mentions[1]
+        return first
 
     def _interpret(self, match: re.Match[str], current: float | None) -> SpeedMention | None:
         """Turn one match into a speed; ``current`` is None when no speed was set before."""

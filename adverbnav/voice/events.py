@@ -53,7 +53,8 @@ class VoiceEvent:
     """A line of the run's voice log: what was heard, by which channel, and what it did."""
 
     kind: str
-    """speech_start, speech_end, keyword, utterance."""
+    """speech_start, speech_end, keyword, keyword_rejected (the verifier took it for another
+    word), utterance."""
     t: float
     channel: str
     text: str = ""

@@ -52,9 +52,9 @@ CONFIRM_PHRASES = (
     "that's right", "that is right", "that's correct", "sure", "affirmative",
 )  # fmt: skip
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
-_LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok|please|hey),?\s+)*"
+_LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok|please|hey|hmm|um|er),?\s+)*"
 """Words a cancel may start with ("actually, undo the last change")."""
-_LAST_CHANGE = r"(?:last|previous|latest)\s+(?:change|one|amendment|thing)"
+_LAST_CHANGE = r"(?:last|previous|latest)\s+(?:change|one|amendment|thing|instruction|command)"
 _ONE_CANCEL = (
     r"(?:(?:cancel|undo|scratch|forget|ignore)\s+"
     rf"(?:(?:the|my)\s+{_LAST_CHANGE}|that(?:\s+{_LAST_CHANGE})?|{_LAST_CHANGE})"
@@ -110,7 +110,7 @@ NEW_PLAN_LEAD = re.compile(rf"^\W*{_NEW_PLAN_WORDS}\b\W*")
 STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
-_PULL_UP = re.compile(rf"\b(?:pull\s+(?:up|over)|finish|end\s+up)(?=\s+{STOP_PLACE}\b)")
+_PULL_UP = re.compile(rf"\b(?:pull\s+(?:up|over)|finish(?:\s+up)?|end\s+up)(?=\s+{STOP_PLACE}\b)")
 """"pull up beside the water tower", "pull over at the tent", "finish at the gate": a stop
 there."""
 _PLACE_THEN_STOP = re.compile(
@@ -120,6 +120,11 @@ _PLACE_THEN_STOP = re.compile(
     r"(?:\s+(?:there|here))?(?:\s+please)?\W*$"
 )
 """"when you reach the water tower, pull up there": a stop at the place said first."""
+_REASON_AFTER = re.compile(
+    r"\b(grass|road|mud|path|water|sand|snow|gravel|track|trail|asphalt|concrete|dirt)[\s,]+"
+    r"(?:it|that|they)(?:'s|'re|\s+(?:is|are|was|hides|has|looks|seems|gets))\b.*$"
+)
+""""avoid the tall grass, it hides rocks": the reason after the terrain is dropped."""
 _PAST_FIRST = re.compile(r"^past\b")
 """"past the big tree, take the sandy road": after it."""
 _FORKS = re.compile(
@@ -164,8 +169,10 @@ def rewrite(text: str) -> str:
     road comes before it, "when the road forks ... the left one" is "at the fork ... the left
     road", a landmark clause said first loses its comma ("past" first is "after") or, before a
     bare stop, becomes "stop at" it, "pull up", "pull over", "finish" or "end up" at a place
-    is "stop", and other forms of the verbs are the verb."""
+    is "stop", a reason said after a terrain ("it hides rocks") is dropped, and other forms of
+    the verbs are the verb."""
     text = _SLOW_IT.sub("slow down", text)
+    text = _REASON_AFTER.sub(r"\1", text)
     fork = _FORKS.search(text)
     if fork:
         noun = fork.group(1) if fork.group(1) != "way" else "road"

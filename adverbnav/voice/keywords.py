@@ -9,7 +9,9 @@ pause (``pause_for(word)``: that long with the VAD's probability under its ``qui
 Keyphrase spotting on its own fires on the first word of much ordinary talk; the pause rule
 keeps sentences ("the shop on the way home") from stopping the car and costs about the
 pause of latency. A pause that hisses above 3 kHz louder than the word itself is the start of
-the next word ("the old stove"), not a pause.
+the next word ("the old stove"), not a pause. A word that passes all of that is then heard
+once more by a small classifier (``voice.verifier``) that tells the safety words from words
+that merely share their phones ("Joe,", "spot on,").
 """
 
 from __future__ import annotations
@@ -50,6 +52,13 @@ class KeywordSettings:
     max_pause_hiss: float | None = 7.0
     """A pause whose sound above 3 kHz is this many times the word's (``pause_hiss``) is the
     hiss of the next word's "s", not quiet: "the old stove" is no "whoa" (None: no check)."""
+
+    max_other: float | None = 0.7
+    """A spotted word whose ``StopVerifier`` probability of being some other word is this or
+    more does not brake ("Joe," for "whoa"); None: no verifier."""
+    verify_lead_s: float = 0.2
+    """Audio before the VAD's speech start handed to the verifier: the VAD opens a run a
+    little after the word's first sound (s)."""
 
     def pause_for(self, word: str) -> float:
         """The pause that confirms ``word`` (s)."""

@@ -45,6 +45,7 @@ from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter, pause_hiss
 from adverbnav.voice.redecode import RedecodeSettings, redecode, worth_redecoding
 from adverbnav.voice.reread import reread
 from adverbnav.voice.vad import StreamingVad, VadSettings
+from adverbnav.voice.verifier import load_verifier
 
 __all__ = [
     "KeywordHit",
@@ -121,6 +122,7 @@ class Listener:
         self.editor = editor
         self.events: list[VoiceEvent] = []
         self._spotter = KeywordSpotter(self.settings.keywords)
+        self._verifier = None if self.settings.keywords.max_other is None else load_verifier()
         self._vad = StreamingVad(self.settings.vad)
         keep = int((self.settings.preroll_s + self.settings.max_utterance_s + 1.0) * SAMPLE_RATE)
         self._recent: deque[np.ndarray] = deque()
@@ -195,7 +197,26 @@ class Listener:
             and not self._hiss_in_pause(pause)
         ):
             self._candidate = None
-            hits.append(self._hit(word, began))
+            if self._verified(word, silence):
+                hits.append(self._hit(word, began))
+
+    def _verified(self, word: str, silence: float) -> bool:
+        """Whether the verifier takes the spotted word for a safety word; a rejected one is
+        logged (action ``none``) and does not brake."""
+        ks = self.settings.keywords
+        if self._verifier is None or self._speech_start is None:
+            return True
+        said = self._since(self._speech_start - ks.verify_lead_s, self._t - silence)
+        other = self._verifier.other_probability(said)
+        if other < ks.max_other:
+            return True
+        self.events.append(
+            VoiceEvent(
+                "keyword_rejected", self._t, "keyword", word, VoiceAction.NONE,
+                readback=f"verifier: {other:.2f} another word",
+            )
+        )  # fmt: skip
+        return False
 
     def _hiss_in_pause(self, pause: float) -> bool:
         """True when the last ``pause`` seconds hiss like the start of a next word."""

@@ -103,3 +103,13 @@ def test_bad_config_names_the_problem(tmp_path, content, message):
 def test_missing_config_file(tmp_path):
     with pytest.raises(ConfigError, match="does not exist"):
         load_speed_config(tmp_path / "nope.yaml")
+
+
+@pytest.mark.parametrize(
+    "text, speed",
+    [("drop your speed to 1 metre per second", 1.0), ("slow down to two metres a second", 2.0),
+     ("reduce your speed, 2.5 m/s", 2.5), ("slow down and then 1 m/s", 1.5)],
+)  # fmt: skip
+def test_a_change_followed_by_the_number_it_goes_to_is_that_number(lexicon, text, speed):
+    # unseen9: "drop your speed to one metre per second" was halved to 1.5 m/s, faster than asked.
+    assert lexicon.find(text, current=3.0).speed == pytest.approx(speed)

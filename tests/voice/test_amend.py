@@ -22,6 +22,7 @@ AMENDMENTS = [
         DATA / "unseen6" / "manifest.json",
         DATA / "unseen7" / "manifest.json",
         DATA / "unseen8" / "manifest.json",
+        DATA / "unseen9" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"

@@ -29,8 +29,12 @@ def _stream(
     end: float,
     noise_rms: float = 0.005,
     hiss: float | None = KeywordSettings.max_pause_hiss,
+    verify: bool = True,
 ):
-    settings = ListenerSettings(whisper=False, keywords=KeywordSettings(max_pause_hiss=hiss))
+    keywords = KeywordSettings(
+        max_pause_hiss=hiss, max_other=KeywordSettings.max_other if verify else None
+    )
+    settings = ListenerSettings(whisper=False, keywords=keywords)
     listener = Listener(PlanEditor(RulesParser().parse("drive on the asphalt road")), settings)
     schedule = AudioSchedule(clips, seed=3, noise_rms=noise_rms)
     hits = []
@@ -163,8 +167,9 @@ def test_the_hiss_of_the_next_word_is_no_pause_after_a_spotted_word():
     # takes the "s" of "stove" for 0.12 s of quiet; without the hiss check the car stopped
     speech = sf.read(str(DATA / "unseen4" / "chat_01.flac"), dtype="float32")[0] * 0.76
     said = [SaidClip(1.0, Path("chat_01.flac"), speech)]
-    assert [h.word for h in _stream(said, 6.0, hiss=None)[0]] == ["whoa"]
-    assert _stream(said, 6.0)[0] == []
+    # (the verifier, which would drop it as well, is off: this is the hiss check alone)
+    assert [h.word for h in _stream(said, 6.0, hiss=None, verify=False)[0]] == ["whoa"]
+    assert _stream(said, 6.0, verify=False)[0] == []
 
 
 @pytest.mark.parametrize("name", ["stop_16.wav", "stop_17.wav", "stop_18.wav", "stop_19.wav"])
