@@ -268,7 +268,8 @@ CONTINUE = re.compile(
     r"move\s+on|press\s+on|push\s+on|resume|keep\s+on)\b"
 )
 AVOID = re.compile(
-    r"\b(?:avoid|avoiding|stay\s+(?:off|away\s+from|clear\s+of|out\s+of)|"
+    r"\b(?:avoid|avoiding|mind|stay\s+(?:off|away\s+from|clear\s+of|out\s+of)|"
+    r"(?:stay|keep)\s+well\s+(?:away\s+from|clear\s+of)|"
     r"staying\s+(?:off|away\s+from|clear\s+of|out\s+of)|keep\s+(?:off|away\s+from|clear\s+of|out\s+of)|"
     r"keeping\s+(?:off|away\s+from|clear\s+of|out\s+of)|steer\s+clear\s+of|steering\s+clear\s+of|"
     r"(?:keep|keeping|get|getting)\s+(?:the\s+(?:wheels|tyres|tires|car|robot|rover|vehicle)|it|us)"

@@ -242,6 +242,9 @@ SLOW_DOWN = (
     "drop the speed",
     "throttle back",
     "take it slower",
+    "bring it down a notch",
+    "take it down a notch",
+    "knock it down a notch",
 )
 SPEED_UP = (
     "speed up",
@@ -261,6 +264,9 @@ SPEED_UP = (
     "step on it",
     "get moving",
     "rush",
+    "kick it up a notch",
+    "take it up a notch",
+    "bring it up a notch",
 )
 STRONG = (
     "a lot",

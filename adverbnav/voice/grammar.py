@@ -52,7 +52,7 @@ CONFIRM_PHRASES = (
     "that's right", "that is right", "that's correct", "sure", "affirmative",
 )  # fmt: skip
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
-_LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok|please|hey|hmm|um|er),?\s+)*"
+_LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok|please|hey|hmm|um|er|my\s+mistake),?\s+)*"
 """Words a cancel may start with ("actually, undo the last change")."""
 _LAST_CHANGE = r"(?:last|previous|latest)\s+(?:change|one|amendment|thing|instruction|command)"
 _ONE_CANCEL = (
@@ -60,7 +60,9 @@ _ONE_CANCEL = (
     rf"(?:(?:the|my)\s+{_LAST_CHANGE}|that(?:\s+{_LAST_CHANGE})?|{_LAST_CHANGE})"
     r"|cancel|undo(?:\s+it)?|never\s*mind|forget\s+it"
     r"|(?:ignore|forget|undo|cancel|scratch|disregard)\s+what\s+i\s+(?:just\s+)?said"
-    r"|take\s+(?:that|it)\s+back|put\s+it\s+back(?:\s+the\s+way\s+it\s+was|\s+as\s+it\s+was)?"
+    rf"|take\s+(?:that|it)(?:\s+{_LAST_CHANGE})?\s+back"
+    r"|(?:put|leave)\s+it\s+(?:back\s+)?(?:the\s+way\s+it\s+was|as\s+it\s+was)|put\s+it\s+back"
+    r"|forget\s+i\s+said\s+anything"
     r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were)"
 )
 CANCEL = re.compile(rf"^{_LEAD}{_ONE_CANCEL}(?:\s+{_ONE_CANCEL})*(?:\s+please)?$")
@@ -110,7 +112,9 @@ NEW_PLAN_LEAD = re.compile(rf"^\W*{_NEW_PLAN_WORDS}\b\W*")
 STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|in\s+front\s+of)"
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
-_PULL_UP = re.compile(rf"\b(?:pull\s+(?:up|over)|finish(?:\s+up)?|end\s+up)(?=\s+{STOP_PLACE}\b)")
+_PULL_UP = re.compile(
+    rf"\b(?:pull\s+(?:up|over|in)|finish(?:\s+up)?|end\s+up)(?=\s+{STOP_PLACE}\b)"
+)
 """"pull up beside the water tower", "pull over at the tent", "finish at the gate": a stop
 there."""
 _PLACE_THEN_STOP = re.compile(
@@ -125,6 +129,19 @@ _REASON_AFTER = re.compile(
     r"(?:it|that|they)(?:'s|'re|\s+(?:is|are|was|hides|has|looks|seems|gets))\b.*$"
 )
 """"avoid the tall grass, it hides rocks": the reason after the terrain is dropped."""
+_WIDE_BERTH = re.compile(r"\bgive\s+(the\s+[\w\s]+?)\s+a\s+wide\s+berth\b")
+""""give the tall grass a wide berth": avoid it."""
+_ON_THIS_STRETCH = re.compile(
+    r"\s+(?:on|along|for|over|through)\s+this\s+(?:stretch|bit|part|section|leg|patch)\b"
+)
+""""go slower on this stretch": the current leg, which an amendment changes anyway."""
+_NUMBER_WORDS = r"(?:\d+(?:\.\d+)?|one|two|three|four|five|half|and|a|point|\s)+"
+_TOO_MUCH_TRY = re.compile(
+    r"^.*?\btoo\s+(?:much|fast|quick)\b[\s,]*(?:so\s+)?(?:try|make\s+it|do|go)\s+"
+    rf"(?P<new>{_NUMBER_WORDS}?)(?:\s+(?:metres?|meters?)\s+(?:per|a)\s+second)?\W*$"
+)
+""""three metres a second is too much, try two and a half": that number, in metres per
+second."""
 _PAST_FIRST = re.compile(r"^past\b")
 """"past the big tree, take the sandy road": after it."""
 _FORKS = re.compile(
@@ -169,10 +186,14 @@ def rewrite(text: str) -> str:
     road comes before it, "when the road forks ... the left one" is "at the fork ... the left
     road", a landmark clause said first loses its comma ("past" first is "after") or, before a
     bare stop, becomes "stop at" it, "pull up", "pull over", "finish" or "end up" at a place
-    is "stop", a reason said after a terrain ("it hides rocks") is dropped, and other forms of
+    is "stop", a reason said after a terrain ("it hides rocks") is dropped, "give X a wide berth" is
+    "avoid X", "on this stretch" is dropped, "N is too much, try M" is M metres per second, and other forms of
     the verbs are the verb."""
     text = _SLOW_IT.sub("slow down", text)
     text = _REASON_AFTER.sub(r"\1", text)
+    text = _WIDE_BERTH.sub(r"avoid \1", text)
+    text = _ON_THIS_STRETCH.sub("", text)
+    text = _TOO_MUCH_TRY.sub(r"\g<new> metres per second", text)
     fork = _FORKS.search(text)
     if fork:
         noun = fork.group(1) if fork.group(1) != "way" else "road"

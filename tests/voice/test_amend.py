@@ -23,6 +23,7 @@ AMENDMENTS = [
         DATA / "unseen7" / "manifest.json",
         DATA / "unseen8" / "manifest.json",
         DATA / "unseen9" / "manifest.json",
+        DATA / "unseen10" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
