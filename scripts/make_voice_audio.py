@@ -45,6 +45,9 @@ caravan).
 way (chatter: Walt, stomp, weights, Joe, stoat, malted, Kate, whole, spot, wade).
 ``--set unseen10`` writes an eleventh held-out set to ``tests/data/voice/unseen10/`` (FLAC), the
 same way (chatter: altimeter, "Harry, on", weigh, Stott, whoops, and five lines of plain talk).
+``--set unseen11`` writes a twelfth held-out set to ``tests/data/voice/unseen11/`` (FLAC), the
+same way (chatter: five lines with words that merely sound near a safety or resume word,
+and five lines of plain talk).
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -60,6 +63,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen8  # the eighth held-out set
     python scripts/make_voice_audio.py --set unseen9  # the ninth held-out set
     python scripts/make_voice_audio.py --set unseen10  # the tenth held-out set
+    python scripts/make_voice_audio.py --set unseen11  # the eleventh held-out set
 """
 
 from __future__ import annotations
@@ -377,6 +381,7 @@ HELD_OUT = {
     "unseen8": ((3, 7), (5, 5)),
     "unseen9": ((5, 7), (3, 2)),
     "unseen10": ((7, 1), (5, 3)),
+    "unseen11": ((3, 1), (7, 5)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

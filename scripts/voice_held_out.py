@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen10.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen11.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -1028,4 +1028,160 @@ UNSEEN10_CHATTER = [
     "Look at that buzzard circling over the hedge.",
     "Whoops, I dropped the lens cap in the grass.",
     "My boots are soaked, I should have worn the wellies.",
+]
+
+
+# unseen11: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+UNSEEN11_VOICES = (
+    ("en-us+Gene2", 172, 48),
+    ("en-gb-x-rp+klatt5", 160, 55),
+    ("en-029+m6", 153, 42),
+    ("en-gb-scotland+Andrea", 178, 62),
+    ("en-us-nyc+f4", 166, 58),
+    ("en-gb-x-gbclan+Mike", 149, 46),
+    ("en-gb-x-gbcwmd+klatt6", 184, 52),
+    ("en+m4", 158, 37),
+)
+
+UNSEEN11_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 0),
+    ("halt", 4),
+    ("halt", 5),
+    ("halt", 7),
+    ("wait", 1),
+    ("wait", 2),
+    ("wait", 3),
+    ("wait", 6),
+    ("whoa", 2),
+    ("whoa", 4),
+    ("whoa", 6),
+    ("whoa", 7),
+]
+
+UNSEEN11_RESUMES = [
+    ("false alarm, carry on", 3),
+    ("okay, you're clear, go ahead", 6),
+    ("continue, it's safe now", 0),
+    ("all good, keep going", 5),
+    ("go on then", 2),
+    ("the sheep have moved, you can carry on", 1),
+]
+
+UNSEEN11_CONFIRMS = [
+    "yes",
+    "yeah",
+    "yes, spot on",
+    "aye, yes",
+    "yep, that one",
+    "yes, that's what I want",
+    "sure",
+    "yes, please do",
+]
+
+UNSEEN11_AMENDMENTS = [
+    # speed (10)
+    ("Knock it back a little, it's bumpy here.", {"kind": "speed", "speed_max": 2.9}),
+    ("Easy does it, slower over these ruts.", {"kind": "speed", "speed_max": 2.9}),
+    ("We're in no rush, drop the pace a bit.", {"kind": "speed", "speed_max": 2.9}),
+    (
+        "You're lagging behind us, go a little faster.",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    (
+        "Give it a bit more speed, the ground is firm here.",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    ("Halve your speed for the next stretch.", {"kind": "speed", "speed": 1.5}),
+    (
+        "Let's do one metre a second while we're near the beehives.",
+        {"kind": "speed", "speed": 1.0},
+    ),
+    (
+        "Can you manage three and a half metres per second here?",
+        {"kind": "speed", "speed": 3.5},
+    ),
+    ("Dead slow past the nesting birds, please.", {"kind": "speed", "speed_max": 1.5}),
+    ("Two metres a second would be better on this slope.", {"kind": "speed", "speed": 2.0}),
+    # terrain (7)
+    ("Pop over onto the dirt road, it's smoother.", {"kind": "terrain", "terrain": "dirt road"}),
+    (
+        "I'd like you on the gravel road for this part.",
+        {"kind": "terrain", "terrain": "gravel road"},
+    ),
+    ("Head onto the grass, the track is flooded.", {"kind": "terrain", "terrain": "grass"}),
+    (
+        "The sandy road will be better, take that one.",
+        {"kind": "terrain", "terrain": "sandy road"},
+    ),
+    ("Whatever you do, don't drive into the water.", {"kind": "terrain", "avoid": "water"}),
+    ("Skirt around the mud, it's really deep.", {"kind": "terrain", "avoid": "mud"}),
+    (
+        "Don't cut through the tall grass, there's a ditch in there.",
+        {"kind": "terrain", "avoid": "tall grass"},
+    ),
+    # landmark (6)
+    (
+        "Stop beside the orange cone, that's our sample point.",
+        {"kind": "landmark", "stop_at": "orange cone"},
+    ),
+    ("End the run at the wooden shed.", {"kind": "landmark", "stop_at": "wooden shed"}),
+    (
+        "Pull up at the scarecrow and we'll catch up with you.",
+        {"kind": "landmark", "stop_at": "scarecrow"},
+    ),
+    (
+        "Go left at the fork and follow the dirt road.",
+        {"kind": "landmark", "at": "fork", "then_terrain": "dirt road", "turn": "left"},
+    ),
+    (
+        "After you cross the bridge, get on the gravel road.",
+        {"kind": "landmark", "at": "bridge", "then_terrain": "gravel road"},
+    ),
+    (
+        "Take a right at the pump house onto the concrete path.",
+        {"kind": "landmark", "at": "pump house", "then_terrain": "concrete path", "turn": "right"},
+    ),
+    # whole new instruction (4)
+    (
+        "Let's redo this: follow the gravel road slowly to the green tractor.",
+        {"kind": "instruction", "terrain": "gravel road", "stop_at": "green tractor", "speed": 1.5},
+    ),
+    (
+        "Totally new route, take the grass as far as the old windmill.",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "old windmill"},
+    ),
+    (
+        "Okay, instead of all that, drive the dirt road at two metres a second up to the big rock.",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "big rock", "speed": 2.0},
+    ),
+    (
+        "Throw out the old plan. Concrete path, all the way to the blue tent.",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "blue tent"},
+    ),
+    # cancel (2)
+    ("No, reverse that, I misspoke.", {"kind": "cancel"}),
+    ("Let's keep the plan we had before that.", {"kind": "cancel"}),
+    # not an instruction (1)
+    ("Can someone note that the soil temperature is fourteen degrees?", {"kind": "rejected"}),
+]
+
+UNSEEN11_CHATTER = [
+    "Scott reckons the rain will clear by lunch.",
+    "Did anyone bring the sun cream? My neck is burning.",
+    "These pebbles look like basalt, don't they?",
+    "The readings here are much drier than last Tuesday's.",
+    "Wyatt is bringing the second drone after lunch.",
+    "Let's have lunch under that big oak once this plot is done.",
+    "Wow, look at the size of that crow on the fence.",
+    "My phone signal keeps dropping out here.",
+    "Gary, on the next plot can you take the soil cores?",
+    "Remind me to email the farmer about the broken fence.",
 ]
