@@ -267,6 +267,7 @@ class PlanEditor:
         legs[self.leg_index] = self.leg.model_copy(update=update)
         where = " or ".join(terrain) if terrain else "any terrain"
         avoiding = f", avoiding {' and '.join(avoid)}" if avoid else ""
+        unclear = bool(said_leg.terrain) and not grammar.SURFACE_VERB.search(said)
         return self._apply(
             text,
             "terrain",
@@ -274,6 +275,7 @@ class PlanEditor:
             self.leg_index,
             direction,
             f"Now on {where}{avoiding}.",
+            ask_why="no verb in it takes that surface" if unclear else None,
         )
 
     def _landmark(self, text: str, said: str, heard: Plan) -> Amendment:
@@ -353,12 +355,21 @@ class PlanEditor:
 
     # -- helpers -----------------------------------------------------------------------------
     def _apply(
-        self, text: str, kind: str, plan: Plan, index: int, direction: str | None, readback: str
+        self,
+        text: str,
+        kind: str,
+        plan: Plan,
+        index: int,
+        direction: str | None,
+        readback: str,
+        ask_why: str | None = None,
     ) -> Amendment:
+        """Apply ``plan`` if it passes the checks; a bolder one, or one with ``ask_why``, is
+        asked back first."""
         problem = check_amendment(self.plan, plan, index, direction, self.parser.config.max_speed)
         if problem is not None:
             return self._reject(text, kind, problem)
-        why = bolder(self.plan, plan, self.leg_index)
+        why = bolder(self.plan, plan, self.leg_index) or ask_why
         if why is not None:
             return self._ask(text, kind, plan, index, readback, why)
         self.history.append((self.plan, self.leg_index))

@@ -38,6 +38,7 @@ __all__ = [
     "STOP_AT",
     "STOP_PLACE",
     "STOP_WORDS",
+    "SURFACE_VERB",
     "known_terrain",
     "only",
     "rewrite",
@@ -135,6 +136,14 @@ _ON_THIS_STRETCH = re.compile(
     r"\s+(?:on|along|for|over|through)\s+this\s+(?:stretch|bit|part|section|leg|patch)\b"
 )
 """"go slower on this stretch": the current leg, which an amendment changes anyway."""
+SURFACE_VERB = re.compile(
+    r"\b(?:take|taking|follow|use|stick|keep|stay|switch|change|move|get|go|drive|head|prefer|"
+    r"choose|pick|try|ride|cross|turn|steer|join|hop|jump|bear|veer|swing|enter|travel|roll|"
+    r"cruise|continue|proceed|remain|return|make|aim|back|rather)\b"
+)
+"""A verb that takes a surface ("take the gravel road", "stick to the grass"). A new surface
+heard without one ("can you build up the mud", Whisper's reading of "keep out of the mud") is
+asked back, not applied."""
 _NUMBER_WORDS = r"(?:\d+(?:\.\d+)?|one|two|three|four|five|half|and|a|point|\s)+"
 _TOO_MUCH_TRY = re.compile(
     r"^.*?\btoo\s+(?:much|fast|quick)\b[\s,]*(?:so\s+)?(?:try|make\s+it|do|go)\s+"

@@ -434,3 +434,19 @@ def test_a_turn_said_as_a_verb_after_the_place_is_the_turn():
     amendment = editor.amend("hey, at the fork turn left onto the gravel road")
     assert amendment.applied and editor.plan.legs[0].until == "fork"
     assert editor.plan.legs[1].turn == "left" and editor.plan.legs[1].terrain == ["gravel road"]
+
+
+@pytest.mark.parametrize(
+    "heard", ["Can you build up the mud, please?", "Set the steep tattoo meets on the sand."]
+)
+def test_a_new_surface_heard_without_a_verb_that_takes_it_is_asked_back(heard):
+    # Whisper's readings of "keep out of the mud" (unseen9) and "set the speed to two metres a
+    # second" (unseen10): applied as they were, the car went onto what it was told to avoid.
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    before = editor.plan
+    asked = editor.amend(heard)
+    assert not asked.applied and asked.proposal is not None
+    assert asked.reason == "no verb in it takes that surface"
+    assert not editor.amend("no").applied
+    assert editor.plan == before
+    assert editor.amend("take the gravel road").applied
