@@ -27,10 +27,12 @@ from adverbnav.errors import DependencyNotInstalled
 
 __all__ = ["DEFAULT_KEYWORDS", "KeywordSettings", "KeywordSpotter", "pause_hiss"]
 
-DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-12, "whoa": 1e-12}
+DEFAULT_KEYWORDS: dict[str, float] = {"stop": 1e-35, "halt": 1e-25, "wait": 1e-28, "whoa": 1e-12}
 """Safety words and their keyphrase thresholds (lower fires more readily). "whoa" at 1e-12
 finds the softly spoken ones; it then also fires first on words that begin like it
-("whoever"), which its longer pause keeps from braking."""
+("whoever"), which its longer pause keeps from braking. "wait" at 1e-28 (1e-12 before the
+verifier) finds the "wait"s of fast and clipped voices and many other stop words first; the
+verifier drops most of the other words it then fires on."""
 
 
 @dataclass(frozen=True)
