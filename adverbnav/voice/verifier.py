@@ -23,10 +23,10 @@ from pathlib import Path
 import numpy as np
 
 from adverbnav.errors import ConfigError
+from adverbnav.language.speech import SAMPLE_RATE
 
 __all__ = ["CLASSES", "StopVerifier", "features", "load_verifier"]
 
-SAMPLE_RATE = 16_000
 CLASSES = ("stop", "halt", "wait", "whoa", "other")
 """What the verifier tells apart: the safety words and everything else."""
 N_MELS = 40
