@@ -262,11 +262,16 @@ def _say(text: str, voice: str, wpm: int = 175, pitch: int = 50) -> np.ndarray:
     return resample_poly(samples, RATE // g, rate // g).astype(np.float32)
 
 
-def _trim(samples: np.ndarray) -> tuple[np.ndarray, float]:
-    """Cut to 0.1 s before and 0.15 s after the speech; return the clip and where speech ends."""
+def speech_bounds(samples: np.ndarray) -> tuple[int, int]:
+    """The first and last sample louder (10 ms envelope) than 2 % of the loudest."""
     env = np.convolve(np.abs(samples), np.ones(160) / 160, mode="same")
     loud = np.flatnonzero(env > 0.02 * env.max())
-    first, last = int(loud[0]), int(loud[-1])
+    return int(loud[0]), int(loud[-1])
+
+
+def _trim(samples: np.ndarray) -> tuple[np.ndarray, float]:
+    """Cut to 0.1 s before and 0.15 s after the speech; return the clip and where speech ends."""
+    first, last = speech_bounds(samples)
     start = max(first - int(0.1 * RATE), 0)
     clip = samples[start : last + int(0.15 * RATE)]
     clip = 0.7 * clip / float(np.max(np.abs(clip)))

@@ -29,7 +29,7 @@ import make_voice_audio as audio  # noqa: E402
 import voice_held_out as held  # noqa: E402
 
 from adverbnav.voice.noise import car_noise, mix_at_snr, pink_noise  # noqa: E402
-from adverbnav.voice.verifier import CLASSES, WEIGHTS, features  # noqa: E402
+from adverbnav.voice.verifier import CLASSES, WEIGHTS, StopVerifier, features  # noqa: E402
 
 RATE = audio.RATE
 KEYWORDS = {"stop": "S T AA P", "halt": "HH AO L T", "wait": "W EY T", "whoa": "W OW"}
@@ -121,15 +121,9 @@ def _positive_texts(rng: np.random.Generator, each: int) -> list[tuple[str, str]
     return out
 
 
-def _speech_bounds(samples: np.ndarray) -> tuple[int, int]:
-    env = np.convolve(np.abs(samples), np.ones(160) / 160, mode="same")
-    loud = np.flatnonzero(env > 0.02 * env.max())
-    return int(loud[0]), int(loud[-1])
-
-
 def _heard(samples: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """The word as the listener hands it over: noise, level, jittered cut points."""
-    first, last = _speech_bounds(samples)
+    first, last = audio.speech_bounds(samples)
     pad = np.zeros(int(0.3 * RATE), np.float32)
     padded = np.concatenate([pad, samples, pad])
     first, last = first + pad.size, last + pad.size
@@ -228,10 +222,8 @@ def main() -> None:
     x, y = _dataset(train_texts, train_voices, rng, repeats=2)
     xv, yv = _dataset(test_texts, kept_back, rng, repeats=1)
     weights = _train(x, y, args.seed, args.epochs, args.hidden)
-    hidden = np.maximum(
-        (xv - weights["mean"]) / weights["scale"] @ weights["w1"] + weights["b1"], 0
-    )
-    predicted = np.argmax(hidden @ weights["w2"] + weights["b2"], axis=1)
+    one = StopVerifier(**{k: v[None] for k, v in weights.items()})
+    predicted = np.argmax(one.classify(xv), axis=1)
     print("| class | held-out clips | right |")
     print("|---|---|---|")
     for k, name in enumerate(CLASSES):

@@ -85,13 +85,17 @@ class StopVerifier:
     w2: np.ndarray
     b2: np.ndarray
 
+    def classify(self, x: np.ndarray) -> np.ndarray:
+        """The probability of each of ``CLASSES`` for each row of ``features`` in ``x``."""
+        z = (np.asarray(x)[None, :, :] - self.mean[:, None, :]) / self.scale[:, None, :]
+        hidden = np.maximum(np.einsum("mni,mih->mnh", z, self.w1) + self.b1[:, None, :], 0.0)
+        logits = np.einsum("mnh,mhc->mnc", hidden, self.w2) + self.b2[:, None, :]
+        p = np.exp(logits - logits.max(axis=2, keepdims=True))
+        return (p / p.sum(axis=2, keepdims=True)).mean(axis=0)
+
     def probabilities(self, word: np.ndarray) -> np.ndarray:
         """The probability of each of ``CLASSES`` for the ``word`` audio."""
-        x = (features(word)[None, :] - self.mean) / self.scale
-        hidden = np.maximum(np.einsum("mi,mih->mh", x, self.w1) + self.b1, 0.0)
-        logits = np.einsum("mh,mhc->mc", hidden, self.w2) + self.b2
-        p = np.exp(logits - logits.max(axis=1, keepdims=True))
-        return (p / p.sum(axis=1, keepdims=True)).mean(axis=0)
+        return self.classify(features(word)[None, :])[0]
 
     def other_probability(self, word: np.ndarray) -> float:
         """How sure the verifier is that ``word`` is no safety word at all."""
