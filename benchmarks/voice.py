@@ -21,9 +21,9 @@ engine and wind noise beneath, clips placed at known times. Parts:
 The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
 result time on the stop clips is printed beside the keyword latency.
 
-``--set unseen``, ``unseen2`` ... ``unseen11`` run the same parts on the clips of
-``tests/data/voice/unseen/`` ... ``unseen11/`` (other voices, rates, pitches, chatter and
-amendments; unseen11 is the held-out one).
+``--set unseen``, ``unseen2`` ... ``unseen12`` run the same parts on the clips of
+``tests/data/voice/unseen/`` ... ``unseen12/`` (other voices, rates, pitches, chatter and
+amendments; unseen12 is the held-out one).
 
     python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
     python benchmarks/voice.py --set unseen    # the held-out set
@@ -66,6 +66,7 @@ SETS = {"main": VOICE_DATA} | {
         "unseen9",
         "unseen10",
         "unseen11",
+        "unseen12",
     )
 }
 SUBSTEP = PlantConfig().substep_s

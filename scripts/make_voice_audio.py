@@ -48,6 +48,8 @@ same way (chatter: altimeter, "Harry, on", weigh, Stott, whoops, and five lines 
 ``--set unseen11`` writes a twelfth held-out set to ``tests/data/voice/unseen11/`` (FLAC), the
 same way (chatter: five lines with words that merely sound near a safety or resume word,
 and five lines of plain talk).
+``--set unseen12`` writes a thirteenth held-out set to ``tests/data/voice/unseen12/`` (FLAC),
+the same way, in 8 voice/variant pairs that the stop-word verifier kept back from training.
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -64,6 +66,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen9  # the ninth held-out set
     python scripts/make_voice_audio.py --set unseen10  # the tenth held-out set
     python scripts/make_voice_audio.py --set unseen11  # the eleventh held-out set
+    python scripts/make_voice_audio.py --set unseen12  # the twelfth held-out set
 """
 
 from __future__ import annotations
@@ -387,6 +390,7 @@ HELD_OUT = {
     "unseen9": ((5, 7), (3, 2)),
     "unseen10": ((7, 1), (5, 3)),
     "unseen11": ((3, 1), (7, 5)),
+    "unseen12": ((5, 5), (7, 3)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen11.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen12.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -1184,4 +1184,153 @@ UNSEEN11_CHATTER = [
     "My phone signal keeps dropping out here.",
     "Gary, on the next plot can you take the soil cores?",
     "Remind me to email the farmer about the broken fence.",
+]
+
+
+# unseen12: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+# Its voices are voice/variant pairs that both members of the shipped stop-word verifier
+# (train_stop_verifier.py --seed 0 and --seed 1) kept back from training, one per base.
+UNSEEN12_VOICES = (
+    ("en-us+Marco", 177, 51),
+    ("en-gb-x-rp+belinda", 164, 59),
+    ("en-029+gustave", 144, 47),
+    ("en-gb-scotland+RicishayMax3", 186, 40),
+    ("en-us-nyc+zac", 159, 63),
+    ("en-gb-x-gbclan+robert", 171, 34),
+    ("en-gb-x-gbcwmd+sandro", 152, 55),
+    ("en+Tweaky", 191, 44),
+)
+
+UNSEEN12_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 1),
+    ("halt", 2),
+    ("halt", 3),
+    ("halt", 6),
+    ("wait", 0),
+    ("wait", 4),
+    ("wait", 5),
+    ("wait", 7),
+    ("whoa", 0),
+    ("whoa", 1),
+    ("whoa", 3),
+    ("whoa", 5),
+]
+
+UNSEEN12_RESUMES = [
+    ("go", 7),
+    ("carry on please", 4),
+    ("continue", 1),
+    ("keep going", 6),
+    ("off you go then", 3),
+    ("all clear, go ahead", 0),
+]
+
+UNSEEN12_CONFIRMS = [
+    "yes",
+    "yeah",
+    "yep",
+    "yes please",
+    "that's right",
+    "correct",
+    "aye, that's it",
+    "yes, exactly",
+]
+
+UNSEEN12_AMENDMENTS = [
+    # speed (10)
+    ("Slow down a bit, would you?", {"kind": "speed", "speed_max": 2.9}),
+    ("Um, could you do one point eight metres a second?", {"kind": "speed", "speed": 1.8}),
+    ("Hey, drop it to half speed.", {"kind": "speed", "speed": 1.5}),
+    ("Okay, two and a half metres a second please.", {"kind": "speed", "speed": 2.5}),
+    ("Can you just crawl along for now, very slowly.", {"kind": "speed", "speed_max": 1.5}),
+    ("Speed up a little bit, you're fine.", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("Take it down to 2 m per s, please.", {"kind": "speed", "speed": 2.0}),
+    ("Ease off, you're going a wee bit too fast there.", {"kind": "speed", "speed_max": 2.9}),
+    ("Right, make it three and a half metres per second.", {"kind": "speed", "speed": 3.5}),
+    (
+        "Go a bit faster, man, we haven't got all day.",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    # terrain (7)
+    ("Stay on the grass where you can.", {"kind": "terrain", "terrain": "grass"}),
+    ("Hey, keep off the mud, yeah?", {"kind": "terrain", "avoid": "mud"}),
+    (
+        "Avoid the tall grass, there could be rocks hiding in it.",
+        {"kind": "terrain", "avoid": "tall grass"},
+    ),
+    (
+        "I'd rather you took the dirt road if there's one.",
+        {"kind": "terrain", "terrain": "dirt road"},
+    ),
+    ("Okay, stay out of the water, please.", {"kind": "terrain", "avoid": "water"}),
+    ("Stick to the concrete path where possible.", {"kind": "terrain", "terrain": "concrete path"}),
+    (
+        "Um, don't drive on the sandy road, you'll get stuck.",
+        {"kind": "terrain", "avoid": "sandy road"},
+    ),
+    # landmark (6)
+    (
+        "Pull up at the water tower, that's far enough.",
+        {"kind": "landmark", "stop_at": "water tower"},
+    ),
+    (
+        "When you reach the red barn, turn left onto the gravel road.",
+        {"kind": "landmark", "at": "red barn", "then_terrain": "gravel road", "turn": "left"},
+    ),
+    (
+        "Okay, at the wooden bridge, switch to the dirt road.",
+        {"kind": "landmark", "at": "wooden bridge", "then_terrain": "dirt road"},
+    ),
+    ("Um, you can stop at the orange cone.", {"kind": "landmark", "stop_at": "orange cone"}),
+    (
+        "When you get to the green shed, go right onto the concrete path.",
+        {"kind": "landmark", "at": "green shed", "then_terrain": "concrete path", "turn": "right"},
+    ),
+    (
+        "Hey, park up next to the yellow digger, would you?",
+        {"kind": "landmark", "stop_at": "yellow digger"},
+    ),
+    # whole new instruction (4)
+    (
+        "New plan: take the dirt road and stop at the stop sign.",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "stop sign"},
+    ),
+    (
+        "Change of plan, drive slowly on the grass until you reach the red barn, then stop.",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "red barn", "speed": 1.5},
+    ),
+    (
+        "Forget that, follow the concrete path at two metres per second and stop by the green shed.",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "green shed", "speed": 2.0},
+    ),
+    (
+        "Okay, new plan, stick to the sandy road till you see the blue tent and pull up there.",
+        {"kind": "instruction", "terrain": "sandy road", "stop_at": "blue tent"},
+    ),
+    # cancel (2)
+    ("Actually, ignore what I just told you.", {"kind": "cancel"}),
+    ("No no, put it back how it was before.", {"kind": "cancel"}),
+    # not an instruction (1)
+    ("Did anyone remember to bring the flask?", {"kind": "rejected"}),
+]
+
+UNSEEN12_CHATTER = [
+    "Stuff it in the boot and we'll sort it out later.",
+    "Hate to say it, but we're running late for the bus.",
+    "Holly reckons the picnic starts at noon, by the way.",
+    "Stephanie, did you bring the sandwiches or did Mark?",
+    "Top of the morning to you, lovely day for it.",
+    "Hallways in that old house were always freezing in winter.",
+    "Wet socks again, honestly, I should have worn my wellies.",
+    "Woken up early by the neighbours' dog again this morning.",
+    "Halfway there now, so the kids can have a snack soon.",
+    "I told her, way too much sugar in this tea, love.",
 ]
