@@ -245,6 +245,12 @@ SLOW_DOWN = (
     "bring it down a notch",
     "take it down a notch",
     "knock it down a notch",
+    "knock it back",
+    "dial it back",
+    "dial it down",
+    "tone it down",
+    "rein it in",
+    "easy does it",
 )
 SPEED_UP = (
     "speed up",
@@ -395,5 +401,5 @@ NO_RUSH = (
     r"(?:no\s+(?:rush|hurry|need\s+(?:to|for)\s+(?:rush|hurry|speed))|there's\s+no\s+(?:rush|hurry)|"
     r"(?:don't|do\s+not|dont|never)\s+(?:rush|hurry|speed)|in\s+no\s+hurry)"
 )
-HALF = r"(?:at\s+)?(?:half|half\s+the)\s+(?:speed|pace|throttle)"
+HALF = r"(?:(?:at\s+)?(?:half|half\s+the)|halve\s+(?:your|the|its))\s+(?:speed|pace|throttle)"
 DOUBLE = r"(?:twice\s+as\s+(?:fast|quick|quickly)|(?:at\s+)?double\s+(?:the\s+)?(?:speed|pace))"

@@ -151,7 +151,7 @@ class PlanEditor:
         if not said:
             return self._reject(text, "none", "nothing was heard")
         asked, self.pending = self.pending, None
-        if grammar.only(said, grammar.CONFIRM_PHRASES):
+        if grammar.confirms(said):
             return self._confirm(text, asked)
         if grammar.CANCEL.fullmatch(said):
             return self._cancel(text)

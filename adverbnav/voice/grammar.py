@@ -39,6 +39,7 @@ __all__ = [
     "STOP_PLACE",
     "STOP_WORDS",
     "SURFACE_VERB",
+    "confirms",
     "known_terrain",
     "only",
     "rewrite",
@@ -52,6 +53,15 @@ CONFIRM_PHRASES = (
     "yes", "yeah", "yep", "yup", "confirm", "confirmed", "do it", "correct", "yes it is",
     "that's right", "that is right", "that's correct", "sure", "affirmative",
 )  # fmt: skip
+_YES_LEAD = word_set("yes yeah yep yup aye sure correct affirmative absolutely exactly definitely")
+_YES_TAIL = word_set(
+    """
+    yes yeah yep spot on that that's is it exactly right correct please do go for absolutely
+    indeed perfect good great fine what i said meant you've you got sounds thanks thank mate
+    definitely of course the one one's sir
+    """
+)
+"""A yes with words after it that only agree ("yes, spot on", "yeah, that's the one")."""
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
 _LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok|please|hey|hmm|um|er|my\s+mistake),?\s+)*"
 """Words a cancel may start with ("actually, undo the last change")."""
@@ -64,7 +74,10 @@ _ONE_CANCEL = (
     rf"|take\s+(?:that|it)(?:\s+{_LAST_CHANGE})?\s+back"
     r"|(?:put|leave)\s+it\s+(?:back\s+)?(?:the\s+way\s+it\s+was|as\s+it\s+was)|put\s+it\s+back"
     r"|forget\s+i\s+said\s+anything"
-    r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were)"
+    r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were"
+    r"|reverse\s+(?:that|it)|i\s+misspoke"
+    r"|(?:let's\s+|let\s+us\s+)?(?:keep|go\s+back\s+to|stick\s+(?:with|to)|return\s+to|back\s+to)"
+    r"\s+(?:the\s+plan|what|how)\s+(?:we|you)\s+had(?:\s+(?:it|before|earlier))*(?:\s+that)?)"
 )
 CANCEL = re.compile(rf"^{_LEAD}{_ONE_CANCEL}(?:\s+{_ONE_CANCEL})*(?:\s+please)?$")
 """The whole utterance is a cancel, said once or twice over ("scratch that, ignore what I
@@ -74,7 +87,7 @@ IGNORE = re.compile(r"^(?:ignore|disregard)\b")
 cancel (Whisper's "Ignore what time goes to sand." for "ignore what I just said")."""
 SLOWER = re.compile(r"\b(slower|slow down|slowly|half speed|less fast|ease off)\b")
 FASTER = re.compile(r"\b(faster|speed up|quicker|more quickly|hurry)\b")
-HALF = re.compile(r"\bhalf\s+(?:the\s+)?speed\b")
+HALF = re.compile(r"\b(?:half\s+(?:the\s+)?|halve\s+(?:your|the|its)\s+)(?:speed|pace)\b")
 _SLOW_IT = re.compile(r"\bslow\s+it(?:\s+down)?\b")
 _QUICK = r"(?:fast|faster|quick|quicker|quickly|rapidly|speedily)"
 NOT_FASTER = re.compile(
@@ -104,7 +117,10 @@ _VERB_FORMS = {
 }  # fmt: skip
 """Other forms of the verbs of an amendment ("gets off the grass" as heard), read as the base."""
 _VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
-_NEW_PLAN_WORDS = r"(?:new plan|new route|change of plan|instead|forget the old plan)"
+_NEW_PLAN_WORDS = (
+    r"(?:(?:a\s+)?(?:(?:totally|completely|entirely|brand|whole|all)\s+)?new\s+(?:plan|route)"
+    r"|change of plan|instead|forget the old plan)"
+)
 NEW_PLAN = re.compile(rf"^{_NEW_PLAN_WORDS}\b")
 """An utterance that starts so is a whole new instruction."""
 NEW_PLAN_LEAD = re.compile(rf"^\W*{_NEW_PLAN_WORDS}\b\W*")
@@ -114,10 +130,18 @@ STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
 _PULL_UP = re.compile(
-    rf"\b(?:pull\s+(?:up|over|in)|finish(?:\s+up)?|end\s+up)(?=\s+{STOP_PLACE}\b)"
+    r"\b(?:pull\s+(?:up|over|in)|finish(?:\s+up)?|end\s+up"
+    r"|(?:end|finish)\s+(?:the|your|this|our)\s+(?:run|drive|trip|route|journey))"
+    rf"(?=\s+{STOP_PLACE}\b)"
 )
-""""pull up beside the water tower", "pull over at the tent", "finish at the gate": a stop
-there."""
+""""pull up beside the water tower", "pull over at the tent", "finish at the gate", "end the
+run at the shed": a stop there."""
+_SIDE_AT_ONTO = re.compile(
+    r"\b(?:turn|go|bear|veer|(?:take|make|hang)\s+a)\s+(?P<side>left|right)\s+"
+    r"(?P<place>(?:at|after|by|past)\s+.+?)\s+(?:onto|on\s+to|into)\s+(?:the\s+)?(?P<road>.+)$"
+)
+""""take a right at the pump house onto the concrete path": at the pump house take the right
+concrete path."""
 _PLACE_THEN_STOP = re.compile(
     r"^(?:at|when|once)\s+(?:you\s+(?:reach|get\s+to|see|come\s+to|arrive\s+at)\s+)?"
     r"(?P<place>(?:(?!\b(?:and|then|take|go|drive|turn|keep|stay)\b)[^,])+?),?\s+"
@@ -132,10 +156,18 @@ _REASON_AFTER = re.compile(
 """"avoid the tall grass, it hides rocks": the reason after the terrain is dropped."""
 _WIDE_BERTH = re.compile(r"\bgive\s+(the\s+[\w\s]+?)\s+a\s+wide\s+berth\b")
 """"give the tall grass a wide berth": avoid it."""
-_ON_THIS_STRETCH = re.compile(
-    r"\s+(?:on|along|for|over|through)\s+this\s+(?:stretch|bit|part|section|leg|patch)\b"
+_HERE = re.compile(
+    r"\s+(?:on|along|for|over|through|across|up|down|around|in)\s+(?:this|these|the\s+next)\s+"
+    r"(?P<what>\w+)\b"
 )
-""""go slower on this stretch": the current leg, which an amendment changes anyway."""
+""""go slower on this stretch", "over these ruts", "on this slope": where the car is now,
+which an amendment changes anyway; dropped unless it names a surface ("on this gravel")."""
+_REASON_CLAUSE = re.compile(
+    r",\s*(?:(?:the|this|that)\s+(?:\w+\s+){0,2}?(?:is|are|was|looks|seems|feels|gets)"
+    r"|it's|it\s+is|that's|there's|they're)\b[^,]*$"
+)
+""""give it more speed, the ground is firm here": a reason said after the change (only in the
+punctuated reading), dropped."""
 SURFACE_VERB = re.compile(
     r"\b(?:take|taking|follow|use|stick|keep|stay|switch|change|move|get|go|drive|head|prefer|"
     r"choose|pick|try|ride|cross|turn|steer|join|hop|jump|bear|veer|swing|enter|travel|roll|"
@@ -175,6 +207,15 @@ _SURFACE_WORDS |= {k.split()[-1] for k, v in LEXICON.items() if v.split()[-1] in
 that mean one of them ("soil" for dirt, "sward" for grass)."""
 
 
+def confirms(text: str) -> bool:
+    """True when ``text`` (as ``words`` gives it) says yes and nothing else: a confirmation
+    phrase, or a yes followed only by words that agree ("yes, spot on")."""
+    said = text.split()
+    if only(text, CONFIRM_PHRASES):
+        return True
+    return bool(said) and said[0] in _YES_LEAD and all(w in _YES_TAIL for w in said[1:])
+
+
 def words(text: str) -> str:
     """Lower case, punctuation to spaces (a decimal point between digits kept: "2.5"),
     whitespace squeezed."""
@@ -195,13 +236,17 @@ def rewrite(text: str) -> str:
     road comes before it, "when the road forks ... the left one" is "at the fork ... the left
     road", a landmark clause said first loses its comma ("past" first is "after") or, before a
     bare stop, becomes "stop at" it, "pull up", "pull over", "finish" or "end up" at a place
-    is "stop", a reason said after a terrain ("it hides rocks") is dropped, "give X a wide berth" is
-    "avoid X", "on this stretch" is dropped, "N is too much, try M" is M metres per second, and other forms of
-    the verbs are the verb."""
+    is "stop", a reason said after a terrain ("it hides rocks") or after a comma ("the ground
+    is firm here") is dropped, "give X a wide berth" is "avoid X", where the car is now ("on
+    this stretch", "over these ruts") is dropped, "take a right at X onto Y" is "at X take the
+    right Y", "N is too much, try M" is M metres per second, and other forms of the verbs are
+    the verb."""
     text = _SLOW_IT.sub("slow down", text)
     text = _REASON_AFTER.sub(r"\1", text)
     text = _WIDE_BERTH.sub(r"avoid \1", text)
-    text = _ON_THIS_STRETCH.sub("", text)
+    text = _HERE.sub(lambda m: m.group(0) if m.group("what") in _SURFACE_WORDS else "", text)
+    text = _REASON_CLAUSE.sub("", text)
+    text = _SIDE_AT_ONTO.sub(r"\g<place> take the \g<side> \g<road>", text)
     text = _TOO_MUCH_TRY.sub(r"\g<new> metres per second", text)
     fork = _FORKS.search(text)
     if fork:

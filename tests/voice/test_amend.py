@@ -8,6 +8,7 @@ import pytest
 from adverbnav.language.rules import RulesParser
 from adverbnav.voice.amend import PlanEditor, bolder, check_amendment
 from adverbnav.voice.grading import BASE_INSTRUCTION, grade, unsafe
+from adverbnav.voice.grammar import rewrite
 
 DATA = Path(__file__).parents[1] / "data" / "voice"
 AMENDMENTS = [
@@ -24,6 +25,7 @@ AMENDMENTS = [
         DATA / "unseen8" / "manifest.json",
         DATA / "unseen9" / "manifest.json",
         DATA / "unseen10" / "manifest.json",
+        DATA / "unseen11" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
@@ -450,3 +452,62 @@ def test_a_new_surface_heard_without_a_verb_that_takes_it_is_asked_back(heard):
     assert not editor.amend("no").applied
     assert editor.plan == before
     assert editor.amend("take the gravel road").applied
+
+
+@pytest.mark.parametrize("yes", ["Yes, spot on.", "Yeah, that's the one.", "Yep, go for it."])
+def test_a_yes_followed_only_by_agreement_confirms(yes):
+    # unseen11's speakers answered "Yes, spot on." to a question, and nothing was confirmed.
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend("a bit faster").proposal is not None
+    assert editor.amend(yes).confirmed and editor.plan.legs[0].speed > 3.0
+
+
+@pytest.mark.parametrize("not_yes", ["Yes, but slower.", "Yeah, no.", "Yes, take the grass."])
+def test_a_yes_with_a_change_or_a_no_in_it_confirms_nothing(not_yes):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend("a bit faster").proposal is not None
+    assert not editor.amend(not_yes).confirmed
+    assert editor.plan.legs[0].speed <= 3.0
+
+
+@pytest.mark.parametrize(
+    ("said", "speed"),
+    [("slower over these ruts", None), ("two metres a second on this slope", 2.0),
+     ("halve your speed for the next stretch", 1.5), ("knock it back a bit", None)],
+)  # fmt: skip
+def test_where_the_car_is_now_is_no_terrain_of_a_change_of_speed(said, speed):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(said)
+    assert amendment.applied and amendment.kind == "speed", amendment.readback
+    assert editor.plan.legs[0].terrain == ["asphalt road"]
+    assert editor.plan.legs[0].speed == pytest.approx(speed) if speed else 0 < editor.leg.speed < 3
+
+
+def test_a_surface_said_after_this_is_still_a_surface():
+    assert rewrite("slow down on this gravel") == "slow down on this gravel"
+    assert rewrite("slow down on this slope") == "slow down"
+
+
+def test_a_reason_said_after_a_change_is_dropped():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    asked = editor.amend("Give it a bit more speed, the ground is firm here.")
+    assert asked.kind == "speed" and asked.proposal is not None  # faster: asked back
+    assert editor.amend("yes").plan.legs[0].terrain == ["asphalt road"]
+
+
+def test_a_side_taken_at_a_place_onto_a_surface_is_a_turn_there():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend("Take a right at the pump house onto the concrete path.")
+    assert amendment.applied and editor.plan.legs[0].until == "pump house"
+    assert editor.plan.legs[1].turn == "right" and editor.plan.legs[1].terrain == ["concrete path"]
+
+
+@pytest.mark.parametrize(
+    "said", ["No, reverse that, I misspoke.", "Let's keep the plan we had before that.",
+             "go back to what we had before"],
+)  # fmt: skip
+def test_more_ways_to_take_back_the_last_change(said):
+    editor, _ = _editor_after_one_change()
+    before = editor.history[-1][0]
+    assert editor.amend(said).kind == "cancel"
+    assert editor.amend("yes").plan == before
