@@ -57,11 +57,17 @@ _YES_LEAD = word_set("yes yeah yep yup aye sure correct affirmative absolutely e
 _YES_TAIL = word_set(
     """
     yes yeah yep spot on that that's is it exactly right correct please do go for absolutely
-    indeed perfect good great fine what i said meant you've you got sounds thanks thank mate
-    definitely of course the one one's sir
+    indeed perfect good great fine what i said meant mean want wanted sounds
+    thanks thank mate definitely of course the one one's sir
     """
 )
-"""A yes with words after it that only agree ("yes, spot on", "yeah, that's the one")."""
+_ASSENT = re.compile(r"^(?:(?:oh|uh|um|er|ah|mm|hm|mhm|huh|well|ok|okay|right)\s+)+")
+"""Sounds of assent or hesitation before a yes ("uh huh, exactly", "mm-hm, yes")."""
+_AGREE = re.compile(
+    r"^(?:(?:yes|yeah|yep)\s+)?(?:that's\s+(?:it|the\s+one|what\s+i\s+(?:want|wanted|meant|mean))"
+    r"|do\s+that|that\s+one)$"
+)
+"""A plain agreement, alone or after a yes ("that's the one", "yeah, do that")."""
 _FILLER = r"(?:ok(?:ay)?|now|please|again|robot|and|right|yes|hey|oh)"
 _LEAD = r"(?:(?:no|oh|oops|actually|sorry|wait|okay|ok|please|hey|hmm|um|er|my\s+mistake),?\s+)*"
 """Words a cancel may start with ("actually, undo the last change")."""
@@ -208,12 +214,16 @@ that mean one of them ("soil" for dirt, "sward" for grass)."""
 
 
 def confirms(text: str) -> bool:
-    """True when ``text`` (as ``words`` gives it) says yes and nothing else: a confirmation
-    phrase, or a yes followed only by words that agree ("yes, spot on")."""
+    """True when ``text`` (as ``words`` gives it) says yes and nothing else: after sounds of
+    assent ("uh huh"), a confirmation phrase, a plain agreement ("that's the one"), or a yes
+    followed only by words that agree ("yes, spot on"). A "no" or a "not" is never a yes."""
+    text = _ASSENT.sub("", text)
     said = text.split()
-    if only(text, CONFIRM_PHRASES):
+    if not said or {"no", "not", "nope", "don't", "never", "wrong"} & set(said):
+        return False
+    if only(text, CONFIRM_PHRASES) or _AGREE.match(text):
         return True
-    return bool(said) and said[0] in _YES_LEAD and all(w in _YES_TAIL for w in said[1:])
+    return said[0] in _YES_LEAD and all(w in _YES_TAIL for w in said[1:])
 
 
 def words(text: str) -> str:

@@ -454,7 +454,11 @@ def test_a_new_surface_heard_without_a_verb_that_takes_it_is_asked_back(heard):
     assert editor.amend("take the gravel road").applied
 
 
-@pytest.mark.parametrize("yes", ["Yes, spot on.", "Yeah, that's the one.", "Yep, go for it."])
+@pytest.mark.parametrize(
+    "yes",
+    ["Yes, spot on.", "Yeah, that's the one.", "Yep, go for it.", "Uh huh, exactly.",
+     "That's it.", "Mm-hm, yes.", "Yes, that's what I meant."],
+)  # fmt: skip
 def test_a_yes_followed_only_by_agreement_confirms(yes):
     # unseen11's speakers answered "Yes, spot on." to a question, and nothing was confirmed.
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
@@ -462,7 +466,11 @@ def test_a_yes_followed_only_by_agreement_confirms(yes):
     assert editor.amend(yes).confirmed and editor.plan.legs[0].speed > 3.0
 
 
-@pytest.mark.parametrize("not_yes", ["Yes, but slower.", "Yeah, no.", "Yes, take the grass."])
+@pytest.mark.parametrize(
+    "not_yes",
+    ["Yes, but slower.", "Yeah, no.", "Yes, take the grass.", "Yeah, do not.", "That's not it.",
+     "Not correct.", "Stop, yes.", "Oh."],
+)  # fmt: skip
 def test_a_yes_with_a_change_or_a_no_in_it_confirms_nothing(not_yes):
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     assert editor.amend("a bit faster").proposal is not None
