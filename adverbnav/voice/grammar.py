@@ -189,6 +189,10 @@ _TOO_MUCH_TRY = re.compile(
 )
 """"three metres a second is too much, try two and a half": that number, in metres per
 second."""
+_HALF_HEARD = re.compile(
+    r"\b(?:(?P<two>to|too)(?=,?\s+and\s+(?:a|the)\s+half\b)|and\s+the\s+half)\b"
+)
+"""Whisper's "try to, and a half" (two and a half) and "one and the half" (one and a half)."""
 _PAST_FIRST = re.compile(r"^past\b")
 """"past the big tree, take the sandy road": after it."""
 _FORKS = re.compile(
@@ -249,14 +253,15 @@ def rewrite(text: str) -> str:
     is "stop", a reason said after a terrain ("it hides rocks") or after a comma ("the ground
     is firm here") is dropped, "give X a wide berth" is "avoid X", where the car is now ("on
     this stretch", "over these ruts") is dropped, "take a right at X onto Y" is "at X take the
-    right Y", "N is too much, try M" is M metres per second, and other forms of the verbs are
-    the verb."""
+    right Y", "N is too much, try M" is M metres per second, "to, and a half" and "one and the
+    half" are two and a half and one and a half, and other forms of the verbs are the verb."""
     text = _SLOW_IT.sub("slow down", text)
     text = _REASON_AFTER.sub(r"\1", text)
     text = _WIDE_BERTH.sub(r"avoid \1", text)
     text = _HERE.sub(lambda m: m.group(0) if m.group("what") in _SURFACE_WORDS else "", text)
     text = _REASON_CLAUSE.sub("", text)
     text = _SIDE_AT_ONTO.sub(r"\g<place> take the \g<side> \g<road>", text)
+    text = _HALF_HEARD.sub(lambda m: "two" if m.group("two") else "and a half", text)
     text = _TOO_MUCH_TRY.sub(r"\g<new> metres per second", text)
     fork = _FORKS.search(text)
     if fork:

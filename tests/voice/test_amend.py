@@ -519,3 +519,14 @@ def test_more_ways_to_take_back_the_last_change(said):
     before = editor.history[-1][0]
     assert editor.amend(said).kind == "cancel"
     assert editor.amend("yes").plan == before
+
+
+@pytest.mark.parametrize(
+    ("heard", "speed"),
+    [("Make it to one and the half metres per second.", 1.5),
+     ("Three metres a second is too much, try to, and a half.", 2.5)],
+)  # fmt: skip
+def test_a_half_misheard_by_whisper_is_still_a_half(heard, speed):
+    # Whisper tiny.en's readings of unseen10's "one and a half" and "try two and a half"
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend(heard).applied and editor.leg.speed == pytest.approx(speed)
