@@ -50,6 +50,8 @@ same way (chatter: five lines with words that merely sound near a safety or resu
 and five lines of plain talk).
 ``--set unseen12`` writes a thirteenth held-out set to ``tests/data/voice/unseen12/`` (FLAC),
 the same way, in 8 voice/variant pairs that the stop-word verifier kept back from training.
+``--set unseen13`` writes a fourteenth held-out set to ``tests/data/voice/unseen13/`` (FLAC),
+the same way, in 8 more such pairs (two kept back by both verifier members, six by one).
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -67,6 +69,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen10  # the tenth held-out set
     python scripts/make_voice_audio.py --set unseen11  # the eleventh held-out set
     python scripts/make_voice_audio.py --set unseen12  # the twelfth held-out set
+    python scripts/make_voice_audio.py --set unseen13  # the thirteenth held-out set
 """
 
 from __future__ import annotations
@@ -391,6 +394,7 @@ HELD_OUT = {
     "unseen10": ((7, 1), (5, 3)),
     "unseen11": ((3, 1), (7, 5)),
     "unseen12": ((5, 5), (7, 3)),
+    "unseen13": ((7, 7), (1, 2)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen12.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen13.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -1333,4 +1333,147 @@ UNSEEN12_CHATTER = [
     "Woken up early by the neighbours' dog again this morning.",
     "Halfway there now, so the kids can have a snack soon.",
     "I told her, way too much sugar in this tea, love.",
+]
+
+
+# unseen13: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+# Its voices are voice/variant pairs that the shipped stop-word verifier
+# (train_stop_verifier.py --seed 0 and --seed 1) kept back from training, one per base:
+# en+pablo and en-gb-x-gbclan+edward2 kept back by both members (the other eight pairs both
+# kept back are unseen12's), the Gene, aunty and Annie pairs by seed 0, the david, steph3
+# and boris pairs by seed 1: each member heard three of the eight in training.
+UNSEEN13_VOICES = (
+    ("en+pablo", 162, 57),
+    ("en-us+Gene", 183, 45),
+    ("en-gb-x-rp+david", 148, 61),
+    ("en-029+aunty", 176, 38),
+    ("en-gb-scotland+steph3", 155, 53),
+    ("en-us-nyc+boris", 193, 49),
+    ("en-gb-x-gbclan+edward2", 169, 64),
+    ("en-gb-x-gbcwmd+Annie", 141, 43),
+)
+
+UNSEEN13_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 0),
+    ("halt", 3),
+    ("halt", 5),
+    ("halt", 6),
+    ("wait", 1),
+    ("wait", 2),
+    ("wait", 4),
+    ("wait", 7),
+    ("whoa", 0),
+    ("whoa", 2),
+    ("whoa", 5),
+    ("whoa", 7),
+]
+
+UNSEEN13_RESUMES = [
+    ("go", 5),
+    ("carry on then", 2),
+    ("all clear, keep going", 7),
+    ("you can continue now", 0),
+    ("right, off you go", 6),
+    ("okay, get moving again", 3),
+]
+
+UNSEEN13_CONFIRMS = [
+    "yes",
+    "yeah, that's right",
+    "correct",
+    "yep",
+    "yes please",
+    "aye",
+    "that's it exactly",
+    "absolutely",
+]
+
+UNSEEN13_AMENDMENTS = [
+    # speed (10)
+    ("Um, slow down a little, would you?", {"kind": "speed", "speed_max": 2.9}),
+    ("Hey, make it two metres per second.", {"kind": "speed", "speed": 2.0}),
+    ("Go at half speed for now.", {"kind": "speed", "speed": 1.5}),
+    ("Could you drop to two and a half metres a second, please?", {"kind": "speed", "speed": 2.5}),
+    ("Okay, just crawl along from here.", {"kind": "speed", "speed_max": 1.5}),
+    ("Can you go a wee bit faster, pal?", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("Set your speed to one metre per second.", {"kind": "speed", "speed": 1.0}),
+    ("Easy now, take it slower through this bit.", {"kind": "speed", "speed_max": 2.9}),
+    ("Very slowly please, there's kids about.", {"kind": "speed", "speed_max": 1.5}),
+    ("Alright, three point five m per s from now on.", {"kind": "speed", "speed": 3.5}),
+    # terrain (7)
+    ("Stay on the grass where you can.", {"kind": "terrain", "terrain": "grass"}),
+    ("Keep off the mud, yeah?", {"kind": "terrain", "avoid": "mud"}),
+    (
+        "Hey, I'd rather you took the dirt road instead.",
+        {"kind": "terrain", "terrain": "dirt road"},
+    ),
+    (
+        "Avoid the water, please, I don't want you getting soaked.",
+        {"kind": "terrain", "avoid": "water"},
+    ),
+    ("Um, try to stick to the concrete path.", {"kind": "terrain", "terrain": "concrete path"}),
+    ("Steer clear of the tall grass, it hides rocks.", {"kind": "terrain", "avoid": "tall grass"}),
+    ("Okay, use the sandy road from here on.", {"kind": "terrain", "terrain": "sandy road"}),
+    # landmark (6)
+    ("Pull up at the water tower.", {"kind": "landmark", "stop_at": "water tower"}),
+    (
+        "When you reach the fallen tree, that's where you park.",
+        {"kind": "landmark", "stop_at": "fallen tree"},
+    ),
+    ("Um, end your run at the orange cone.", {"kind": "landmark", "stop_at": "orange cone"}),
+    (
+        "At the big rock, turn left onto the dirt road.",
+        {"kind": "landmark", "at": "big rock", "then_terrain": "dirt road", "turn": "left"},
+    ),
+    (
+        "When you get to the yellow post, hop onto the grass.",
+        {"kind": "landmark", "at": "yellow post", "then_terrain": "grass"},
+    ),
+    (
+        "Hey, at the white van go right onto the sandy road.",
+        {"kind": "landmark", "at": "white van", "then_terrain": "sandy road", "turn": "right"},
+    ),
+    # whole new instruction (4)
+    (
+        "New plan: take the dirt road and pull up at the red barn.",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "red barn"},
+    ),
+    (
+        "Change of plan, go slowly along the concrete path and stop at the green shed.",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "green shed", "speed": 1.5},
+    ),
+    (
+        "Forget that, drive on the grass at two metres per second until the big rock, then park.",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "big rock", "speed": 2.0},
+    ),
+    (
+        "Right, totally new plan, use the gravel road and stop by the water tower.",
+        {"kind": "instruction", "terrain": "gravel road", "stop_at": "water tower"},
+    ),
+    # cancel (2)
+    ("Ignore that last change, please.", {"kind": "cancel"}),
+    ("Hmm, no, put it back the way it was.", {"kind": "cancel"}),
+    # not an instruction (1)
+    ("Did anyone remember to bring the sun cream?", {"kind": "rejected"}),
+]
+
+UNSEEN13_CHATTER = [
+    "Stow the camping chairs in the back before it starts raining.",
+    "Malta was lovely, but the flights cost us an absolute fortune.",
+    "Fault's mine, love, I left the tickets on the kitchen table.",
+    "Wales were robbed in the rugby on Saturday, no question about it.",
+    "Won't be a minute, I'm just phoning my sister back.",
+    "Mate, could you pass me that flask of coffee?",
+    "Flo said the cafe by the bridge does proper homemade scones.",
+    "Swap seats with me, the sun is right in my eyes.",
+    "Hold my coat a second while I tie my laces.",
+    "Wakefield's only forty minutes off if the traffic behaves itself.",
 ]
