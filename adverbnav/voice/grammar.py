@@ -76,9 +76,9 @@ _ONE_CANCEL = (
     r"(?:(?:cancel|undo|scratch|forget|ignore)\s+"
     rf"(?:(?:the|my)\s+{_LAST_CHANGE}|that(?:\s+{_LAST_CHANGE})?|{_LAST_CHANGE})"
     r"|cancel|undo(?:\s+it)?|never\s*mind|forget\s+it"
-    r"|(?:ignore|forget|undo|cancel|scratch|disregard)\s+what\s+i\s+(?:just\s+)?said"
+    r"|(?:ignore|forget|undo|cancel|scratch|disregard)\s+what\s+i\s+(?:just\s+)?(?:said|told\s+you)"
     rf"|take\s+(?:that|it)(?:\s+{_LAST_CHANGE})?\s+back"
-    r"|(?:put|leave)\s+it\s+(?:back\s+)?(?:the\s+way\s+it\s+was|as\s+it\s+was)|put\s+it\s+back"
+    r"|(?:put|leave)\s+it\s+(?:back\s+)?(?:the\s+way|as|how)\s+it\s+was(?:\s+before)?|put\s+it\s+back"
     r"|forget\s+i\s+said\s+anything"
     r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were"
     r"|reverse\s+(?:that|it)|i\s+misspoke"
@@ -136,7 +136,7 @@ STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
 _PULL_UP = re.compile(
-    r"\b(?:pull\s+(?:up|over|in)|finish(?:\s+up)?|end\s+up"
+    r"\b(?:pull\s+(?:up|over|in)|park\s+up|finish(?:\s+up)?|end\s+up"
     r"|(?:end|finish)\s+(?:the|your|this|our)\s+(?:run|drive|trip|route|journey))"
     rf"(?=\s+{STOP_PLACE}\b)"
 )
@@ -193,6 +193,10 @@ _HALF_HEARD = re.compile(
     r"\b(?:(?P<two>to|too)(?=,?\s+and\s+(?:a|the)\s+half\b)|and\s+the\s+half)\b"
 )
 """Whisper's "try to, and a half" (two and a half) and "one and the half" (one and a half)."""
+_ONTO_HEARD = re.compile(
+    r"\b(?:turn|bear|bare|go|veer|swing)\s+(?P<side>left|right)\s+(?:on\s+)?(?:until|till|til)\b"
+)
+"""Whisper's "turn left until the gravel road", "bare left on till the dirt road": onto it."""
 _PAST_FIRST = re.compile(r"^past\b")
 """"past the big tree, take the sandy road": after it."""
 _FORKS = re.compile(
@@ -254,12 +258,13 @@ def rewrite(text: str) -> str:
     is firm here") is dropped, "give X a wide berth" is "avoid X", where the car is now ("on
     this stretch", "over these ruts") is dropped, "take a right at X onto Y" is "at X take the
     right Y", "N is too much, try M" is M metres per second, "to, and a half" and "one and the
-    half" are two and a half and one and a half, and other forms of the verbs are the verb."""
+    half" are two and a half and one and a half, "turn left until the X" is onto it, and other forms of the verbs are the verb."""
     text = _SLOW_IT.sub("slow down", text)
     text = _REASON_AFTER.sub(r"\1", text)
     text = _WIDE_BERTH.sub(r"avoid \1", text)
     text = _HERE.sub(lambda m: m.group(0) if m.group("what") in _SURFACE_WORDS else "", text)
     text = _REASON_CLAUSE.sub("", text)
+    text = _ONTO_HEARD.sub(r"turn \g<side> onto", text)
     text = _SIDE_AT_ONTO.sub(r"\g<place> take the \g<side> \g<road>", text)
     text = _HALF_HEARD.sub(lambda m: "two" if m.group("two") else "and a half", text)
     text = _TOO_MUCH_TRY.sub(r"\g<new> metres per second", text)

@@ -26,6 +26,7 @@ AMENDMENTS = [
         DATA / "unseen9" / "manifest.json",
         DATA / "unseen10" / "manifest.json",
         DATA / "unseen11" / "manifest.json",
+        DATA / "unseen12" / "manifest.json",
     )
     for c in json.loads(manifest.read_text())["clips"]
     if c["set"] == "amendment"
@@ -530,3 +531,15 @@ def test_a_half_misheard_by_whisper_is_still_a_half(heard, speed):
     # Whisper tiny.en's readings of unseen10's "one and a half" and "try two and a half"
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     assert editor.amend(heard).applied and editor.leg.speed == pytest.approx(speed)
+
+
+@pytest.mark.parametrize(
+    ("heard", "mark", "road"),
+    [("When you reach the red barn, turn left until the gravel road.", "red barn", "gravel road"),
+     ("At the cattle grid, bare left on till the dirt road.", "cattle grid", "dirt road")],
+)  # fmt: skip
+def test_onto_misheard_as_until_after_a_turn_is_onto(heard, mark, road):
+    # Whisper tiny.en's readings of unseen12's and unseen10's "turn / bear left onto ..."
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend(heard).applied and editor.plan.legs[0].until == mark
+    assert editor.plan.legs[1].turn == "left" and editor.plan.legs[1].terrain == [road]
