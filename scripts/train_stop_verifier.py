@@ -106,6 +106,30 @@ def _negative_texts(
     )
 
 
+def _prefix_texts(rng: np.random.Generator, n: int) -> list:
+    """``n`` beginnings of talk whose first word begins like a safety word and goes on ("woken
+    up", "way too much", "won't be", "stopping by"): the held-out sets' false stops were such
+    words at the start of a sentence. The safety words' first phones (all of "whoa", the first
+    two of "wait", the first three of "stop" and "halt") begin each; homophones are left out."""
+    words = _dictionary()
+    keyword_phones = [p.split() for p in KEYWORDS.values()]
+    starts = [k[: max(2, len(k) - 1)] for k in keyword_phones]
+    firsts = sorted(
+        word
+        for word, phones in words.items()
+        if (ph := phones.split())
+        and any(len(ph) > len(s) and ph[: len(s)] == s for s in starts)
+        and min(_edits(ph, k) for k in keyword_phones) > 0
+    )
+    after = [w for w in words if 2 <= len(w) <= 8]
+    out = []
+    for first in map(str, rng.choice(firsts, n)):
+        roll = rng.random()
+        tail = rng.choice(after)
+        out.append(first if roll < 0.3 else f"{first}, {tail}" if roll < 0.5 else f"{first} {tail}")
+    return out
+
+
 def _positive_texts(rng: np.random.Generator, each: int) -> list[tuple[str, str]]:
     out = []
     for word in KEYWORDS:
@@ -198,6 +222,8 @@ def main() -> None:
     ap.add_argument("--near", type=int, default=3000, help="words near a safety word")
     ap.add_argument("--other", type=int, default=1500, help="other words")
     ap.add_argument("--pairs", type=int, default=1000, help="two-word beginnings")
+    ap.add_argument("--prefix", type=int, default=0,
+                    help="beginnings of talk whose first word begins like a safety word")  # fmt: skip
     ap.add_argument("--nearest-times", type=int, default=1,
                     help="how often each word a single phone edit away is said")  # fmt: skip
     ap.add_argument("--epochs", type=int, default=40)
@@ -214,6 +240,7 @@ def main() -> None:
         ("other", t)
         for t in _negative_texts(rng, args.near, args.other, args.pairs, args.nearest_times)
     ]
+    texts += [("other", t) for t in _prefix_texts(rng, args.prefix)] if args.prefix else []
     order = rng.permutation(len(texts))
     split = len(texts) // 10
     test_texts = [texts[i] for i in order[:split]]
