@@ -19,7 +19,14 @@ import threading
 from collections.abc import Iterator
 from typing import Any
 
-__all__ = ["ctrl_c_held_back", "process_alive", "spawning", "stop_pool", "worker_init"]
+__all__ = [
+    "ctrl_c_held_back",
+    "ctrl_c_noted",
+    "process_alive",
+    "spawning",
+    "stop_pool",
+    "worker_init",
+]
 
 _PR_SET_PDEATHSIG = 1
 _POLL_S = 0.5
@@ -64,6 +71,31 @@ def ctrl_c_held_back() -> Iterator[None]:
         yield
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+@contextlib.contextmanager
+def ctrl_c_noted() -> Iterator[None]:
+    """Inside, Ctrl-C only notes itself; it is raised as KeyboardInterrupt when the block ends.
+
+    For calls into CasADi: its solvers poll Python for signals and consume a pending
+    KeyboardInterrupt, and its SWIG layer swallows one raised in an argument conversion, so
+    an interrupt raised inside would be lost. Blocking the signal is not enough: with other
+    threads running, one of them takes it and Python still raises it in the main thread.
+    Off the main thread, or under another handler than Python's default, it does nothing."""
+    if (
+        threading.current_thread() is not threading.main_thread()
+        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield
+        return
+    noted: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: noted.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if noted:
+        raise KeyboardInterrupt
 
 
 spawning = ctrl_c_held_back

@@ -12,8 +12,6 @@ warning line saying why.
 from __future__ import annotations
 
 import os
-import signal
-import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -22,6 +20,7 @@ import casadi as ca
 import numpy as np
 
 from adverbnav.control.compile_cache import compile_library, compiler_path, warn_once
+from adverbnav.lifeline import ctrl_c_noted
 
 __all__ = [
     "SolverSlot",
@@ -95,20 +94,8 @@ def solve_uninterrupted(
     turns into a SystemError. So while the call and the conversion run, Ctrl-C only notes
     itself; once they are done the interrupt is raised here.
     """
-    if (
-        threading.current_thread() is not threading.main_thread()
-        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
-    ):
+    with ctrl_c_noted():
         return _solve(function, packed)
-    noted: list[int] = []
-    signal.signal(signal.SIGINT, lambda signum, frame: noted.append(signum))
-    try:
-        result = _solve(function, packed)
-    finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-    if noted:
-        raise KeyboardInterrupt
-    return result
 
 
 class SolverSlot:

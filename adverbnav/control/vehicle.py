@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 
 from adverbnav.control.sx_python import python_function
-from adverbnav.lifeline import ctrl_c_held_back
+from adverbnav.lifeline import ctrl_c_noted
 
 __all__ = ["INPUT_NAMES", "NU", "NX", "STATE_NAMES", "Vehicle", "VehicleParams"]
 
@@ -90,10 +90,11 @@ class Vehicle:
 
     @cached_property
     def step_function(self) -> ca.Function:
-        """CasADi Function F(x, u, theta, dt) -> x_next. Built with Ctrl-C held back: a
-        KeyboardInterrupt raised inside CasADi's argument conversions (its SWIG layer tries
-        them in turn) is swallowed there, and the run would go on as if no Ctrl-C had come."""
-        with ctrl_c_held_back():
+        """CasADi Function F(x, u, theta, dt) -> x_next. Built with Ctrl-C noted, not raised
+        (``ctrl_c_noted``): a KeyboardInterrupt raised inside CasADi's argument conversions (its
+        SWIG layer tries them in turn) is swallowed there, and the run would go on as if no
+        Ctrl-C had come."""
+        with ctrl_c_noted():
             x = ca.SX.sym("x", NX)
             u = ca.SX.sym("u", NU)
             theta = ca.SX.sym("theta")
@@ -109,7 +110,7 @@ class Vehicle:
     @cached_property
     def _step_python(self):
         function = self.step_function
-        with ctrl_c_held_back():  # CasADi calls, as in step_function
+        with ctrl_c_noted():  # CasADi calls, as in step_function
             return python_function(function)
 
     def __getstate__(self) -> dict:
@@ -128,6 +129,6 @@ class Vehicle:
                     return np.array(fast(*args)[0])
                 except (ArithmeticError, ValueError):  # inf into sin/cos/tan: CasADi gives nan
                     pass
-        with ctrl_c_held_back():  # CasADi's conversions of the arguments, as in step_function
+        with ctrl_c_noted():  # CasADi's conversions of the arguments, as in step_function
             result = self.step_function(x, u, theta, dt)
         return np.asarray(result, dtype=float).reshape(NX)

@@ -107,9 +107,10 @@ def run_closed_loop(
     steps = int(math.ceil(limit / config.dt))
     bar = progress_bar(config.progress)
     task = bar.add_task(Path(config.scenario).stem, total=steps)
-    bar.start()
-    voice = _voice(config, plan)
-    try:
+    voice = None
+    try:  # from the bar's start on, a Ctrl-C ends the run with its folder written
+        bar.start()
+        voice = _voice(config, plan)
         for _ in range(steps):
             if oracle:
                 seg.provide_truth(sim.truth.labels, names, GROUPS)

@@ -21,6 +21,7 @@ from typing import Any
 
 from adverbnav.bus.types import TYPESTORE
 from adverbnav.errors import DatasetError
+from adverbnav.lifeline import ctrl_c_noted
 
 __all__ = ["BagMessage", "BagWriter", "read_bag"]
 
@@ -93,7 +94,10 @@ class BagWriter:
     def write(self, topic: str, msg: Any, t: float) -> None:
         """Record ``msg`` (a rosbags message, or a function making one) on ``topic`` at ``t`` s."""
         if self._queue is not None:
-            self._queue.put((topic, msg, t))
+            # A KeyboardInterrupt raised inside put() can leave the queue's lock held, and
+            # close() would then wait for it for ever: Ctrl-C is raised after the put.
+            with ctrl_c_noted():
+                self._queue.put((topic, msg, t))
             return
         self._write(topic, msg() if callable(msg) else msg, t)
 
@@ -123,7 +127,8 @@ class BagWriter:
         if self._file.closed:
             return
         if self._thread is not None:
-            self._queue.put(None)
+            with ctrl_c_noted():
+                self._queue.put(None)
             self._thread.join()
             self._thread = None
         try:
