@@ -5,8 +5,9 @@ out of order (``FreshnessGate``), and on each camera frame steps the navigator w
 samples stamped up to the frame, returning the command as ROS 2 messages plus everything
 worth publishing and recording. The first step waits until a position and a heading are
 known (a robot cannot start from nowhere); a frame whose newest odometry is older than
-``max_age_s`` is not acted on (``held``), its command is zero. The camera model comes from ``CameraInfo`` and
-the mount (height, pitch, offsets) from the settings.
+``max_age_s`` is not acted on (``held``), its command is zero, and it is not taken as seen
+(a lock-step robot sends it again). The camera model comes from ``CameraInfo`` and the
+mount (height, pitch, offsets) from the settings.
 """
 
 from __future__ import annotations
@@ -152,11 +153,14 @@ class Pilot:
         with self._lock:
             if not self.ready or not (self._have_position and self._have_heading):
                 return None
+            if self.gate.admits("camera", t):
+                self.held = None
+                if self.gate.last("odom") < t - self.settings.max_age_s:
+                    # Not acted on (the caller commands zero) and not taken either: a
+                    # lock-step robot sends this frame again, to be stepped once odometry came.
+                    self.held = "odometry silent"
+                    return None
             if not self.gate.accept("camera", t):
-                return None
-            self.held = None
-            if self.gate.last("odom") < t - self.settings.max_age_s:
-                self.held = "odometry silent"  # not acted on: the caller commands zero
                 return None
             now = sorted((m for m in self._pending if m.t <= t + 1e-9), key=lambda m: m.t)
             self._pending = [m for m in self._pending if m.t > t + 1e-9]

@@ -65,11 +65,15 @@ class FreshnessGate:
         """Stamp of the last message accepted on ``stream`` (-inf when none)."""
         return self._last.get(stream, float("-inf"))
 
+    def admits(self, stream: str, stamp: float) -> bool:
+        """Whether :meth:`accept` would take ``stamp`` now (nothing recorded or counted)."""
+        last = self._last.get(stream, float("-inf"))
+        return not (stamp <= last or stamp < self._newest - self.max_age_s)
+
     def accept(self, stream: str, stamp: float) -> bool:
         """True when ``stamp`` (s) is newer than the stream's last and within ``max_age_s`` of
         the newest stamp seen; counts a drop otherwise."""
-        last = self._last.get(stream, float("-inf"))
-        if stamp <= last or stamp < self._newest - self.max_age_s:
+        if not self.admits(stream, stamp):
             self.dropped[stream] = self.dropped.get(stream, 0) + 1
             return False
         self._last[stream] = stamp

@@ -30,6 +30,11 @@ def _adverbnav(*args: str, log: Path) -> subprocess.Popen:
                             stdout=handle, stderr=subprocess.STDOUT)  # fmt: skip
 
 
+def _logs(folder: Path) -> str:
+    """Both processes' output, for a failure's message."""
+    return "\n".join(f"--- {log.name}:\n{log.read_text()}" for log in sorted(folder.glob("*.log")))
+
+
 def _folder(out: Path, prefix: str) -> Path:
     (folder,) = [p for p in out.iterdir() if p.name.startswith(prefix) and p.is_dir()]
     assert not folder.name.endswith(".partial")
@@ -49,9 +54,12 @@ def test_short_road_over_the_bus_reaches_its_goal_and_replays(
                        "--exit-on-silence", "3", "--foxglove", str(port), "--watchdog", "5",
                        log=tmp_path / "drive.log")  # fmt: skip
     try:
-        client = FoxgloveClient(port, timeout_s=120)
-        client.subscribe(["/camera", "/cmd"], timeout_s=120)
-        client.collect({"/camera": 3, "/cmd": 3}, timeout_s=120)
+        try:
+            client = FoxgloveClient(port, timeout_s=120)
+            client.subscribe(["/camera", "/cmd"], timeout_s=120)
+            client.collect({"/camera": 3, "/cmd": 3}, timeout_s=120)
+        except (TimeoutError, OSError) as error:
+            raise AssertionError(f"{error}\n{_logs(tmp_path)}") from error
         client.close()
         assert serve.wait(timeout=900) == 0, (tmp_path / "serve.log").read_text()
         assert drive.wait(timeout=60) == 0, (tmp_path / "drive.log").read_text()
