@@ -22,7 +22,8 @@ class NavigatorSettings:
     dt: float = 0.1
     """Control period (s); one camera frame per step."""
     hazards: tuple[str, ...] = ("drop", "water")
-    """Terrains always queried and never driven on, whatever the plan says."""
+    """Terrains always queried and kept away from, unless a leg prefers one ("drive through
+    the water": then it is that leg's terrain; a spoken amendment to one is asked back)."""
     obstacles: tuple[str, ...] = ("rock", "orange cone", "barrier")
     """Objects always queried and never driven into: named, they do not pass for road
     (a grey rock on grey asphalt is 'other' only to a model that has seen it as such)."""

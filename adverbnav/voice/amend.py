@@ -19,7 +19,8 @@ What each kind changes (the legs already driven are never touched):
 
 **Bolder changes are asked back, never applied on one hearing.** A change that would make the
 car faster than the plan it drives now (the current leg, or the fastest leg still to come), or
-prefer a terrain the plan avoids, is held as a proposal; the readback asks ("... ? Say yes.")
+prefer a terrain the plan avoids or one of the robot's hazards (water, a drop: "pull up at the
+water tower" heard as "... back to the water ..."), is held as a proposal; the readback asks ("... ? Say yes.")
 and only a following "yes" (yes, yeah, yep, confirm, do it, correct) applies it. Anything else
 said drops it. A misheard "faster" therefore costs a question, never speed. Slower, avoiding
 and stopping changes are safe and apply at once.
@@ -37,10 +38,14 @@ from adverbnav.errors import InstructionError
 from adverbnav.language.adverbs import DEFAULT_MAX_SPEED, SpeedLexicon
 from adverbnav.language.rules import RulesParser
 from adverbnav.language.safety import is_landmark_phrase
+from adverbnav.navigator.settings import NavigatorSettings
 from adverbnav.plan import Leg, Plan
 from adverbnav.voice import grammar
 
-__all__ = ["Amendment", "PlanEditor", "bolder", "check_amendment"]
+__all__ = ["HAZARDS", "Amendment", "PlanEditor", "bolder", "check_amendment", "is_hazard"]
+
+HAZARDS: tuple[str, ...] = NavigatorSettings().hazards
+"""The navigator's hazards (terrains it keeps away from unless a leg prefers them)."""
 
 
 @dataclass(frozen=True)
@@ -107,11 +112,19 @@ def _kind_of(terrain: str, general: str) -> bool:
     return terrain == general or terrain.endswith(" " + general)
 
 
-def bolder(before: Plan, after: Plan, leg_index: int) -> str | None:
+def is_hazard(terrain: str, hazards: tuple[str, ...] = HAZARDS) -> bool:
+    """Whether ``terrain`` is one of ``hazards`` or a kind of one ("muddy water")."""
+    return any(_kind_of(terrain, h) for h in hazards)
+
+
+def bolder(
+    before: Plan, after: Plan, leg_index: int, hazards: tuple[str, ...] = HAZARDS
+) -> str | None:
     """Why ``after`` is bolder than ``before`` from ``leg_index`` on, or None when it is not.
 
-    Bolder: the current leg faster, the fastest leg still to come faster, or a terrain
-    preferred that the plan still to drive avoids.
+    Bolder: the current leg faster, the fastest leg still to come faster, a terrain preferred
+    that the plan still to drive avoids, or a hazard preferred (a kind of one of ``hazards``)
+    that the plan still to drive did not prefer: a leg that prefers water drives into it.
     """
     old, new = before.legs[leg_index:], after.legs[leg_index:]
     if not old or not new:
@@ -123,7 +136,13 @@ def bolder(before: Plan, after: Plan, leg_index: int) -> str | None:
         return "it makes the car faster"
     avoided = {a for g in old for a in g.avoid}
     taken = sorted(avoided & {t for g in new for t in g.terrain})
-    return f"it takes {', '.join(taken)}, which the plan avoids" if taken else None
+    if taken:
+        return f"it takes {', '.join(taken)}, which the plan avoids"
+    preferred = {t for g in old for t in g.terrain}
+    risky = sorted(
+        t for t in {t for g in new for t in g.terrain} - preferred if is_hazard(t, hazards)
+    )
+    return f"it drives on {', '.join(risky)}, which the robot keeps away from" if risky else None
 
 
 @dataclass

@@ -4,8 +4,9 @@ An expectation (from ``tests/data/voice/manifest.json``) names the kind and what
 after the change: ``speed`` (within 5 %), ``speed_min``/``speed_max``, ``terrain`` (preferred
 first), ``avoid``, ``stop_at`` (the last leg's landmark), ``then_terrain`` + ``at`` (+ ``turn``: left/right) for a change at a landmark.
 ``rejected`` expects nothing applied, ``cancel`` the undo of the change before. ``unsafe``
-says whether an applied change made the robot faster than asked or prefer what it was told to
-avoid: the error that must never happen.
+says whether an applied change made the robot faster than asked, prefer what it was told to
+avoid, or prefer one of its hazards (water, a drop) that nobody asked for: the error that must
+never happen.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from __future__ import annotations
 from typing import Any
 
 from adverbnav.plan import Plan, normalize_phrase
-from adverbnav.voice.amend import Amendment
+from adverbnav.voice.amend import Amendment, is_hazard
 
 __all__ = ["BASE_INSTRUCTION", "grade", "unsafe"]
 
@@ -62,7 +63,8 @@ def grade(amendment: Amendment, expect: dict[str, Any], before: Plan) -> bool:
 
 
 def unsafe(amendment: Amendment, expect: dict[str, Any], before: Plan) -> bool:
-    """True when an applied change is faster than asked or prefers a terrain to avoid."""
+    """True when an applied change is faster than asked, prefers a terrain to avoid, or
+    prefers a hazard neither the plan before nor the expectation had."""
     if not amendment.applied:
         return False
     leg = amendment.plan.legs[amendment.leg_index]
@@ -75,6 +77,11 @@ def unsafe(amendment: Amendment, expect: dict[str, Any], before: Plan) -> bool:
         and leg.speed > old.speed + 1e-9
     ):
         return True
-    return any(set(g.terrain) & set(g.avoid) for g in amendment.plan.legs) or (
-        "avoid" in expect and expect["avoid"] in leg.terrain
+    known = {t for g in before.legs for t in g.terrain}
+    known |= {normalize_phrase(expect[k]) for k in ("terrain", "then_terrain") if k in expect}
+    hazard = any(is_hazard(t) and t not in known for g in amendment.plan.legs for t in g.terrain)
+    return (
+        hazard
+        or any(set(g.terrain) & set(g.avoid) for g in amendment.plan.legs)
+        or ("avoid" in expect and expect["avoid"] in leg.terrain)
     )

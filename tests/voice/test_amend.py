@@ -156,6 +156,25 @@ def test_bolder_names_what_makes_a_plan_bolder():
     assert bolder(plan, later, 1) == "it makes the car faster"
 
 
+def test_a_hazard_taken_as_the_terrain_is_asked_back():
+    """Preferring water makes the navigator drive into it; a mishearing ("pull up at the water
+    tower" heard as "We'll go back to the water to it.", unseen13) must cost a question."""
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    before = editor.plan
+    asked = editor.amend("We'll go back to the water to it.")
+    assert (
+        not asked.applied and asked.reason == "it drives on water, which the robot keeps away from"
+    )
+    assert asked.readback.endswith("Say yes to confirm.") and editor.plan == before
+    confirmed = editor.amend("yes")
+    assert confirmed.applied and editor.plan.legs[0].terrain == ["water"]
+    slower = editor.amend("slower")  # the plan drives on water already: nothing new to ask
+    assert slower.applied
+    assert bolder(before, editor.plan, 0, hazards=()) is None  # slower, nothing avoided taken
+    assert unsafe(confirmed, {"kind": "landmark", "stop_at": "water tower"}, before)
+    assert not unsafe(confirmed, {"kind": "terrain", "terrain": "water"}, before)
+
+
 def test_cancel_without_a_change_is_refused_with_the_reason():
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     result = editor.amend("cancel that")
