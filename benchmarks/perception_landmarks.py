@@ -33,6 +33,9 @@ def _truth_scores(labels: np.ndarray, queries: list[str]) -> np.ndarray:
 MIN_SCORES = (0.0, 0.55, 0.65, 0.75)
 """Landmark score gates compared side by side (0 = off); the detector's default is one."""
 
+DEBOUNCES = ((4, 6), (5, 7), (6, 8))
+"""Other debounces (k sightings in the last m frames) compared at the default gate."""
+
 
 def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
     """Share of the largest 8-connected blob of ``mask`` (any grid) that ``truly`` covers."""
@@ -67,15 +70,15 @@ def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
     return [*queries, OTHER], queries.index(kind)
 
 
-def _heights(kind: str, variants: list[tuple[float, bool, bool]]) -> list[float | None]:
+def _heights(kind: str, variants: list[tuple]) -> list[float | None]:
     """The typical height each detector variant is told for ``kind`` (None where it is not)."""
     from adverbnav.perception.landmarks import typical_height_m
 
     height = typical_height_m(kind)
-    return [height if with_height else None for _, with_height, _ in variants]
+    return [height if variant[1] else None for variant in variants]
 
 
-def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple[float, bool, bool]]) -> list:
+def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple]) -> list:
     """Per detector variant, the look-alike check bound to this frame (None where it is off).
 
     Every variant sees the same class map and so the same blob: the check runs at most once
@@ -87,7 +90,7 @@ def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple[float, boo
             verdicts.append(lookalikes(image, blob))
         return verdicts[0]
 
-    return [check if with_check else None for _, _, with_check in variants]
+    return [check if variant[2] else None for variant in variants]
 
 
 def landmarks(
@@ -110,8 +113,9 @@ def landmarks(
     that is not told the landmark's typical height (so blobs are placed by their bottom edge
     alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
     default gate without the look-alike check (:class:`~adverbnav.perception.landmarks.
-    LookalikeCheck`, the detector of the previous release); the variants are compared on
-    identical drives, and the headline figures are the detector's defaults.
+    LookalikeCheck`, the detector of the previous release), and one per other debounce in
+    :data:`DEBOUNCES`; the variants are compared on identical drives, and the headline
+    figures are the detector's defaults.
 
     ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
     to check the detector and this benchmark apart from the model. ``query_set``: see
@@ -129,12 +133,16 @@ def landmarks(
 
     default = LandmarkSettings()
     checked = not truth
-    variants = [(g, True, checked) for g in sorted({*MIN_SCORES, default.min_score})]
-    variants.append((default.min_score, False, checked))
+    debounce = (default.k, default.m)
+    variants = [(g, True, checked, *debounce) for g in sorted({*MIN_SCORES, default.min_score})]
+    variants.append((default.min_score, False, checked, *debounce))
     if checked:
-        variants.append((default.min_score, True, False))
-    headline = variants.index((default.min_score, True, checked))
-    settings = [replace(default, min_score=g) for g, _, _ in variants]
+        variants.append((default.min_score, True, False, *debounce))
+    variants += [
+        (default.min_score, True, checked, k, m) for k, m in DEBOUNCES if (k, m) != debounce
+    ]
+    headline = variants.index((default.min_score, True, checked, *debounce))
+    settings = [replace(default, min_score=g, k=k, m=m) for g, _, _, k, m in variants]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
     rng = np.random.default_rng(seed)
@@ -230,13 +238,15 @@ def landmarks(
             frames_driven += 1
     minutes = frames_driven * dt / 60
     table = []
-    for g, (gate, with_height, with_check) in enumerate(variants):
+    for g, (gate, with_height, with_check, k, m) in enumerate(variants):
         pairs = estimates[g]
         table.append(
             {
                 "min_score": gate,
                 "typical_height": with_height,
                 "lookalike_check": with_check,
+                "k": k,
+                "m": m,
                 "recall": float(hits[g] / max(tries, 1)),
                 "fired_beyond_15m": int(fired_far[g]),
                 "true_distance_at_event_median_m": (
@@ -268,13 +278,14 @@ def landmarks(
         "(false = no such landmark within 25 m; phantom = none in the frame at all; "
         "wrong = the blob is mostly something else)"
     )
-    print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'recall':>7s} {'>15 m':>6s} "
+    print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'k of m':>6s} {'recall':>7s} {'>15 m':>6s} "
           f"{'false':>6s} {'/10 min':>8s} {'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
         print(
             f"  {row['min_score']:9.2f} {'yes' if row['typical_height'] else 'no':>6s} "
             f"{'yes' if row['lookalike_check'] else 'no':>6s} "
+            f"{str(row['k']) + '/' + str(row['m']):>6s} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
             f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "
