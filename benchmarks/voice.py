@@ -21,9 +21,9 @@ engine and wind noise beneath, clips placed at known times. Parts:
 The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
 result time on the stop clips is printed beside the keyword latency.
 
-``--set unseen``, ``unseen2`` ... ``unseen13`` run the same parts on the clips of
-``tests/data/voice/unseen/`` ... ``unseen13/`` (other voices, rates, pitches, chatter and
-amendments; unseen13 is the held-out one).
+``--set unseen``, ``unseen2`` ... ``unseen14`` run the same parts on the clips of
+``tests/data/voice/unseen/`` ... ``unseen14/`` (other voices, rates, pitches, chatter and
+amendments; unseen14 is the held-out one).
 
     python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
     python benchmarks/voice.py --set unseen    # the held-out set
@@ -68,6 +68,7 @@ SETS = {"main": VOICE_DATA} | {
         "unseen11",
         "unseen12",
         "unseen13",
+        "unseen14",
     )
 }
 SUBSTEP = PlantConfig().substep_s

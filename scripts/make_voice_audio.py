@@ -52,6 +52,8 @@ and five lines of plain talk).
 the same way, in 8 voice/variant pairs that the stop-word verifier kept back from training.
 ``--set unseen13`` writes a fourteenth held-out set to ``tests/data/voice/unseen13/`` (FLAC),
 the same way, in 8 more such pairs (two kept back by both verifier members, six by one).
+``--set unseen14`` writes a fifteenth held-out set to ``tests/data/voice/unseen14/`` (FLAC),
+the same way, in 8 pairs no set used before (the verifier may have heard them in training).
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -70,6 +72,7 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen11  # the eleventh held-out set
     python scripts/make_voice_audio.py --set unseen12  # the twelfth held-out set
     python scripts/make_voice_audio.py --set unseen13  # the thirteenth held-out set
+    python scripts/make_voice_audio.py --set unseen14  # the fourteenth held-out set
 """
 
 from __future__ import annotations
@@ -395,6 +398,7 @@ HELD_OUT = {
     "unseen11": ((3, 1), (7, 5)),
     "unseen12": ((5, 5), (7, 3)),
     "unseen13": ((7, 7), (1, 2)),
+    "unseen14": ((3, 3), (5, 6)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 

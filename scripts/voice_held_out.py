@@ -1,4 +1,4 @@
-"""The phrases and voices of the held-out voice sets unseen2 ... unseen13.
+"""The phrases and voices of the held-out voice sets unseen2 ... unseen14.
 
 Each set is written before the mechanism it measures is changed, so it holds voice/variant
 pairs, rates and pitches, chatter and amendment phrasings used in none of the sets before it.
@@ -1476,4 +1476,145 @@ UNSEEN13_CHATTER = [
     "Swap seats with me, the sun is right in my eyes.",
     "Hold my coat a second while I tie my laces.",
     "Wakefield's only forty minutes off if the traffic behaves itself.",
+]
+
+
+# unseen14: phrases written blind on 2026-12-24 by a helper who did not see the parser.
+# Its voices are voice/variant pairs no set used before, one per base, drawn at random; every
+# pair that both members of the shipped stop-word verifier kept back from training is used up,
+# so these were in its training (bar the script's own held-back tenth): the stop and
+# false-stop parts measure new words and voices the verifier may have heard.
+UNSEEN14_VOICES = (
+    ("en+Denis", 155, 45),
+    ("en-us+belinda", 196, 50),
+    ("en-gb-x-rp+AnxiousAndy", 152, 39),
+    ("en-029+adam", 178, 41),
+    ("en-gb-scotland+gustave", 189, 57),
+    ("en-us-nyc+Alex", 163, 38),
+    ("en-gb-x-gbclan+rob", 186, 36),
+    ("en-gb-x-gbcwmd+Henrique", 183, 61),
+)
+
+UNSEEN14_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 1),
+    ("halt", 2),
+    ("halt", 4),
+    ("halt", 7),
+    ("wait", 0),
+    ("wait", 3),
+    ("wait", 5),
+    ("wait", 6),
+    ("whoa", 1),
+    ("whoa", 3),
+    ("whoa", 4),
+    ("whoa", 6),
+]
+
+UNSEEN14_RESUMES = [
+    ("Go on then.", 3),
+    ("Carry on.", 6),
+    ("Continue, please.", 1),
+    ("Keep going.", 4),
+    ("All clear, go ahead.", 0),
+    ("Off you go now.", 7),
+]
+
+UNSEEN14_CONFIRMS = [
+    "Yes.",
+    "Yeah, that's right.",
+    "Yep.",
+    "Correct.",
+    "Yes please.",
+    "Aye, that's it.",
+    "That's right.",
+    "Yes, exactly.",
+]
+
+UNSEEN14_AMENDMENTS = [
+    ("Um, slow down a bit, would you?", {"kind": "speed", "speed_max": 2.9}),
+    ("Drop to two metres per second, please.", {"kind": "speed", "speed": 2.0}),
+    ("Hey, half speed please.", {"kind": "speed", "speed": 1.5}),
+    ("Okay, can you do two and a half metres a second?", {"kind": "speed", "speed": 2.5}),
+    ("Crawl along here, very slowly, there's kids about.", {"kind": "speed", "speed_max": 1.5}),
+    ("A bit faster, if you can.", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("Make it one m per s from here on.", {"kind": "speed", "speed": 1.0}),
+    ("Och, take it a wee bit slower, eh.", {"kind": "speed", "speed_max": 2.9}),
+    (
+        "Right, pick up the pace a little bit.",
+        {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0},
+    ),
+    ("Speed up to three point five metres per second.", {"kind": "speed", "speed": 3.5}),
+    ("Stick to the grass where you can.", {"kind": "terrain", "terrain": "grass"}),
+    ("Keep off the mud, please.", {"kind": "terrain", "avoid": "mud"}),
+    ("Hey, um, try the dirt road instead.", {"kind": "terrain", "terrain": "dirt road"}),
+    (
+        "Avoid the tall grass, there might be ticks in it.",
+        {"kind": "terrain", "avoid": "tall grass"},
+    ),
+    (
+        "I'd rather you took the concrete path from here.",
+        {"kind": "terrain", "terrain": "concrete path"},
+    ),
+    ("Stay out of the water, yeah?", {"kind": "terrain", "avoid": "water"}),
+    ("Okay, use the sandy road instead.", {"kind": "terrain", "terrain": "sandy road"}),
+    ("Pull up when you reach the water tower.", {"kind": "landmark", "stop_at": "water tower"}),
+    ("When you get to the red barn, stop there.", {"kind": "landmark", "stop_at": "red barn"}),
+    (
+        "At the fallen tree, turn left onto the dirt road.",
+        {"kind": "landmark", "at": "fallen tree", "then_terrain": "dirt road", "turn": "left"},
+    ),
+    (
+        "Once you see the orange cone, take the grass on the right.",
+        {"kind": "landmark", "at": "orange cone", "then_terrain": "grass", "turn": "right"},
+    ),
+    (
+        "Um, switch to the concrete path at the green shed.",
+        {"kind": "landmark", "at": "green shed", "then_terrain": "concrete path"},
+    ),
+    ("Come to a stop next to the wooden bench.", {"kind": "landmark", "stop_at": "wooden bench"}),
+    (
+        "New plan: take the dirt road and stop at the big rock.",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "big rock"},
+    ),
+    (
+        "Change of plan, go slowly on the grass until you reach the stop sign.",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "stop sign", "speed": 1.5},
+    ),
+    (
+        "Forget that, follow the concrete path at two metres per second and stop at the picnic table.",
+        {
+            "kind": "instruction",
+            "terrain": "concrete path",
+            "stop_at": "picnic table",
+            "speed": 2.0,
+        },
+    ),
+    (
+        "Okay, new plan, gravel road all the way to the radio mast.",
+        {"kind": "instruction", "terrain": "gravel road", "stop_at": "radio mast"},
+    ),
+    ("Actually, ignore my last change.", {"kind": "cancel"}),
+    ("Belay that, as you were.", {"kind": "cancel"}),
+    ("Is that little car yours? It's dead clever, that.", {"kind": "rejected"}),
+]
+
+UNSEEN14_CHATTER = [
+    "Strop on him this morning, he's been sulking since breakfast.",
+    "Step back a bit, Priya, you're blocking everyone's photo.",
+    "Stab in the dark, but I think the keys are in your jacket.",
+    "Vault over the fence if the stile is too muddy.",
+    "Halford's had a sale on bike lights last weekend, apparently.",
+    "Date night's off, his mum can't babysit after all.",
+    "Crates of apples were piled up outside the farmhouse door.",
+    "Straight after lunch we're meeting Dylan at the pub.",
+    "Woking's where my cousin lives, just off the high street.",
+    "Mo reckons the match was fixed, but he always says that.",
 ]
