@@ -1,0 +1,49 @@
+"""Sorting Red Eclipse's textures into material folders (a data tree written by the test)."""
+
+from __future__ import annotations
+
+import numpy as np
+from PIL import Image
+
+from adverbnav.sim.classes import TERRAIN_MATERIALS
+from adverbnav.sim.photo_textures import photo_library
+from adverbnav.training.import_redeclipse import MATERIALS, main, sort_textures
+
+
+def _write(path, size=(600, 600)):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    pixels = np.random.default_rng(0).integers(0, 255, (size[1], size[0], 3), dtype=np.uint8)
+    Image.fromarray(pixels).save(path)
+
+
+def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
+    data = tmp_path / "data"
+    _write(data / "luckystrike" / "asphalt_01.jpg")
+    _write(data / "wicked" / "wickedgrass02.jpg", (1024, 1024))
+    _write(data / "wicked" / "wickedgrass02n.jpg")  # a normal map: not a material
+    (data / "jojo").mkdir()
+    (data / "jojo" / "sand01.png").write_bytes(b"not an image")  # unreadable files are skipped
+    out = tmp_path / "re"
+    assert sort_textures(data, out) == {"asphalt road": 1, "grass": 1}
+    assert sorted(p.name for p in (out / "grass").iterdir()) == ["wickedgrass02.png"]
+    with Image.open(out / "grass" / "wickedgrass02.png") as img:
+        assert max(img.size) == 512
+    assert not (out / "sandy_road").exists()
+    assert "Red Eclipse" in (out / "SOURCE.txt").read_text()
+    tiles = photo_library(str(out)).world_textures(np.random.default_rng(1), 0.08)
+    assert set(tiles) == {"asphalt road", "grass"}
+
+
+def test_every_material_is_one_the_simulator_knows_and_no_file_is_named_twice() -> None:
+    assert set(MATERIALS) <= set(TERRAIN_MATERIALS)
+    names = [n.rsplit("/", 1)[-1].rsplit(".", 1)[0] for files in MATERIALS.values() for n in files]
+    assert len(names) == len(set(names))  # one PNG per name in the family
+
+
+def test_a_folder_without_the_textures_is_refused_in_one_sentence(tmp_path, capsys) -> None:
+    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "install redeclipse-data" in err and err.count("\n") == 1
+    (tmp_path / "wicked").mkdir()
+    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists()
