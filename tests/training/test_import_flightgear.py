@@ -7,20 +7,15 @@ from PIL import Image
 
 from adverbnav.sim.photo_textures import photo_library
 from adverbnav.training.import_flightgear import MATERIALS, main, sort_textures
-
-
-def _write(path, size=(600, 300)):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    pixels = np.random.default_rng(0).integers(0, 255, (size[1], size[0], 3), dtype=np.uint8)
-    Image.fromarray(pixels).save(path)
+from tests.training.photos import write_photo
 
 
 def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
     textures = tmp_path / "Textures"
-    _write(textures / "Terrain" / "grass.png")
-    _write(textures / "Runway" / "grass_rwy.png", (64, 64))
-    _write(textures / "Terrain" / "gravel.png")
-    _write(textures / "Terrain" / "town-europe.png")  # land from the air: not a material
+    write_photo(textures / "Terrain" / "grass.png")
+    write_photo(textures / "Runway" / "grass_rwy.png", (64, 64))
+    write_photo(textures / "Terrain" / "gravel.png")
+    write_photo(textures / "Terrain" / "town-europe.png")  # land from the air: not a material
     out = tmp_path / "fg"
     assert sort_textures(textures, out) == {"grass": 2, "gravel road": 1}
     assert sorted(p.name for p in (out / "grass").iterdir()) == ["grass.png", "grass_rwy.png"]

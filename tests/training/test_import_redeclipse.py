@@ -8,19 +8,14 @@ from PIL import Image
 from adverbnav.sim.classes import TERRAIN_MATERIALS
 from adverbnav.sim.photo_textures import photo_library
 from adverbnav.training.import_redeclipse import MATERIALS, main, sort_textures
-
-
-def _write(path, size=(600, 600)):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    pixels = np.random.default_rng(0).integers(0, 255, (size[1], size[0], 3), dtype=np.uint8)
-    Image.fromarray(pixels).save(path)
+from tests.training.photos import write_photo
 
 
 def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
     data = tmp_path / "data"
-    _write(data / "luckystrike" / "asphalt_01.jpg")
-    _write(data / "wicked" / "wickedgrass02.jpg", (1024, 1024))
-    _write(data / "wicked" / "wickedgrass02n.jpg")  # a normal map: not a material
+    write_photo(data / "luckystrike" / "asphalt_01.jpg")
+    write_photo(data / "wicked" / "wickedgrass02.jpg", (1024, 1024))
+    write_photo(data / "wicked" / "wickedgrass02n.jpg")  # a normal map: not a material
     (data / "jojo").mkdir()
     (data / "jojo" / "sand01.png").write_bytes(b"not an image")  # unreadable files are skipped
     out = tmp_path / "re"

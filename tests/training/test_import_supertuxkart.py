@@ -8,20 +8,15 @@ from PIL import Image
 from adverbnav.sim.classes import TERRAIN_MATERIALS
 from adverbnav.sim.photo_textures import photo_library
 from adverbnav.training.import_supertuxkart import MATERIALS, main, sort_textures
-
-
-def _write(path, size=(700, 350)):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    pixels = np.random.default_rng(0).integers(0, 255, (size[1], size[0], 3), dtype=np.uint8)
-    Image.fromarray(pixels).save(path)
+from tests.training.photos import write_photo
 
 
 def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
     textures = tmp_path / "data" / "textures"
-    _write(textures / "tarmac.jpg")
-    _write(textures / "grass2.jpg", (64, 64))
-    _write(textures / "oceanicWater.png")
-    _write(textures / "Sara_Cloth_Dif.png")  # a kart driver's clothes: not a material
+    write_photo(textures / "tarmac.jpg")
+    write_photo(textures / "grass2.jpg", (64, 64))
+    write_photo(textures / "oceanicWater.png")
+    write_photo(textures / "Sara_Cloth_Dif.png")  # a kart driver's clothes: not a material
     (textures / "dirt.jpg").write_bytes(b"not an image")  # unreadable files are skipped
     out = tmp_path / "stk"
     assert sort_textures(tmp_path / "data", out) == {"asphalt road": 1, "grass": 1, "water": 1}

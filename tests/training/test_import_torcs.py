@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from PIL import Image
 
 from adverbnav.sim.photo_textures import photo_library
 from adverbnav.training.import_torcs import main, material_of, sort_textures
+from tests.training.photos import write_photo
 
 
 @pytest.mark.parametrize(
@@ -31,18 +31,12 @@ def test_names_map_to_one_material_or_are_left_out(name, material) -> None:
     assert material_of(name) == material
 
 
-def _write(path, size=(600, 300), seed=0):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    pixels = np.random.default_rng(seed).integers(0, 255, (size[1], size[0], 3), dtype=np.uint8)
-    Image.fromarray(pixels).save(path)
-
-
 def test_tracks_are_sorted_split_and_deduplicated(tmp_path) -> None:
     torcs = tmp_path / "torcs"
-    _write(torcs / "data" / "textures" / "tr-asphalt.rgb")
-    _write(torcs / "tracks" / "road" / "alpine-1" / "tr-asphalt.rgb")  # the same bytes again
-    _write(torcs / "tracks" / "road" / "alpine-1" / "grass01.png", seed=1)
-    _write(torcs / "tracks" / "road" / "alpine-1" / "CAMPER1.png", seed=2)
+    write_photo(torcs / "data" / "textures" / "tr-asphalt.rgb")
+    write_photo(torcs / "tracks" / "road" / "alpine-1" / "tr-asphalt.rgb")  # the same bytes again
+    write_photo(torcs / "tracks" / "road" / "alpine-1" / "grass01.png", seed=1)
+    write_photo(torcs / "tracks" / "road" / "alpine-1" / "CAMPER1.png", seed=2)
     out = tmp_path / "out"
     counts = sort_textures(torcs, out, heldout_share=0.0)
     assert counts == {"train/asphalt road": 1, "train/grass": 1}
