@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import csv
 import json
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -65,6 +66,9 @@ class DriveSettings:
     """End after this much robot time from the first frame (s)."""
     exit_on_silence_s: float | None = None
     """End when every sensor has been silent this long after the first frame (s)."""
+    waiting_note_s: float = 10.0
+    """No first step this long after CameraInfo: say what is missing (each reason once, on
+    stderr and as a ``waiting`` event), s."""
 
 
 class DriveNode:
@@ -93,6 +97,7 @@ class DriveNode:
         self.watchdog = Watchdog(("camera", "odom"), self.settings.watchdog_s)
         self._sensors_heard = time.monotonic()
         self._last_frame_stamp = float("-inf")
+        self._frames_in = 0
         self.node: Node | None = None
         self.voice_config = voice
         self.voice: Any = None
@@ -106,6 +111,7 @@ class DriveNode:
             if stamp > self._last_frame_stamp:  # a fresh frame, not one sent again
                 self._last_frame_stamp = stamp
                 self.watchdog.feed("camera")
+            self._frames_in += 1
             self._frame = (msg, arrived)
             self._sensors_heard = time.monotonic()
             self._cond.notify_all()
@@ -303,8 +309,15 @@ class DriveNode:
         driving = False
         silent_since_zero = 0.0
         last_t = 0.0
-        waiting_since = time.monotonic()
+        waiting_since = started = time.monotonic()
+        noted: set[str] = set()  # each reason for not starting is said once
         while True:
+            if first_t is None and time.monotonic() - started > s.waiting_note_s:
+                missing = self._missing()
+                if missing is not None and missing not in noted:
+                    noted.add(missing)
+                    print(f"adverbnav: still waiting: {missing}", file=sys.stderr, flush=True)
+                    self._event(0.0, "waiting", missing)
             with self._cond:
                 if self._frame is None and not self._texts:
                     self._cond.wait(0.05)
@@ -347,6 +360,26 @@ class DriveNode:
                 return None if nav.status is Status.STOPPED else f"failed: {nav.failure}"
             if s.max_time_s is not None and out.t - first_t >= s.max_time_s - 1e-9:
                 return "time limit"
+
+    def _missing(self) -> str | None:
+        """What keeps the first step from coming, in words; None when nothing is missing that
+        the node can name (a plan still to come is announced when the node starts)."""
+        topics, pilot = self.settings.topics, self.pilot
+        if pilot.navigator is None:
+            return None
+        camera = topics.camera if self.settings.camera_type == "raw" else topics.camera_compressed
+        if self._frames_in == 0:
+            return (
+                f"no camera frame on {camera}; check the topic (--topic camera=...) and "
+                "--camera-type."
+            )
+        if not pilot.has_position:
+            return f"frames come, but no position: no NavSatFix on {topics.fix} (or --odom-pose)."
+        if not pilot.has_heading:
+            return f"frames come, but no heading: no Imu on {topics.imu} (or --odom-pose)."
+        if pilot.held:
+            return f"frames come, but no odometry: no Odometry on {topics.odom}."
+        return None
 
     def _instruction(self, text: str, t: float) -> None:
         if self.parse is None:

@@ -123,6 +123,16 @@ class Pilot:
     def ready(self) -> bool:
         return self.navigator is not None
 
+    @property
+    def has_position(self) -> bool:
+        """Whether a position (GNSS, or odometry's pose with ``odom_pose``) has come."""
+        return self._have_position
+
+    @property
+    def has_heading(self) -> bool:
+        """Whether a heading (IMU, or odometry's pose with ``odom_pose``) has come."""
+        return self._have_heading
+
     def measurement(self, msg: Any, stream: str) -> bool:
         """Queue one sensor message; False when it was dropped (stale, out of order, bad).
         Safe to call from a listener thread while ``frame`` steps."""

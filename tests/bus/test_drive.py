@@ -259,3 +259,61 @@ def test_compressed_camera_in_ackermann_out_over_the_bus(tmp_path: Path, ros_dom
                for m in drives)  # fmt: skip
     last = drives[-1].drive  # the exit's stop command
     assert last.speed == 0.0 and last.acceleration > 0.0
+
+
+@pytest.mark.slow
+def test_a_drive_that_cannot_start_says_what_it_waits_for(
+    tmp_path: Path, ros_domain: int, capfd: pytest.CaptureFixture
+) -> None:
+    """Frames, a fix and a heading but no odometry: the node says so (once), then starts when
+    odometry comes and ends on silence."""
+    import threading
+
+    from adverbnav.bus import convert
+    from adverbnav.bus.dds import LATCHED, SENSOR, Node
+    from adverbnav.bus.drive import DriveNode, DriveSettings
+    from adverbnav.geometry.camera import CameraConfig
+    from adverbnav.perception.segmenter import create
+    from adverbnav.plan import Plan
+    from adverbnav.sim import Sim
+
+    sim = Sim("short_road", seed=1)
+    obs = sim.reset()
+    segmenter = create("lseg-mini")
+    plan = Plan.from_dict({"legs": [{"terrain": ["asphalt road"], "speed": 1.0}]})
+    drive = DriveNode(segmenter, plan, DriveSettings(waiting_note_s=1.0, exit_on_silence_s=2.0))
+    ran: dict = {}
+    thread = threading.Thread(target=lambda: ran.update(out=drive.run(tmp_path)), daemon=True)
+    try:
+        with Node("robot") as robot:
+            pubs = {n: robot.publisher(t, ty, SENSOR) for n, t, ty in [
+                ("cam", "/camera/image_raw", "sensor_msgs/msg/Image"),
+                ("fix", "/fix", "sensor_msgs/msg/NavSatFix"), ("imu", "/imu", "sensor_msgs/msg/Imu"),
+                ("odom", "/odom", "nav_msgs/msg/Odometry")]}  # fmt: skip
+            info = robot.publisher("/camera/camera_info", "sensor_msgs/msg/CameraInfo", LATCHED)
+            info.publish(convert.camera_info(CameraConfig(), 0.0))
+            thread.start()
+            deadline = time.monotonic() + 120
+            while any(p.matched == 0 for p in pubs.values()):
+                assert time.monotonic() < deadline, "drive never subscribed"
+                time.sleep(0.05)
+            datum = convert.Datum()
+            for period in range(60):  # 3 s without odometry, then 3 s with it
+                x, y, yaw, v = sim.truth.state[:4]
+                pubs["fix"].publish(convert.navsat(x, y, obs.t, datum, 0.03))
+                pubs["imu"].publish(convert.imu(yaw, obs.t, 0.01))
+                if period >= 30:
+                    pubs["odom"].publish(convert.odometry(v, obs.t, 0.02))
+                pubs["cam"].publish(convert.image_msg(obs.image, obs.t))
+                time.sleep(0.1)
+                obs, _ = sim.step([0.5, 0.0])
+            thread.join(timeout=120)
+        assert not thread.is_alive(), "drive did not end on silence"
+    finally:
+        segmenter.close()
+    summary, _ = ran["out"]
+    waiting = [e["detail"] for e in drive.events if e["kind"] == "waiting"]
+    assert any("no Odometry on /odom" in w for w in waiting), waiting
+    assert len(waiting) == len(set(waiting))  # each reason said once
+    assert summary["steps"] > 0 and summary["end"] == "sensors silent", summary
+    assert "adverbnav: still waiting: frames come, but no odometry" in capfd.readouterr().err
