@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -35,6 +36,16 @@ MIN_SCORES = (0.0, 0.55, 0.65, 0.75)
 
 DEBOUNCES = ((4, 6), (5, 7), (6, 8))
 """Other debounces (k sightings in the last m frames) compared at the default gate."""
+
+
+class Variant(NamedTuple):
+    """One detector run on the shared frames."""
+
+    min_score: float
+    typical_height: bool
+    lookalike_check: bool
+    k: int
+    m: int
 
 
 def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
@@ -70,15 +81,15 @@ def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
     return [*queries, OTHER], queries.index(kind)
 
 
-def _heights(kind: str, variants: list[tuple]) -> list[float | None]:
+def _heights(kind: str, variants: list[Variant]) -> list[float | None]:
     """The typical height each detector variant is told for ``kind`` (None where it is not)."""
     from adverbnav.perception.landmarks import typical_height_m
 
     height = typical_height_m(kind)
-    return [height if variant[1] else None for variant in variants]
+    return [height if v.typical_height else None for v in variants]
 
 
-def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple]) -> list:
+def _frame_checks(lookalikes, image: np.ndarray, variants: list[Variant]) -> list:
     """Per detector variant, the look-alike check bound to this frame (None where it is off).
 
     Every variant sees the same class map and so the same blob: the check runs at most once
@@ -90,7 +101,7 @@ def _frame_checks(lookalikes, image: np.ndarray, variants: list[tuple]) -> list:
             verdicts.append(lookalikes(image, blob))
         return verdicts[0]
 
-    return [check if variant[2] else None for variant in variants]
+    return [check if v.lookalike_check else None for v in variants]
 
 
 def landmarks(
@@ -133,16 +144,14 @@ def landmarks(
 
     default = LandmarkSettings()
     checked = not truth
-    debounce = (default.k, default.m)
-    variants = [(g, True, checked, *debounce) for g in sorted({*MIN_SCORES, default.min_score})]
-    variants.append((default.min_score, False, checked, *debounce))
+    gate, k, m = default.min_score, default.k, default.m
+    variants = [Variant(g, True, checked, k, m) for g in sorted({*MIN_SCORES, gate})]
+    variants.append(Variant(gate, False, checked, k, m))
     if checked:
-        variants.append((default.min_score, True, False, *debounce))
-    variants += [
-        (default.min_score, True, checked, k, m) for k, m in DEBOUNCES if (k, m) != debounce
-    ]
-    headline = variants.index((default.min_score, True, checked, *debounce))
-    settings = [replace(default, min_score=g, k=k, m=m) for g, _, _, k, m in variants]
+        variants.append(Variant(gate, True, False, k, m))
+    variants += [Variant(gate, True, checked, *d) for d in DEBOUNCES if d != (k, m)]
+    headline = variants.index(Variant(gate, True, checked, k, m))
+    settings = [replace(default, min_score=v.min_score, k=v.k, m=v.m) for v in variants]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
     rng = np.random.default_rng(seed)
@@ -238,15 +247,11 @@ def landmarks(
             frames_driven += 1
     minutes = frames_driven * dt / 60
     table = []
-    for g, (gate, with_height, with_check, k, m) in enumerate(variants):
+    for g, variant in enumerate(variants):
         pairs = estimates[g]
         table.append(
             {
-                "min_score": gate,
-                "typical_height": with_height,
-                "lookalike_check": with_check,
-                "k": k,
-                "m": m,
+                **variant._asdict(),
                 "recall": float(hits[g] / max(tries, 1)),
                 "fired_beyond_15m": int(fired_far[g]),
                 "true_distance_at_event_median_m": (

@@ -97,7 +97,6 @@ class DriveNode:
         self.watchdog = Watchdog(("camera", "odom"), self.settings.watchdog_s)
         self._sensors_heard = time.monotonic()
         self._last_frame_stamp = float("-inf")
-        self._frames_in = 0
         self.node: Node | None = None
         self.voice_config = voice
         self.voice: Any = None
@@ -111,7 +110,6 @@ class DriveNode:
             if stamp > self._last_frame_stamp:  # a fresh frame, not one sent again
                 self._last_frame_stamp = stamp
                 self.watchdog.feed("camera")
-            self._frames_in += 1
             self._frame = (msg, arrived)
             self._sensors_heard = time.monotonic()
             self._cond.notify_all()
@@ -368,7 +366,7 @@ class DriveNode:
         if pilot.navigator is None:
             return None
         camera = topics.camera if self.settings.camera_type == "raw" else topics.camera_compressed
-        if self._frames_in == 0:
+        if self._last_frame_stamp == float("-inf"):  # no frame yet
             return (
                 f"no camera frame on {camera}; check the topic (--topic camera=...) and "
                 "--camera-type."

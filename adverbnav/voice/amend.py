@@ -20,8 +20,9 @@ What each kind changes (the legs already driven are never touched):
 **Bolder changes are asked back, never applied on one hearing.** A change that would make the
 car faster than the plan it drives now (the current leg, or the fastest leg still to come), or
 prefer a terrain the plan avoids or one of the robot's hazards (water, a drop: "pull up at the
-water tower" heard as "... back to the water ..."), is held as a proposal; the readback asks ("... ? Say yes.")
-and only a following "yes" (yes, yeah, yep, confirm, do it, correct) applies it. Anything else
+water tower" heard as "... back to the water ..."), is held as a proposal; the readback asks
+("... ? Say yes.") and only a following "yes" (yes, yeah, yep, confirm, do it, correct)
+applies it. Anything else
 said drops it. A misheard "faster" therefore costs a question, never speed. Slower, avoiding
 and stopping changes are safe and apply at once.
 
