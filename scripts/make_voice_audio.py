@@ -54,6 +54,10 @@ the same way, in 8 voice/variant pairs that the stop-word verifier kept back fro
 the same way, in 8 more such pairs (two kept back by both verifier members, six by one).
 ``--set unseen14`` writes a fifteenth held-out set to ``tests/data/voice/unseen14/`` (FLAC),
 the same way, in 8 pairs no set used before (the verifier may have heard them in training).
+``--set unseen15`` writes a sixteenth held-out set to ``tests/data/voice/unseen15/`` (FLAC),
+the same way, with 12 refusals (ways to say no to a question) as well, in 8 pairs no set used
+before. ``--set refusals`` writes 36 refusals of our own in voices of the tuned sets to
+``tests/data/voice/refusals/``: tuning material for the answers part of the benchmark.
 The held-out sets' phrases and voices are in ``voice_held_out.py``.
 
 Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need the files.
@@ -73,6 +77,8 @@ Needs espeak-ng on the PATH (``apt-get install espeak-ng``); the tests only need
     python scripts/make_voice_audio.py --set unseen12  # the twelfth held-out set
     python scripts/make_voice_audio.py --set unseen13  # the thirteenth held-out set
     python scripts/make_voice_audio.py --set unseen14  # the fourteenth held-out set
+    python scripts/make_voice_audio.py --set unseen15  # the fifteenth held-out set
+    python scripts/make_voice_audio.py --set refusals  # refusals of our own (tuning)
 """
 
 from __future__ import annotations
@@ -348,17 +354,37 @@ def _unseen_jobs() -> list:
     )
 
 
+REFUSALS = (
+    "No.", "Nope.", "No, not that.", "No thanks.", "Negative.", "Don't do that.",
+    "No, that's wrong.", "No, keep it as it is.", "Not that one.", "No, I said slower.",
+    "Absolutely not.", "No way.", "That's not what I said.", "Cancel that.", "Nope, wrong road.",
+    "I don't think so.", "No, leave it.", "Nah.",
+)  # fmt: skip
+"""Ways to say no to a question (``--set refusals``, tuning material for the answers part)."""
+
+
+def _refusal_jobs() -> list:
+    """Each refusal in two voices of the tuned sets (the main set's and the first held-out's)."""
+    voices = [(v, 175, 50) for v in VOICES] + list(UNSEEN_VOICES)
+    return [
+        ("refusal", f"refuse_{i:02d}_{k}", w, voices[(3 * i + 5 * k) % len(voices)], None)
+        for i, w in enumerate(REFUSALS)
+        for k in range(2)
+    ]
+
+
 CAR_SPEED = 3.0
 """Every other amendment of a held-out set is said under the car's noise at this speed (m/s)."""
 
 
 def _held_out_jobs(
     voices: tuple, stops: list, resumes: list, confirms: list, amendments: list, chatter: list,
-    amend_voice: tuple[int, int], chat_voice: tuple[int, int],
+    amend_voice: tuple[int, int], chat_voice: tuple[int, int], refusals: list = (),
 ) -> list:  # fmt: skip
     """The jobs of a held-out set in unseen2's shape. Stops and resumes name their voice;
-    confirmation i takes voice i; amendment i takes voice (a * i + b) % 8 for ``amend_voice``
-    (a, b), and every other one is said under the car's noise; chatter likewise."""
+    confirmation i and refusal i take voice i (mod 8); amendment i takes voice (a * i + b) % 8
+    for ``amend_voice`` (a, b), and every other one is said under the car's noise; chatter
+    likewise."""
 
     def pick(rule: tuple[int, int], i: int) -> tuple:
         return voices[(rule[0] * i + rule[1]) % len(voices)]
@@ -382,6 +408,10 @@ def _held_out_jobs(
             ("chatter", f"chat_{i:02d}", t, pick(chat_voice, i), None)
             for i, t in enumerate(chatter)
         ]
+        + [
+            ("refusal", f"refuse_{i:02d}", w, voices[i % len(voices)], None)
+            for i, w in enumerate(refusals)
+        ]
     )
 
 
@@ -399,6 +429,7 @@ HELD_OUT = {
     "unseen12": ((5, 5), (7, 3)),
     "unseen13": ((7, 7), (1, 2)),
     "unseen14": ((3, 3), (5, 6)),
+    "unseen15": ((5, 3), (7, 6)),
 }
 """Held-out set -> its (amendment, chatter) voice rules for ``_held_out_jobs``."""
 
@@ -411,17 +442,20 @@ def _held_out_set(name: str) -> list:
         *(getattr(held, f"{name.upper()}_{t}") for t in tables),
         amend_voice=amend_voice,
         chat_voice=chat_voice,
+        refusals=getattr(held, f"{name.upper()}_REFUSALS", ()),
     )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--set", choices=("main", "unseen", *HELD_OUT), default="main")
+    ap.add_argument("--set", choices=("main", "unseen", "refusals", *HELD_OUT), default="main")
     args = ap.parse_args()
     if args.set == "main":
         _write(OUT, _main_jobs(), ".wav")
     elif args.set == "unseen":
         _write(OUT / "unseen", _unseen_jobs(), ".flac")
+    elif args.set == "refusals":
+        _write(OUT / "refusals", _refusal_jobs(), ".flac")
     else:
         _write(OUT / args.set, _held_out_set(args.set), ".flac")
 

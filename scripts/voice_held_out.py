@@ -1618,3 +1618,153 @@ UNSEEN14_CHATTER = [
     "Woking's where my cousin lives, just off the high street.",
     "Mo reckons the match was fixed, but he always says that.",
 ]
+
+
+# unseen15: phrases written blind on 2026-12-24 by a helper who did not see the parser, with
+# refusals (ways to say no to a question) for the answers part. Its voices are voice/variant
+# pairs no set used before, one per base, drawn at random (seed 3615); the verifier may have
+# heard them in training, as for unseen14.
+UNSEEN15_VOICES = (
+    ("en+UniRobot", 170, 44),
+    ("en-us+miguel", 166, 48),
+    ("en-gb-x-rp+Mike", 171, 40),
+    ("en-029+f2", 175, 49),
+    ("en-gb-scotland+klatt5", 155, 61),
+    ("en-us-nyc+travis", 194, 50),
+    ("en-gb-x-gbclan+gustave", 156, 52),
+    ("en-gb-x-gbcwmd+iven3", 154, 49),
+)
+
+UNSEEN15_STOPS = [
+    ("stop", 0),
+    ("stop", 1),
+    ("stop", 2),
+    ("stop", 3),
+    ("stop", 4),
+    ("stop", 5),
+    ("stop", 6),
+    ("stop", 7),
+    ("halt", 0),
+    ("halt", 1),
+    ("halt", 2),
+    ("halt", 4),
+    ("wait", 0),
+    ("wait", 5),
+    ("wait", 6),
+    ("wait", 7),
+    ("whoa", 0),
+    ("whoa", 1),
+    ("whoa", 4),
+    ("whoa", 7),
+]
+
+UNSEEN15_RESUMES = [
+    ("Go.", 4),
+    ("Carry on then.", 4),
+    ("Okay, continue please.", 6),
+    ("Keep going, you're fine.", 0),
+    ("Right, off you go again.", 1),
+    ("All clear, get moving.", 3),
+]
+
+UNSEEN15_CONFIRMS = [
+    "Yes.",
+    "Yeah, that's it.",
+    "Yep.",
+    "Correct.",
+    "Aye, that's right.",
+    "Yes please.",
+    "Absolutely.",
+    "Exactly, yes.",
+]
+
+UNSEEN15_AMENDMENTS = [
+    ("Slow down a bit, please.", {"kind": "speed", "speed_max": 2.9}),
+    ("Drop to 2 metres per second, please.", {"kind": "speed", "speed": 2.0}),
+    ("Okay, make it two and a half metres a second.", {"kind": "speed", "speed": 2.5}),
+    ("Hey, half speed now.", {"kind": "speed", "speed": 1.5}),
+    ("Just crawl along from here, really gently.", {"kind": "speed", "speed_max": 1.5}),
+    ("Could you speed up a little bit?", {"kind": "speed", "speed_min": 3.1, "speed_max": 4.0}),
+    ("Ease off, you're a touch too quick for me.", {"kind": "speed", "speed_max": 2.9}),
+    ("Um, set your speed to one point two m per s.", {"kind": "speed", "speed": 1.2}),
+    ("Take it very slowly now, there's kids about.", {"kind": "speed", "speed_max": 1.5}),
+    ("Right, four metres per second from now on.", {"kind": "speed", "speed": 4.0}),
+    ("Stick to the grass where you can.", {"kind": "terrain", "terrain": "grass"}),
+    ("Keep off the mud, please.", {"kind": "terrain", "avoid": "mud"}),
+    ("Um, I'd rather you took the dirt road.", {"kind": "terrain", "terrain": "dirt road"}),
+    (
+        "Avoid the tall grass, there might be rocks hidden in it.",
+        {"kind": "terrain", "avoid": "tall grass"},
+    ),
+    ("Hey, stay out of the water.", {"kind": "terrain", "avoid": "water"}),
+    (
+        "Switch to the concrete path, it's smoother.",
+        {"kind": "terrain", "terrain": "concrete path"},
+    ),
+    ("Okay, use the sandy road from now on.", {"kind": "terrain", "terrain": "sandy road"}),
+    ("Pull up when you get to the red barn.", {"kind": "landmark", "stop_at": "red barn"}),
+    (
+        "When you reach the water tower, turn left onto the dirt road.",
+        {"kind": "landmark", "at": "water tower", "then_terrain": "dirt road", "turn": "left"},
+    ),
+    (
+        "Okay, at the fallen tree take the sandy road on the right.",
+        {"kind": "landmark", "at": "fallen tree", "then_terrain": "sandy road", "turn": "right"},
+    ),
+    ("Park up by the blue tent.", {"kind": "landmark", "stop_at": "blue tent"}),
+    (
+        "Um, once you see the orange cone, switch to the grass.",
+        {"kind": "landmark", "at": "orange cone", "then_terrain": "grass"},
+    ),
+    (
+        "Wrap it up at the green shed, that's far enough.",
+        {"kind": "landmark", "stop_at": "green shed"},
+    ),
+    (
+        "New plan: take the dirt road and stop at the red barn.",
+        {"kind": "instruction", "terrain": "dirt road", "stop_at": "red barn"},
+    ),
+    (
+        "Change of plan, follow the concrete path slowly until the water tower.",
+        {"kind": "instruction", "terrain": "concrete path", "stop_at": "water tower", "speed": 1.5},
+    ),
+    (
+        "Forget that, drive on the grass to the big rock and park there.",
+        {"kind": "instruction", "terrain": "grass", "stop_at": "big rock"},
+    ),
+    (
+        "Right, new plan. Gravel road at two metres per second, and finish at the stop sign.",
+        {"kind": "instruction", "terrain": "gravel road", "stop_at": "stop sign", "speed": 2.0},
+    ),
+    ("Ignore what I just said.", {"kind": "cancel"}),
+    ("Actually no, put it back how it was.", {"kind": "cancel"}),
+    ("Anyone fancy a cup of tea when we get back?", {"kind": "rejected"}),
+]
+
+UNSEEN15_CHATTER = [
+    "Stodgy pies at that cafe, but the kids love them.",
+    "Stolen bikes keep turning up at the Sunday market, apparently.",
+    "Halibut's on offer at the fishmonger's, if you fancy fish tonight.",
+    "Alto sax lessons start again after half term, she says.",
+    "Wake me when we reach the cafe, I'm absolutely shattered.",
+    "Wages went up in April, but nowhere near enough, to be honest.",
+    "Bait's in the cool box under the beers, Tom.",
+    "Oh, look, they've finally opened the new bakery on Mill Lane.",
+    "Owen, did you remember to lock the back door this morning?",
+    "Rowan thinks it'll rain by teatime, so grab your brolly.",
+]
+
+UNSEEN15_REFUSALS = [
+    "No.",
+    "Nope.",
+    "No, thank you.",
+    "Nah, that's not it.",
+    "Absolutely not.",
+    "No, you misheard me.",
+    "Not what I said.",
+    "Negative.",
+    "Naw, man.",
+    "Definitely not, no.",
+    "No, wrong one.",
+    "Ugh, no, listen.",
+]
