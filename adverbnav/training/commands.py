@@ -59,6 +59,8 @@ def _command_line(args: argparse.Namespace) -> list[str]:
         line += ["--executor", args.executor]
     if args.init is not None:
         line += ["--init", args.init]
+    if args.distill_from is not None:
+        line += ["--distill-from", args.distill_from, "--distill-weight", str(args.distill_weight)]
     if args.lr != DEFAULT_LR:
         line += ["--lr", str(args.lr)]
     if args.no_int8:
@@ -88,6 +90,18 @@ def _train_seg(args: argparse.Namespace) -> int:
     ):
         if not 0.0 <= share <= 1.0:
             raise ConfigError(f"{flag} must lie between 0 and 1, got {share}.")
+    if not 0.0 <= args.distill_weight <= 100.0:
+        raise ConfigError(
+            f"--distill-weight must lie between 0 and 100, got {args.distill_weight}."
+        )
+    if args.distill_from is not None:
+        from adverbnav.training.train import init_path
+
+        if not init_path(args.distill_from).is_file():
+            raise ConfigError(
+                f"The --distill-from weights '{args.distill_from}' do not exist; give a train-seg "
+                ".onnx file or lseg-mini."
+            )
     from adverbnav.sim.textures import check_family
     from adverbnav.training.sources import data_parts
 
@@ -117,6 +131,8 @@ def _train_seg(args: argparse.Namespace) -> int:
         render_workers=args.workers,
         executor=args.executor,
         init=args.init,
+        distill_from=args.distill_from,
+        distill_weight=args.distill_weight if args.distill_from is not None else 0.0,
         lr=args.lr,
         int8=not args.no_int8,
     )
@@ -247,6 +263,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="start from these lseg-mini weights (an .onnx file, or lseg-mini for the shipped "
         "ones; the same --context, and the same or a larger --width: a wider network starts "
         "as the same function) instead of random ones",
+    )
+    cmd.add_argument(
+        "--distill-from",
+        metavar="WEIGHTS",
+        help="also hold the network to the per-pixel scores of these lseg-mini weights (an "
+        ".onnx file, or lseg-mini), so a fine-tune keeps what they do where its labels do not "
+        "say otherwise (the same --width and --context)",
+    )
+    cmd.add_argument(
+        "--distill-weight",
+        type=float,
+        default=1.0,
+        help="weight of that term beside the label loss (default 1)",
     )
     cmd.add_argument(
         "--lr",

@@ -113,6 +113,13 @@ class TrainSettings:
     init: str | None = None
     """Start from these exported weights (``training.warm_start``; ``lseg-mini``: the shipped
     file) instead of random ones; None = from scratch."""
+    distill_from: str | None = None
+    """Weights (an .onnx file, or ``lseg-mini``) whose per-pixel scores the network is also
+    held to (learning without forgetting): what those weights do on the training frames is
+    kept where the labels do not say otherwise; None = no teacher."""
+    distill_weight: float = 0.0
+    """Weight of the teacher's term (mean per-pixel KL divergence from its softmax over the
+    image's label set) beside the label loss."""
     int8: bool = True
     """Also write the int8 file (``NAME.int8.onnx``, ``training.quantize``) beside the export,
     calibrated on the training frames; ``lseg-mini`` runs it in the float file's place."""
@@ -257,6 +264,14 @@ def train(
         start_from(net, init_path(settings.init), all_images[:64], settings.seed)
         log(f"starting from the weights in {settings.init}")
     net = net.to(memory_format=torch.channels_last)
+    teacher = None
+    if settings.distill_from is not None and settings.distill_weight > 0:
+        from adverbnav.training.warm_start import start_from
+
+        teacher = LSegNet(settings.embed_dim, width=settings.width, context=settings.context)
+        start_from(teacher, init_path(settings.distill_from), all_images[:64], settings.seed)
+        teacher = teacher.eval().requires_grad_(False).to(memory_format=torch.channels_last)
+        log(f"held to the scores of {settings.distill_from} (weight {settings.distill_weight:g})")
     parameters = sum(p.numel() for p in net.parameters() if p.requires_grad)
     decay = [p for p in net.parameters() if p.ndim > 1]
     no_decay = [p for p in net.parameters() if p.ndim <= 1]
@@ -318,14 +333,13 @@ def train(
                 group["lr"] = _cosine_lr(step, total, settings)
             with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                 logits = net(image, text_table[used])
-            logits = logits.float() + mask[:, :, None, None]
-            logits = F.interpolate(
-                logits.nan_to_num(neginf=-1e4),
-                size=(INPUT_HEIGHT // 2, INPUT_WIDTH // 2),
-                mode="bilinear",
-                align_corners=False,
-            )
+            logits = _half_size(logits.float() + mask[:, :, None, None])
             loss = label_set_loss(logits, target_t[:, ::2, ::2], settings)
+            if teacher is not None:
+                with torch.no_grad(), torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+                    taught = teacher(image, text_table[used])
+                taught = _half_size(taught.float() + mask[:, :, None, None])
+                loss = loss + settings.distill_weight * distill_loss(logits, taught)
             optimiser.zero_grad(set_to_none=True)
             loss.backward()
             optimiser.step()
@@ -352,6 +366,8 @@ def train(
     }
     if settings.init is not None:
         metadata.update(_init_record(init_path(settings.init)))
+    if teacher is not None:
+        metadata["distill_sha256"] = _init_record(init_path(settings.distill_from))["init_sha256"]
     export_onnx(net, out, metadata)
     write_text_cache(out, encoder, vocabulary)
     int8 = None
@@ -408,6 +424,23 @@ def _folder_source(folder: str) -> str:
     if source.is_file():
         return source.read_text().strip().splitlines()[0]
     return f"photographs in {Path(folder).name} (their own licence)"
+
+
+def _half_size(logits: torch.Tensor) -> torch.Tensor:
+    """Logits (masked queries at -inf) at half the input size, where the loss is taken."""
+    return F.interpolate(
+        logits.nan_to_num(neginf=-1e4),
+        size=(INPUT_HEIGHT // 2, INPUT_WIDTH // 2),
+        mode="bilinear",
+        align_corners=False,
+    )
+
+
+def distill_loss(logits: torch.Tensor, taught: torch.Tensor) -> torch.Tensor:
+    """Mean per-pixel KL divergence of the network's softmax from the teacher's (both over the
+    image's label set; masked queries carry no probability in either)."""
+    target = F.softmax(taught, dim=1)
+    return F.kl_div(F.log_softmax(logits, dim=1), target, reduction="none").sum(1).mean()
 
 
 def label_set_loss(

@@ -13,7 +13,7 @@ from adverbnav.perception.text_encoder import TextEncoder
 from adverbnav.training import commands
 from adverbnav.training.network import LSegNet
 from adverbnav.training.sources import SimFrames
-from adverbnav.training.train import TrainSettings, train
+from adverbnav.training.train import TrainSettings, distill_loss, train
 from adverbnav.training.warm_start import load_export
 
 
@@ -85,4 +85,51 @@ def test_the_command_records_init_and_lr(tmp_path):
     assert TrainSettings().lr == commands.DEFAULT_LR
     bad = parser.parse_args(["train-seg", "--out", str(tmp_path / "w.onnx"), "--lr", "0"])
     with pytest.raises(ConfigError, match="--lr"):
+        bad.func(bad)
+
+
+def test_the_teacher_term_is_zero_on_its_own_scores_and_grows_away_from_them():
+    taught = torch.randn(2, 3, 6, 8)
+    taught[:, 2] = -1e4  # a query masked out of the label set carries no probability
+    assert float(distill_loss(taught, taught)) == pytest.approx(0.0, abs=1e-6)
+    near = float(distill_loss(taught + 0.1 * torch.randn_like(taught), taught))
+    far = float(distill_loss(torch.randn(2, 3, 6, 8), taught))
+    assert 0.0 < near < far
+
+
+def test_a_fine_tune_held_to_its_start_stays_closer_to_it(frames, tmp_path):
+    quiet = lambda message: None  # noqa: E731
+    base = dict(n_images=8, epochs=1, batch_size=4, max_steps=4, seed=3, int8=False)
+    base |= dict(init="lseg-mini", lr=2e-3)
+    free = train(tmp_path / "free.onnx", TrainSettings(**base), frames=frames, log=quiet)
+    held = train(
+        tmp_path / "held.onnx",
+        TrainSettings(**base, distill_from="lseg-mini", distill_weight=20.0),
+        frames=frames,
+        log=quiet,
+    )
+    text = TextEncoder().encode(["asphalt road", "grass", "parked car", "other"])
+    text = text.astype(np.float32)
+    start = _onnx_probs(DEFAULT_WEIGHTS, frames.images[5], text)
+    moved = {
+        name: np.abs(_onnx_probs(r.weights, frames.images[5], text) - start).mean()
+        for name, r in (("free", free), ("held", held))
+    }
+    assert moved["held"] < moved["free"], moved
+    assert weights_info(held.weights)["distill_sha256"] == file_sha256(DEFAULT_WEIGHTS)
+    assert "distill_sha256" not in weights_info(free.weights)
+
+
+def test_the_command_records_the_teacher_and_a_missing_one_is_one_sentence(tmp_path):
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="adverbnav")
+    commands.register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(["train-seg", "--out", "w.onnx", "--distill-from", "lseg-mini"])
+    assert commands._command_line(args)[-4:] == [
+        "--distill-from", "lseg-mini", "--distill-weight", "1.0",
+    ]  # fmt: skip
+    out = str(tmp_path / "w.onnx")
+    bad = parser.parse_args(["train-seg", "--out", out, "--distill-from", "none.onnx"])
+    with pytest.raises(ConfigError, match="--distill-from weights 'none.onnx' do not exist"):
         bad.func(bad)
