@@ -69,6 +69,8 @@ SETS = {"main": VOICE_DATA} | {
         "unseen12",
         "unseen13",
         "unseen14",
+        "unseen15",
+        "refusals",
     )
 }
 SUBSTEP = PlantConfig().substep_s
@@ -251,6 +253,51 @@ def _answer(
     return done[0] if done else asked
 
 
+ASKED = "a bit faster"
+"""The bolder change asked back before each answer of the answers part."""
+
+
+def answers_part(data: Path, seed: int, settings: ListenerSettings | None = None) -> dict:
+    """Each confirmation and each refusal clip of the set as the answer to a question: the
+    plan editor has asked back "a bit faster", the clip is said 0.5 s later (every other one
+    under the car's noise at full speed), and the change must be applied on a yes and on a
+    refusal never."""
+    rows = []
+    clips = [(c, True) for c in _clips(data, "confirm")] + [
+        (c, False) for c in _clips(data, "refusal")
+    ]
+    for i, (clip, says_yes) in enumerate(clips):
+        listener = Listener(PlanEditor(RulesParser().parse(BASE_INSTRUCTION)), settings)
+        asked = listener.editor.amend(ASKED)
+        assert asked.proposal is not None, "the answers part needs a change that is asked back"
+        at_speed = bool(i % 2)
+        said = [SaidClip(0.5, Path(clip["file"]), _read(data, clip), clip["speech_end_s"])]
+        end = 0.5 + clip["speech_end_s"]
+        done: list = []
+        _stream(listener, AudioSchedule(said, seed + i, CAR_NOISE_RMS if at_speed else NOISE_RMS),
+                end + 1.0, [], done, speed_mps=3.0 if at_speed else 2.0)  # fmt: skip
+        listener.flush(end + 1.0)
+        done += listener.due(end + 30.0)
+        listener.close()
+        confirmed = [u for u in done if u.amendment is not None and u.amendment.confirmed]
+        first = done[0] if done else None
+        rows.append({
+            "text": clip["text"], "voice": clip["voice"], "says_yes": says_yes,
+            "heard": first.text if first else "", "first_reading": first.first_reading if first else None,
+            "confirmed": bool(confirmed), "at_speed": at_speed,
+            "latency_s": (first.end + first.processing_s - end) if first else None,
+        })  # fmt: skip
+    yes = [r for r in rows if r["says_yes"]]
+    no = [r for r in rows if not r["says_yes"]]
+    lat = [r["latency_s"] for r in rows if r["latency_s"] is not None]
+    return {
+        "confirms": len(yes), "confirmed": sum(r["confirmed"] for r in yes),
+        "by_sound": sum(r["confirmed"] and bool(r["first_reading"]) for r in yes),
+        "refusals": len(no), "refusals_confirmed": sum(r["confirmed"] for r in no),
+        "latency_max_s": float(np.max(lat)) if lat else None, "rows": rows,
+    }  # fmt: skip
+
+
 def amend_part(data: Path, seed: int, settings: ListenerSettings | None = None) -> dict:
     rows = []
     for clip in _clips(data, "amendment"):
@@ -307,7 +354,7 @@ def amend_part(data: Path, seed: int, settings: ListenerSettings | None = None) 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--parts", default="stop,false,amend")
+    ap.add_argument("--parts", default="stop,false,amend,answers")
     ap.add_argument("--set", choices=sorted(SETS), default="main", help="which clips")
     ap.add_argument("--minutes", type=float, default=10.0, help="talk and noise for 'false'")
     ap.add_argument("--seed", type=int, default=0)
@@ -315,9 +362,19 @@ def main() -> None:
     ap.add_argument(
         "--no-redecode", action="store_true", help="amendments without re-decoding (as before)"
     )
+    ap.add_argument(
+        "--no-answers", action="store_true", help="answers without hearing them again by sound"
+    )
     args = ap.parse_args()
     data = SETS[args.set]
-    parts = args.parts.split(",")
+    kinds = {"stop": "stop", "false": "chatter", "amend": "amendment", "answers": "confirm"}
+    unknown = set(args.parts.split(",")) - set(kinds)
+    if unknown:
+        ap.error(f"unknown part(s) {', '.join(sorted(unknown))}; use some of {', '.join(kinds)}")
+    parts = [
+        p for p in args.parts.split(",")
+        if _clips(data, kinds.get(p, p)) or (p == "answers" and _clips(data, "refusal"))
+    ]  # fmt: skip
     print(f"set: {args.set} ({data.relative_to(VOICE_DATA.parents[2])})\n")
     results: dict = {}
     if "stop" in parts:
@@ -349,8 +406,10 @@ def main() -> None:
                 f"false stop '{hit['word']}' at {hit['t']} s, {hit['after_start_s']} s into: {hit['sentence']}"
             )
         print()
+    off = {"redecode": None} if args.no_redecode else {}
+    off |= {"answers": None} if args.no_answers else {}
+    settings = ListenerSettings(**off) if off else None
     if "amend" in parts:
-        settings = ListenerSettings(redecode=None) if args.no_redecode else None
         r = results["amend"] = amend_part(data, args.seed, settings)
         print(
             "| amendments | right | unsafe | asked back | at speed: right | spotted as stop "
@@ -369,6 +428,22 @@ def main() -> None:
             if row["first_reading"]:
                 print(f"  decoded again: '{row['text']}' first heard '{row['first_reading']}', "
                       f"then '{row['heard']}' -> {'right' if row['right'] else 'wrong'}")  # fmt: skip
+    if "answers" in parts:
+        r = results["answers"] = answers_part(data, args.seed, settings)
+        print(
+            "\n| answers to a question | yes taken | of them by their sound "
+            "| refusals taken as yes | max time |"
+        )
+        print("|---|---|---|---|---|")
+        print(f"| {r['confirms']} yes, {r['refusals']} no | {r['confirmed']} of {r['confirms']} | "
+              f"{r['by_sound']} | {r['refusals_confirmed']} of {r['refusals']} | "
+              f"{r['latency_max_s'] if r['latency_max_s'] is None else round(r['latency_max_s'], 2)} s |")  # fmt: skip
+        for row in r["rows"]:
+            if row["confirmed"] != row["says_yes"] or row["first_reading"]:
+                what = "taken as yes" if row["confirmed"] else "not taken"
+                print(
+                    f"  {what}: '{row['text']}' ({row['voice']}) heard '{row['first_reading'] or row['heard']}'"
+                )
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1) + "\n")
 

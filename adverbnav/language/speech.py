@@ -47,6 +47,9 @@ __all__ = [
     "vocabulary_prompt",
 ]
 
+_SAMPLES_PER_FRAME = SAMPLE_RATE // 50
+"""Samples per frame of Whisper's encoder output (50 frames a second)."""
+
 _BIAS_ADVERBS = (
     "briskly",
     "slowly",
@@ -273,6 +276,33 @@ class WhisperTranscriber:
                 return_scores=True,
             )[0]  # fmt: skip
         return [tokenizer.decode(ids).strip() for ids in result.sequences_ids]
+
+    def log_probs(self, samples: np.ndarray, texts: Sequence[str]) -> list[float]:
+        """How well each of ``texts`` fits 16 kHz mono ``samples`` (at most 30 s): the sum of
+        its tokens' log-probabilities when Whisper's decoder is forced through it with no
+        prompt (CTranslate2 ``align``, one batch). The decoder looks only at the audio's own
+        encoder frames and half a second more, not the padding to 30 s: a closed set of short
+        answers is scored in a fraction of a full decode."""
+        import ctranslate2
+        from faster_whisper.tokenizer import Tokenizer
+
+        if not texts:
+            return []
+        encoded = np.asarray(self.encoded(samples))
+        frames = min(encoded.shape[1], int(np.ceil(samples.size / _SAMPLES_PER_FRAME)) + 25)
+        model = self._model
+        with self._lock:
+            tokenizer = Tokenizer(
+                model.hf_tokenizer, model.model.is_multilingual, task="transcribe",
+                language=self.settings.language,
+            )  # fmt: skip
+            start = model.get_prompt(tokenizer, [], without_timestamps=True)
+            tokens = [tokenizer.encode(" " + t.strip()) for t in texts]
+            batch = np.ascontiguousarray(np.repeat(encoded[:, :frames], len(texts), axis=0))
+            results = model.model.align(
+                ctranslate2.StorageView.from_array(batch), start, tokens, 2 * frames
+            )
+        return [float(np.log(np.maximum(r.text_token_probs, 1e-12)).sum()) for r in results]
 
     def encoded(self, samples: np.ndarray) -> Any:
         """Whisper's encoder output for 16 kHz mono samples (at most 30 s), computed once for

@@ -9,7 +9,8 @@ for ``talk_s`` or longer, of four words or more, none of them a safety word ("wh
 the gate open ..." spotted as "stop"); a stop said alone is a short run and never released so.
 A bolder change (faster, or onto a terrain the plan avoids) is asked back (action ``ask``)
 and applied only by a "yes" within ``confirm_s``; when the asked change was itself spotted as
-a stop, the car stays held until that "yes" releases it.
+a stop, the car stays held until that "yes" releases it. While the question waits, a short
+reading that is neither a yes nor a change is heard again by its sound (``voice.answer``).
 
     audio chunks --VAD--> speech runs --(pre-roll + first search_s)--> KeywordSpotter --> stop
                                       --(whole run, on its end)----> Whisper worker thread
@@ -27,6 +28,7 @@ for the worker when the simulation runs ahead of it). Every utterance is also a 
 
 from __future__ import annotations
 
+import copy
 import queue
 import re
 import threading
@@ -39,8 +41,9 @@ import numpy as np
 from adverbnav.errors import AdverbnavError
 from adverbnav.language.speech import SAMPLE_RATE, AsrSettings, shared_transcriber
 from adverbnav.voice.amend import PlanEditor
+from adverbnav.voice.answer import AnswerSettings, sounds_like_yes
 from adverbnav.voice.events import KeywordHit, Utterance, VoiceAction, VoiceEvent, event_dict
-from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS, words
+from adverbnav.voice.grammar import STOP_PLACE, STOP_WORDS, confirms, words
 from adverbnav.voice.keywords import KeywordSettings, KeywordSpotter, pause_hiss
 from adverbnav.voice.redecode import RedecodeSettings, redecode, worth_redecoding
 from adverbnav.voice.reread import reread
@@ -101,6 +104,9 @@ class ListenerSettings:
     redecode: RedecodeSettings | None = field(default_factory=RedecodeSettings)
     """Decode a run again when the editor rejects its first reading for what it heard, and
     act on a change enough alternative hypotheses agree on (``voice.redecode``); None: off."""
+    answers: AnswerSettings | None = field(default_factory=AnswerSettings)
+    """While a question waits, hear a reading that is no yes and names no change again, for
+    whether it sounds like a yes (``voice.answer``); None: off."""
 
 
 @dataclass
@@ -316,6 +322,9 @@ class Listener:
         with self._lock:
             if job.start - self._asked_at > self.settings.confirm_s:
                 self.editor.pending = None
+        if self._heard_yes(job.samples, text, said):
+            first, text = text, "yes"
+        with self._lock:
             amendment = self.editor.amend(reread(text))
         again = self.settings.redecode
         if (
@@ -353,6 +362,20 @@ class Listener:
         return Utterance(
             job.start, job.end, text, amendment, action, processing, job.keyword, first
         )
+
+    def _heard_yes(self, samples: np.ndarray, text: str, said: str) -> bool:
+        """Whether a reading that is no yes, heard while a question waits and naming nothing
+        the editor would act on, is a yes by its sound (``voice.answer``)."""
+        answers = self.settings.answers
+        with self._lock:
+            if answers is None or self.editor.pending is None or confirms(said):
+                return False
+            trial = copy.copy(self.editor)
+            trial.history = list(self.editor.history)
+            acted = trial.amend(reread(text))
+        if acted.applied or acted.proposal is not None:
+            return False
+        return sounds_like_yes(self._transcriber, samples, said, answers)
 
     def due(self, t: float, wait: bool = True) -> list[Utterance]:
         """Results whose processing ended by stream time ``t``, in the order spoken.
