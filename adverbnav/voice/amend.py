@@ -194,6 +194,8 @@ class PlanEditor:
         except InstructionError:
             heard = None
         half = grammar.HALF.search(said) is not None
+        if heard is None and not half and not no_faster and grammar.ends_in_cancel(text):
+            return self._cancel(text)
         if heard is None and not half:
             why = (
                 "it asks for no more speed"

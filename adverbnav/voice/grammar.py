@@ -40,6 +40,7 @@ __all__ = [
     "STOP_WORDS",
     "SURFACE_VERB",
     "confirms",
+    "ends_in_cancel",
     "known_terrain",
     "only",
     "rewrite",
@@ -81,7 +82,7 @@ _ONE_CANCEL = (
     r"|(?:put|leave)\s+it\s+(?:back\s+)?(?:the\s+way|as|how)\s+it\s+was(?:\s+before)?|put\s+it\s+back"
     r"|forget\s+i\s+said\s+anything"
     r"|go\s+back\s+to\s+the\s+(?:old|previous|last)\s+plan|as\s+you\s+were"
-    r"|reverse\s+(?:that|it)|i\s+misspoke"
+    r"|reverse\s+(?:that|it)|i\s+misspoke|belay\s+that"
     r"|(?:let's\s+|let\s+us\s+)?(?:keep|go\s+back\s+to|stick\s+(?:with|to)|return\s+to|back\s+to)"
     r"\s+(?:the\s+plan|what|how)\s+(?:we|you)\s+had(?:\s+(?:it|before|earlier))*(?:\s+that)?)"
 )
@@ -106,10 +107,13 @@ _NOT_SO_FAST = re.compile(
     rf"{_QUICK}|too\s+{_QUICK})\b"
 )
 """A speed-up word negated or "too fast": asks for less speed."""
+_SIDE_HEADS = "|".join(sorted(TERRAIN_HEADS | {"branch", "way"}, key=len, reverse=True))
 _ON_THE_SIDE = re.compile(
-    r"\b(the|a)\s+(road|path|track|trail|lane|branch|way)\s+(?:on|to)\s+(?:the|your)\s+"
-    r"(left|right)\b"
+    rf"\b(the|a)\s+((?:\w+\s+)??(?:{_SIDE_HEADS}))\s+(?:on|to)\s+(?:the|your)\s+"
+    r"(left|right)(?:\s+hand\s+side|\s+side)?\b"
 )
+""""the road on the right", "the sandy road on the left", "the grass on your right": the side
+word before the terrain ("the right sandy road")."""
 _LEAD_PLACE = re.compile(r"^((?:at|after|when|once|past|before)\b[^,]*),\s*")
 """A landmark clause said first ("at the fork, take the left road"): one clause with the rest,
 so the parser reads the turn of "the left road" as said at the landmark."""
@@ -125,7 +129,7 @@ _VERB_FORMS = {
 _VERB_FORM = re.compile(rf"\b({'|'.join(_VERB_FORMS)})\b")
 _NEW_PLAN_WORDS = (
     r"(?:(?:a\s+)?(?:(?:totally|completely|entirely|brand|whole|all)\s+)?new\s+(?:plan|route)"
-    r"|change of plan|instead|forget the old plan)"
+    r"|change\s+o[fn]\s+plans?|instead|forget the old plan)"
 )
 NEW_PLAN = re.compile(rf"^{_NEW_PLAN_WORDS}\b")
 """An utterance that starts so is a whole new instruction."""
@@ -136,12 +140,12 @@ STOP_PLACE = r"(?:at|when|by|near|next\s+to|beside|close\s+to|once|after|before|
 """The words after a stop word that make it a stop at a landmark ("stop next to the truck")."""
 STOP_AT = re.compile(rf"\b(?:stop|halt|park)\s+{STOP_PLACE}\b")
 _PULL_UP = re.compile(
-    r"\b(?:pull\s+(?:up|over|in)|park\s+up|finish(?:\s+up)?|end\s+up"
+    r"\b(?:pull\s+(?:up|over|in)|park\s+up|finish(?:\s+up)?|end\s+up|wrap\s+(?:it\s+)?up"
     r"|(?:end|finish)\s+(?:the|your|this|our)\s+(?:run|drive|trip|route|journey))"
     rf"(?=\s+{STOP_PLACE}\b)"
 )
 """"pull up beside the water tower", "pull over at the tent", "finish at the gate", "end the
-run at the shed": a stop there."""
+run at the shed", "wrap it up at the shed": a stop there."""
 _SIDE_AT_ONTO = re.compile(
     r"\b(?:turn|go|bear|veer|(?:take|make|hang)\s+a)\s+(?P<side>left|right)\s+"
     r"(?P<place>(?:at|after|by|past)\s+.+?)\s+(?:onto|on\s+to|into)\s+(?:the\s+)?(?P<road>.+)$"
@@ -232,6 +236,14 @@ def confirms(text: str) -> bool:
     if only(text, CONFIRM_PHRASES) or _AGREE.match(text):
         return True
     return said[0] in _YES_LEAD and all(w in _YES_TAIL for w in said[1:])
+
+
+def ends_in_cancel(text: str) -> bool:
+    """True when the last clause of ``text`` (as heard, with its punctuation) is a whole cancel
+    ("I'll kill it, ignore my last change." as Whisper heard "Actually, ignore my last
+    change."). Only asked of a reading that names nothing else."""
+    clauses = [c for c in re.split(r"[,.;:!?]", text) if c.strip()]
+    return len(clauses) > 1 and CANCEL.fullmatch(words(clauses[-1])) is not None
 
 
 def words(text: str) -> str:

@@ -562,3 +562,52 @@ def test_onto_misheard_as_until_after_a_turn_is_onto(heard, mark, road):
     editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
     assert editor.amend(heard).applied and editor.plan.legs[0].until == mark
     assert editor.plan.legs[1].turn == "left" and editor.plan.legs[1].terrain == [road]
+
+
+@pytest.mark.parametrize(
+    ("said", "mark", "side", "road"),
+    [("Okay, at the fallen tree take the sandy road on the right.", "fallen tree", "right", "sandy road"),
+     ("Once you see the orange cone, take the grass on your left.", "orange cone", "left", "grass")],
+)  # fmt: skip
+def test_a_surface_on_a_side_at_a_place_is_a_turn_there(said, mark, side, road):
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    assert editor.amend(said).applied and editor.plan.legs[0].until == mark
+    assert editor.plan.legs[1].turn == side and editor.plan.legs[1].terrain == [road]
+
+
+def test_wrap_it_up_at_a_place_is_a_stop_there():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend("Wrap it up at the green shed, that's far enough.")
+    assert amendment.applied and editor.plan.legs[-1].until == "green shed"
+
+
+@pytest.mark.parametrize(
+    "said",
+    ["Belay that, as you were.", "I'll kill it, ignore my last change.",
+     "Be light matte, as you were."],
+)  # fmt: skip
+def test_a_cancel_said_last_after_words_that_name_nothing_takes_back_the_change(said):
+    # the last two are Whisper tiny.en's readings of unseen14's "Actually, ignore my last
+    # change." and "Belay that, as you were."; undoing "slower" is asked back
+    editor, _ = _editor_after_one_change()
+    before = editor.history[-1][0]
+    assert editor.amend(said).kind == "cancel"
+    assert editor.amend("yes").plan == before
+
+
+def test_a_cancel_after_a_change_in_the_same_breath_takes_back_nothing_before_it():
+    editor, plan = _editor_after_one_change()
+    assert not editor.amend("Take the gravel road, no, cancel that.").applied
+    assert editor.plan == plan and editor.pending is None
+
+
+def test_change_on_plan_as_heard_is_a_new_plan():
+    editor = PlanEditor(RulesParser().parse(BASE_INSTRUCTION))
+    amendment = editor.amend(
+        "Change on plan, follow the concrete path, slowly, until the water tower."
+    )
+    assert amendment.kind == "instruction" and amendment.applied
+    assert (
+        editor.plan.legs[0].terrain == ["concrete path"]
+        and editor.plan.legs[0].until == "water tower"
+    )
