@@ -17,13 +17,17 @@ engine and wind noise beneath, clips placed at known times. Parts:
   one) and says nothing otherwise. An amendment with ``car_speed_mps`` in the manifest is said
   under the car's own noise at that speed (as loud as ``run --say`` puts it): a keyword stop
   spotted in it counts, and whether the Whisper channel then released the car.
+- **answers**: each confirmation and refusal clip as the answer to a question ("a bit faster"
+  asked back): yeses taken (and how many by their sound, ``voice.answer``), refusals taken as
+  a yes (must be 0). ``--no-answers`` turns the hearing by sound off.
 
 The same-run peer of the keyword channel is the Whisper channel itself: its end-of-speech ->
 result time on the stop clips is printed beside the keyword latency.
 
-``--set unseen``, ``unseen2`` ... ``unseen14`` run the same parts on the clips of
-``tests/data/voice/unseen/`` ... ``unseen14/`` (other voices, rates, pitches, chatter and
-amendments; unseen14 is the held-out one).
+``--set unseen``, ``unseen2`` ... ``unseen15`` run the same parts on the clips of
+``tests/data/voice/unseen/`` ... ``unseen15/`` (other voices, rates, pitches, chatter and
+amendments; each was held out until measured once, and all are tuning data now);
+``--set refusals`` runs the answers part on refusals of our own.
 
     python benchmarks/voice.py                 # all parts, 10 minutes each of talk and noise
     python benchmarks/voice.py --set unseen    # the held-out set
