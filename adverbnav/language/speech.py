@@ -257,16 +257,12 @@ class WhisperTranscriber:
         prompt (None: the transcriber's own). One decode gives every hypothesis, and the
         audio's encoding is kept for the next call on the same samples (``encoded``).
         """
-        from faster_whisper.tokenizer import Tokenizer
         from faster_whisper.transcribe import get_suppressed_tokens
 
         encoded = self.encoded(samples)
         model = self._model
         with self._lock:
-            tokenizer = Tokenizer(
-                model.hf_tokenizer, model.model.is_multilingual, task="transcribe",
-                language=self.settings.language,
-            )  # fmt: skip
+            tokenizer = self._tokenizer()
             text = self.prompt if prompt is None else prompt
             previous = tokenizer.encode(" " + text.strip()) if text else []
             tokens = model.get_prompt(tokenizer, previous, without_timestamps=True)
@@ -284,7 +280,6 @@ class WhisperTranscriber:
         encoder frames and half a second more, not the padding to 30 s: a closed set of short
         answers is scored in a fraction of a full decode."""
         import ctranslate2
-        from faster_whisper.tokenizer import Tokenizer
 
         if not texts:
             return []
@@ -292,10 +287,7 @@ class WhisperTranscriber:
         frames = min(encoded.shape[1], int(np.ceil(samples.size / _SAMPLES_PER_FRAME)) + 25)
         model = self._model
         with self._lock:
-            tokenizer = Tokenizer(
-                model.hf_tokenizer, model.model.is_multilingual, task="transcribe",
-                language=self.settings.language,
-            )  # fmt: skip
+            tokenizer = self._tokenizer()
             start = model.get_prompt(tokenizer, [], without_timestamps=True)
             tokens = [tokenizer.encode(" " + t.strip()) for t in texts]
             batch = np.ascontiguousarray(np.repeat(encoded[:, :frames], len(texts), axis=0))
@@ -303,6 +295,16 @@ class WhisperTranscriber:
                 ctranslate2.StorageView.from_array(batch), start, tokens, 2 * frames
             )
         return [float(np.log(np.maximum(r.text_token_probs, 1e-12)).sum()) for r in results]
+
+    def _tokenizer(self) -> Any:
+        """faster-whisper's tokenizer for transcription in the settings' language."""
+        from faster_whisper.tokenizer import Tokenizer
+
+        model = self._model
+        return Tokenizer(
+            model.hf_tokenizer, model.model.is_multilingual, task="transcribe",
+            language=self.settings.language,
+        )  # fmt: skip
 
     def encoded(self, samples: np.ndarray) -> Any:
         """Whisper's encoder output for 16 kHz mono samples (at most 30 s), computed once for
