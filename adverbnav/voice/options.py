@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 
 from adverbnav.errors import ConfigError
 
@@ -12,7 +13,8 @@ __all__ = ["voice_config", "voice_lines"]
 
 def voice_config(args: argparse.Namespace):
     """The listener's settings from ``--say`` / ``--listen`` (None: no listener); a bad
-    ``--say`` or both options at once is one sentence, before anything starts."""
+    ``--say`` or both options at once is one sentence, before anything starts. ``--asr-model``
+    is the Whisper model of the listener's plan channel too."""
     say, listen = getattr(args, "say", []), getattr(args, "listen", False)
     if not say and not listen:
         return None
@@ -20,8 +22,13 @@ def voice_config(args: argparse.Namespace):
         raise ConfigError("Give either --say clips or --listen, not both.")
     from adverbnav.voice.drive import VoiceConfig
     from adverbnav.voice.feed import parse_say
+    from adverbnav.voice.listener import ListenerSettings
 
-    return VoiceConfig(say=tuple(parse_say(spec) for spec in say), listen=listen)
+    settings = ListenerSettings()
+    model = getattr(args, "asr_model", None)
+    if model is not None:
+        settings = replace(settings, asr=replace(settings.asr, model=model))
+    return VoiceConfig(say=tuple(parse_say(spec) for spec in say), listen=listen, settings=settings)
 
 
 def voice_lines(voice: dict | None) -> list[str]:
