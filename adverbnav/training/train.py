@@ -367,7 +367,9 @@ def train(
     if settings.init is not None:
         metadata.update(_init_record(init_path(settings.init)))
     if teacher is not None:
-        metadata["distill_sha256"] = _init_record(init_path(settings.distill_from))["init_sha256"]
+        from adverbnav.perception.lseg_mini import file_sha256
+
+        metadata["distill_sha256"] = file_sha256(init_path(settings.distill_from))
     export_onnx(net, out, metadata)
     write_text_cache(out, encoder, vocabulary)
     int8 = None

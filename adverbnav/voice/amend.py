@@ -33,6 +33,7 @@ plan rules of ``language.safety`` (maximum speed, visible landmarks, avoided ter
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 
 from adverbnav.errors import InstructionError
@@ -164,6 +165,12 @@ class PlanEditor:
     @property
     def leg(self) -> Leg:
         return self.plan.legs[self.leg_index]
+
+    def try_amend(self, text: str) -> Amendment:
+        """What ``amend(text)`` would do, on a copy: this editor is left as it is."""
+        trial = copy.copy(self)
+        trial.history = list(self.history)
+        return trial.amend(text)
 
     def amend(self, text: str) -> Amendment:
         """Interpret ``text`` against the current leg; apply it when it is clear and safe."""

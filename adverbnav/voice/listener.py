@@ -28,7 +28,6 @@ for the worker when the simulation runs ahead of it). Every utterance is also a 
 
 from __future__ import annotations
 
-import copy
 import queue
 import re
 import threading
@@ -370,9 +369,7 @@ class Listener:
         with self._lock:
             if answers is None or self.editor.pending is None or confirms(said):
                 return False
-            trial = copy.copy(self.editor)
-            trial.history = list(self.editor.history)
-            acted = trial.amend(reread(text))
+            acted = self.editor.try_amend(reread(text))
         if acted.applied or acted.proposal is not None:
             return False
         return sounds_like_yes(self._transcriber, samples, said, answers)

@@ -29,7 +29,6 @@ Only failed first readings pay the extra decodes (``benchmarks/voice_redecode.py
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -191,9 +190,7 @@ def choose(
     for text in texts:
         if not text.strip() or (max_words is not None and len(text.split()) > max_words):
             continue
-        trial = copy.copy(editor)
-        trial.history = list(editor.history)
-        amendment = trial.amend(reread(text))
+        amendment = editor.try_amend(reread(text))
         if not acceptable(amendment):
             continue
         plan = amendment.proposal or amendment.plan
