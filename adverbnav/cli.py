@@ -52,6 +52,7 @@ EXAMPLES = {
     "eval-seg": "adverbnav eval-seg --dataset sim:100 --segmenters lseg-mini,oracle:all-but=sky",
     "train-seg": "adverbnav train-seg --out my.onnx --n-images 2000 --epochs 1",
     "quantize-seg": "adverbnav quantize-seg my.onnx --frames 64",
+    "soup-seg": "adverbnav soup-seg soup.onnx seed1.onnx seed2.onnx seed3.onnx",
     "sim": "adverbnav sim view paper_study2 --out view",
     "sim view": "adverbnav sim view random --seed 7 --pose 20,0,30 --out view",
     "sim dataset": "adverbnav sim dataset --n 200 --seed 1 --out data/sim200",

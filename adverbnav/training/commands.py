@@ -1,5 +1,5 @@
-"""Subcommands of training: ``train-seg`` (train and export ``lseg-mini``) and
-``quantize-seg`` (its int8 file)."""
+"""Subcommands of training: ``train-seg`` (train and export ``lseg-mini``), ``quantize-seg``
+(its int8 file) and ``soup-seg`` (the mean of several exports' weights)."""
 
 from __future__ import annotations
 
@@ -169,6 +169,30 @@ def _quantize_seg(args: argparse.Namespace) -> int:
     return 0
 
 
+def _soup_seg(args: argparse.Namespace) -> int:
+    import shlex
+    from pathlib import Path
+
+    from adverbnav.perception.lseg_mini import int8_path
+    from adverbnav.training.quantize import calibration_images, quantize_seg
+    from adverbnav.training.soup import average_exports
+
+    out = Path(args.out).expanduser()
+    if out.suffix.lower() != ".onnx":
+        raise ConfigError(f"The output {out} must name an .onnx file, e.g. soup.onnx.")
+    check_output_file(out, "OUT")
+    line = shlex.join(["adverbnav", "soup-seg", str(args.out), *map(str, args.weights)])
+    if args.no_int8:
+        line += " --no-int8"
+    average_exports([Path(w).expanduser() for w in args.weights], out, line)
+    print(f"{out} (the mean of {len(args.weights)} exports' weights)")
+    if not args.no_int8:
+        images = calibration_images(args.frames, args.seed)
+        quantize_seg(out, int8_path(out), images, f"{line} (simulator frames)")
+        print(f"{int8_path(out)} (int8, calibrated on {len(images)} simulator frames)")
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add ``train-seg`` to the CLI."""
     cmd = sub.add_parser(
@@ -304,3 +328,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     quant.add_argument("--seed", type=seed, default=7, help="seed of those frames (default 7)")
     quant.set_defaults(func=_quantize_seg)
+
+    soup = sub.add_parser(
+        "soup-seg",
+        help="average the weights of lseg-mini exports of one network (e.g. the same "
+        "fine-tune trained with other seeds) into one export",
+    )
+    soup.add_argument("out", help="the .onnx file to write (and NAME.int8.onnx beside it)")
+    soup.add_argument("weights", nargs="+", help="two or more float .onnx files of train-seg")
+    soup.add_argument("--no-int8", action="store_true", help="do not also write NAME.int8.onnx")
+    soup.add_argument(
+        "--frames",
+        type=bounded_int(1, 4096),
+        default=64,
+        help="simulator frames to calibrate the int8 file on (default 64)",
+    )
+    soup.add_argument("--seed", type=seed, default=7, help="seed of those frames (default 7)")
+    soup.set_defaults(func=_soup_seg)
