@@ -331,8 +331,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     soup = sub.add_parser(
         "soup-seg",
-        help="average the weights of lseg-mini exports of one network (e.g. the same "
-        "fine-tune trained with other seeds) into one export",
+        help="average lseg-mini exports of one network (e.g. a fine-tune's seeds) into one",
     )
     soup.add_argument("out", help="the .onnx file to write (and NAME.int8.onnx beside it)")
     soup.add_argument("weights", nargs="+", help="two or more float .onnx files of train-seg")
