@@ -31,11 +31,14 @@ def _truth_scores(labels: np.ndarray, queries: list[str]) -> np.ndarray:
     return out
 
 
-MIN_SCORES = (0.0, 0.55, 0.65, 0.75)
+MIN_SCORES = (0.0, 0.55, 0.62, 0.65, 0.75)
 """Landmark score gates compared side by side (0 = off); the detector's default is one."""
 
-DEBOUNCES = ((4, 6), (5, 7), (6, 8))
+DEBOUNCES = ((3, 5), (4, 6), (5, 7), (6, 8))
 """Other debounces (k sightings in the last m frames) compared at the default gate."""
+
+PREVIOUS = (0.65, 3, 5)
+"""Score gate and debounce of the previous release's detector, run beside the default."""
 
 
 class Variant(NamedTuple):
@@ -124,9 +127,10 @@ def landmarks(
     that is not told the landmark's typical height (so blobs are placed by their bottom edge
     alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
     default gate without the look-alike check (:class:`~adverbnav.perception.landmarks.
-    LookalikeCheck`, the detector of the previous release), and one per other debounce in
-    :data:`DEBOUNCES`; the variants are compared on identical drives, and the headline
-    figures are the detector's defaults.
+    LookalikeCheck`, as an older release had it), one per other debounce in
+    :data:`DEBOUNCES` and the previous release's detector (:data:`PREVIOUS`: gate 0.65, 3 of
+    5 frames); the variants are compared on identical drives, and the headline figures are
+    the detector's defaults.
 
     ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
     to check the detector and this benchmark apart from the model. ``query_set``: see
@@ -150,6 +154,9 @@ def landmarks(
     if checked:
         variants.append(Variant(gate, True, False, k, m))
     variants += [Variant(gate, True, checked, *d) for d in DEBOUNCES if d != (k, m)]
+    previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
+    if previous not in variants:
+        variants.append(previous)
     headline = variants.index(Variant(gate, True, checked, k, m))
     settings = [replace(default, min_score=v.min_score, k=v.k, m=v.m) for v in variants]
     seg = LSegMini(LSegMiniSettings(weights=weights))
@@ -275,6 +282,7 @@ def landmarks(
         "minutes_driven": minutes,
         **table[headline],
         "per_kind": {k: {"hits": v[0], "passes": v[1]} for k, v in per_kind.items() if v[1]},
+        "previous_release": table[variants.index(previous)],
         "by_min_score": table,
     }
     print(
@@ -287,6 +295,7 @@ def landmarks(
           f"{'false':>6s} {'/10 min':>8s} {'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
+        mark = "  <- previous release" if variants[g] == previous else mark
         print(
             f"  {row['min_score']:9.2f} {'yes' if row['typical_height'] else 'no':>6s} "
             f"{'yes' if row['lookalike_check'] else 'no':>6s} "

@@ -49,7 +49,7 @@ class TrackSettings:
     """How a leg's landmark is sighted and placed."""
 
     detector: LandmarkSettings = field(
-        default_factory=lambda: LandmarkSettings(min_pixels=60, k=3, m=5, max_distance_m=60.0)
+        default_factory=lambda: LandmarkSettings(min_pixels=60, max_distance_m=60.0)
     )
     """Detection: a blob big enough to be near (its ground distance is a poor guess from a
     camera this low, so the range gate is wide)."""

@@ -79,15 +79,17 @@ class LandmarkSettings:
 
     min_pixels: int = 30
     """Pixels (of a 320x240 map; scaled with the map's area) a blob needs to count."""
-    k: int = 3
-    """Frames with a sighting needed among the last ``m``."""
-    m: int = 5
+    k: int = 4
+    """Frames with a sighting needed among the last ``m`` (4 of 6 with the gate at 0.62 found
+    as many drive-bys as 3 of 5 at 0.65 with a quarter fewer false triggers; see
+    ``docs/perception.md``)."""
+    m: int = 6
     """Length of the sliding window of frames."""
     max_distance_m: float = 15.0
     """Farthest ground distance (m) of the blob's bottom edge that counts as a sighting."""
     rearm_frames: int = 20
     """Frames without a sighting after which the same landmark may fire again."""
-    min_score: float = 0.65
+    min_score: float = 0.62
     """Least mean score of the query over the blob (checked where ``update`` gets scores)."""
     min_height_share: float = 0.5
     """Share of the landmark's typical height its blob must reach at the distance of its bottom

@@ -14,6 +14,8 @@ BLANK = np.zeros((240, 320, 3), np.uint8)
 """The camera frame handed to the tracker where the test gives the pooled map itself."""
 FRONT_M = 0.415
 """How far ahead of the rear axle the car's front is (m)."""
+SIGHTINGS = TrackSettings().detector.k
+"""Frames with a sighting the tracker needs before its landmark fires."""
 
 
 def landmark_map(camera, distance_m, width_px=14, height_m=1.5, score=0.9, left_m=0.0):
@@ -40,8 +42,8 @@ def _tracker(segmenter="oracle", check=False):
 def test_a_far_sighting_is_refined_by_near_ones_and_outliers_do_not_move_it():
     camera, tracker = _tracker()
     far = landmark_map(camera, 30.0)
-    fired = [tracker.update(BLANK, far, 1, "parked car", 0.0) for _ in range(3)]
-    assert [f is not None for f in fired] == [False, False, True]  # 3 of 5 frames
+    fired = [tracker.update(BLANK, far, 1, "parked car", 0.0) for _ in range(SIGHTINGS)]
+    assert [f is not None for f in fired] == [False] * (SIGHTINGS - 1) + [True]
     assert tracker.remaining(0.0) == pytest.approx(TrackSettings().ahead_max_m)  # capped
     odometer = 8.0  # drove 8 m: the parked car now stands about 6 m ahead, and says so
     for _ in range(4):
@@ -58,7 +60,7 @@ def test_a_roadside_landmark_is_passed_after_its_forward_distance_not_its_range(
     """5 m ahead and 4 m to the right is 6.4 m away but is passed after 5 m."""
     camera, tracker = _tracker()
     beside = landmark_map(camera, 5.0, left_m=-4.0)
-    events = [tracker.update(BLANK, beside, 1, "parked car", 0.0) for _ in range(3)]
+    events = [tracker.update(BLANK, beside, 1, "parked car", 0.0) for _ in range(SIGHTINGS)]
     assert events[-1].distance_m == pytest.approx(np.hypot(5.0, 4.0), abs=0.5)
     assert tracker.remaining(0.0) == pytest.approx(5.0 - FRONT_M, abs=0.4)
 
@@ -67,7 +69,7 @@ def test_a_landmark_cut_off_by_the_side_of_the_frame_does_not_move_its_place():
     """Drawing level with a roadside landmark, its base leaves the frame first; the bottom of
     what is left looks far away and must not push the landmark back."""
     camera, tracker = _tracker()
-    for _ in range(3):
+    for _ in range(SIGHTINGS):
         tracker.update(BLANK, landmark_map(camera, 6.0, left_m=-2.0), 1, "parked car", 0.0)
     placed = tracker.placed_at
     cut = landmark_map(camera, 8.5, left_m=-1.0)
@@ -94,7 +96,7 @@ def test_a_blue_tent_taken_for_the_parked_car_is_not_sighted():
     assert tracker.detector.last_sighting.lead < TrackSettings().detector.min_lead
     # the same blob, with the landmark named as what it is, is sighted
     tracker.reset()
-    events = [tracker.update(image, pooled, 1, "blue tent", 0.0) for _ in range(3)]
+    events = [tracker.update(image, pooled, 1, "blue tent", 0.0) for _ in range(SIGHTINGS)]
     assert events[-1] is not None and tracker.placed_at is not None
 
 
