@@ -32,8 +32,8 @@ from tests.fuzzing import (
 
 # ------------------------------------------------------------------------- every command covered
 
-FUZZED = {"parse", "transcribe", "listen", "sim", "eval-seg", "train-seg", "quantize-seg", "run",
-          "demo", "study", "plan-schema", "drive", "replay"}  # fmt: skip
+FUZZED = {"parse", "transcribe", "listen", "sim", "eval-seg", "train-seg", "quantize-seg", "soup-seg",
+          "run", "demo", "study", "plan-schema", "drive", "replay"}  # fmt: skip
 
 
 def test_every_command_is_fuzzed():
@@ -301,4 +301,22 @@ def test_quantize_seg_options(data):
                                   st.just(str(root / "q.int8.onnx"))))  # fmt: skip
         table = {"--frames": st.sampled_from(["1", "0", "-1", "x", "1e9"]), "--seed": NUMBER}
         check_exit(["quantize-seg", weights, out, *some_options(data.draw, table)])
+        assert not list(root.glob("*.tmp")) and not list(root.glob(".*.tmp"))
+
+
+@settings(FUZZ, max_examples=6)
+@given(st.data())
+def test_soup_seg_options(data):
+    from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, int8_path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        shipped = st.sampled_from([str(DEFAULT_WEIGHTS), str(int8_path(DEFAULT_WEIGHTS))])
+        one = st.one_of(PATH_KIND.map(lambda k: hostile_path(k, root)), shipped)
+        weights = data.draw(st.lists(one, min_size=1, max_size=3))
+        out = data.draw(st.one_of(PATH_KIND.map(lambda k: hostile_path(k, root)),
+                                  st.just(str(root / "soup.onnx"))))  # fmt: skip
+        table = {"--frames": st.sampled_from(["1", "0", "-1", "x", "1e9"]), "--seed": NUMBER,
+                 "--no-int8": None}  # fmt: skip
+        check_exit(["soup-seg", out, *weights, *some_options(data.draw, table)])
         assert not list(root.glob("*.tmp")) and not list(root.glob(".*.tmp"))
