@@ -218,6 +218,7 @@ def landmarks(
     false = np.zeros(len(variants), int)
     phantom = np.zeros(len(variants), int)
     wrong = np.zeros(len(variants), int)
+    false_kinds: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
     frames_driven = 0
     steps_total = int(drive_minutes * 60 / dt)
     while frames_driven < steps_total:
@@ -247,11 +248,13 @@ def landmarks(
                 if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
                     false[g] += not near
+                    false_kinds[kind][0] += g == headline and not near
                     truly = frame.labels == CLASS_IDS[kind]
                     phantom[g] += not near and int(truly.sum()) < 30
                     wrong[g] += _blob_share(pooled.class_map == index, truly) < 0.5
             s += speed_mps * dt
             frames_driven += 1
+            false_kinds[kind][1] += 1
     minutes = frames_driven * dt / 60
     table = []
     for g, variant in enumerate(variants):
@@ -282,6 +285,11 @@ def landmarks(
         "minutes_driven": minutes,
         **table[headline],
         "per_kind": {k: {"hits": v[0], "passes": v[1]} for k, v in per_kind.items() if v[1]},
+        "false_per_kind": {
+            k: {"false_triggers": v[0], "minutes": v[1] * dt / 60}
+            for k, v in false_kinds.items()
+            if v[1]
+        },
         "previous_release": table[variants.index(previous)],
         "by_min_score": table,
     }
@@ -305,4 +313,15 @@ def landmarks(
             f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "
             f"{row['wrong_object_per_10_min']:8.2f}{mark}"
         )
+    kinds = []
+    for k in LANDMARKS:
+        found, driven = result["per_kind"].get(k), result["false_per_kind"].get(k)
+        if found or driven:
+            kinds.append(
+                f"{k} {found['hits'] if found else 0}/{found['passes'] if found else 0}, "
+                f"{driven['false_triggers'] if driven else 0} false in "
+                f"{driven['minutes'] if driven else 0.0:.1f} min"
+            )
+    print("  by kind (default): found/drive-bys, false triggers while it was asked for")
+    print("    " + "; ".join(kinds))
     return result
