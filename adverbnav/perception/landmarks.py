@@ -80,8 +80,8 @@ class LandmarkSettings:
     min_pixels: int = 30
     """Pixels (of a 320x240 map; scaled with the map's area) a blob needs to count."""
     k: int = 4
-    """Frames with a sighting needed among the last ``m`` (4 of 6 with the gate at 0.62 found
-    as many drive-bys as 3 of 5 at 0.65 with a quarter fewer false triggers; see
+    """Frames with a sighting needed among the last ``m`` (4 of 6 with the gate at 0.62 gave a
+    fifth fewer false triggers than 3 of 5 at 0.65 on fresh seeds, for 2 drive-bys in 384; see
     ``docs/perception.md``)."""
     m: int = 6
     """Length of the sliding window of frames."""

@@ -320,13 +320,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     quant.add_argument("weights", help="the float .onnx file written by train-seg")
     quant.add_argument("out", nargs="?", help="the int8 .onnx file (default NAME.int8.onnx)")
-    quant.add_argument(
-        "--frames",
-        type=bounded_int(1, 4096),
-        default=64,
-        help="simulator frames to calibrate on (default 64)",
-    )
-    quant.add_argument("--seed", type=seed, default=7, help="seed of those frames (default 7)")
+    _calibration_options(quant)
     quant.set_defaults(func=_quantize_seg)
 
     soup = sub.add_parser(
@@ -336,11 +330,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     soup.add_argument("out", help="the .onnx file to write (and NAME.int8.onnx beside it)")
     soup.add_argument("weights", nargs="+", help="two or more float .onnx files of train-seg")
     soup.add_argument("--no-int8", action="store_true", help="do not also write NAME.int8.onnx")
-    soup.add_argument(
+    _calibration_options(soup)
+    soup.set_defaults(func=_soup_seg)
+
+
+def _calibration_options(parser: argparse.ArgumentParser) -> None:
+    """``--frames`` and ``--seed``: the simulator frames an int8 file is calibrated on."""
+    parser.add_argument(
         "--frames",
         type=bounded_int(1, 4096),
         default=64,
         help="simulator frames to calibrate the int8 file on (default 64)",
     )
-    soup.add_argument("--seed", type=seed, default=7, help="seed of those frames (default 7)")
-    soup.set_defaults(func=_soup_seg)
+    parser.add_argument("--seed", type=seed, default=7, help="seed of those frames (default 7)")
