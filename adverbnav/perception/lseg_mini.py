@@ -49,6 +49,7 @@ __all__ = [
     "LSegMiniSettings",
     "file_sha256",
     "int8_path",
+    "recorded_settings",
     "text_cache_path",
 ]
 
@@ -289,6 +290,18 @@ def weights_info(weights: Path = DEFAULT_WEIGHTS) -> dict[str, str]:
 
     model = onnx.load(str(weights), load_external_data=False)
     return _metadata(model)
+
+
+def recorded_settings(meta: dict[str, str]) -> dict:
+    """The training settings a weights file's metadata records (``settings``, as
+    ``weights_info`` gives it); {} when there are none or they cannot be read."""
+    import ast
+
+    try:
+        settings = ast.literal_eval(meta.get("settings", "{}"))
+    except (ValueError, SyntaxError):
+        return {}
+    return settings if isinstance(settings, dict) else {}
 
 
 def _factory(argument: str | None, int8: bool = True) -> LSegMini:

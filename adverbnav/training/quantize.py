@@ -27,7 +27,13 @@ from adverbnav.errors import ConfigError, ModelError
 from adverbnav.eval.results import replace_atomically
 from adverbnav.perception.lseg_mini import FLOAT_SHA256_KEY, INPUT_HEIGHT, INPUT_WIDTH, file_sha256
 
-__all__ = ["CALIBRATION_FRAMES", "calibration_images", "pick_frames", "quantize_seg"]
+__all__ = [
+    "CALIBRATION_FRAMES",
+    "calibration_images",
+    "load_float_export",
+    "pick_frames",
+    "quantize_seg",
+]
 
 CALIBRATION_FRAMES = 64
 """Frames the activation ranges are calibrated on by default."""
@@ -49,6 +55,25 @@ def pick_frames(images: np.ndarray, n: int = CALIBRATION_FRAMES) -> np.ndarray:
     return np.ascontiguousarray(images[index])
 
 
+def load_float_export(path: Path):
+    """The ONNX model of a float ``train-seg`` export, or one sentence saying why ``path`` is
+    none (missing, unreadable, another model, an int8 file)."""
+    import onnx
+
+    path = Path(path)
+    if not path.is_file():
+        raise ModelError(f"The float weights '{path}' do not exist; give a train-seg export.")
+    try:
+        model = onnx.load(str(path))
+    except Exception as exc:  # onnx raises its own untyped errors
+        raise ModelError(f"'{path}' is not a readable ONNX model ({exc}).") from exc
+    if {i.name for i in model.graph.input} != {"image", "text"}:
+        raise ModelError(f"'{path}' has no inputs image and text: it is no train-seg export.")
+    if any(p.key == FLOAT_SHA256_KEY for p in model.metadata_props):
+        raise ModelError(f"'{path}' is already int8; give the float export it was made from.")
+    return model
+
+
 def quantize_seg(source: Path, out: Path, images: np.ndarray, command: str = "") -> Path:
     """Write the int8 version of the float export ``source`` to ``out``, its activations
     calibrated on ``images`` (uint8 [N, 120, 160, 3]); ``command`` is stored as how it was made."""
@@ -61,21 +86,12 @@ def quantize_seg(source: Path, out: Path, images: np.ndarray, command: str = "")
             f"Calibration needs uint8 frames [N, {INPUT_HEIGHT}, {INPUT_WIDTH}, 3], got "
             f"{images.dtype} {images.shape}; give at least one frame."
         )
-    if not source.is_file():
-        raise ModelError(f"The float weights '{source}' do not exist; give a train-seg export.")
     if out.resolve() == source.resolve():
         raise ConfigError(
             f"The output '{out}' is the input; name another file, e.g. NAME.int8.onnx."
         )
-    try:
-        model = onnx.load(str(source))
-    except Exception as exc:  # onnx raises its own untyped errors
-        raise ModelError(f"'{source}' is not a readable ONNX model ({exc}).") from exc
+    model = load_float_export(source)
     meta = {p.key: p.value for p in model.metadata_props}
-    if {i.name for i in model.graph.input} != {"image", "text"}:
-        raise ModelError(f"'{source}' has no inputs image and text: it is no train-seg export.")
-    if FLOAT_SHA256_KEY in meta:
-        raise ModelError(f"'{source}' is already int8; give the float export it was made from.")
     convs = [n.name for n in model.graph.node if n.op_type == "Conv"]
     if len(convs) < 3:
         raise ModelError(f"'{source}' has {len(convs)} convolutions: it is no lseg-mini encoder.")

@@ -20,7 +20,8 @@ import numpy as np
 
 from adverbnav.errors import ConfigError, ModelError
 from adverbnav.eval.results import replace_atomically
-from adverbnav.perception.lseg_mini import FLOAT_SHA256_KEY, file_sha256, text_cache_path
+from adverbnav.perception.lseg_mini import file_sha256, recorded_settings, text_cache_path
+from adverbnav.training.quantize import load_float_export
 
 __all__ = ["SOUP_KEY", "average_exports"]
 
@@ -44,7 +45,7 @@ def average_exports(sources: Sequence[Path], out: Path, command: str = "") -> Pa
         raise ConfigError("A soup needs at least two train-seg exports to average; give more.")
     if out.resolve() in {s.resolve() for s in sources}:
         raise ConfigError(f"The output '{out}' is one of the inputs; name another file.")
-    models = [_load_export(s) for s in sources]
+    models = [load_float_export(s) for s in sources]
     first, metas = models[0], [_meta(m) for m in models]
     for source, model, meta in zip(sources[1:], models[1:], metas[1:], strict=True):
         _check_same_network(sources[0], first, metas[0], source, model, meta)
@@ -76,35 +77,13 @@ def average_exports(sources: Sequence[Path], out: Path, command: str = "") -> Pa
     return out
 
 
-def _load_export(path: Path):
-    """The float ONNX model of a ``train-seg`` export, or a clear error."""
-    import onnx
-
-    if not path.is_file():
-        raise ModelError(f"The weights '{path}' do not exist; give train-seg .onnx files.")
-    try:
-        model = onnx.load(str(path))
-    except Exception as exc:  # onnx raises its own untyped errors
-        raise ModelError(f"'{path}' is not a readable ONNX model ({exc}).") from exc
-    if {i.name for i in model.graph.input} != {"image", "text"}:
-        raise ModelError(f"'{path}' has no inputs image and text: it is no train-seg export.")
-    if FLOAT_SHA256_KEY in _meta(model):
-        raise ModelError(f"'{path}' is an int8 file; give the float export it was made from.")
-    return model
-
-
 def _meta(model) -> dict[str, str]:
     return {p.key: p.value for p in model.metadata_props}
 
 
 def _seed(meta: dict[str, str]) -> str:
     """The training seed an export's settings record ('?' when they do not say)."""
-    import ast
-
-    try:
-        return str(ast.literal_eval(meta.get("settings", "{}")).get("seed", "?"))
-    except (ValueError, SyntaxError):
-        return "?"
+    return str(recorded_settings(meta).get("seed", "?"))
 
 
 def _check_same_network(path_a: Path, a, meta_a: dict, path_b: Path, b, meta_b: dict) -> None:

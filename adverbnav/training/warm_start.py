@@ -10,7 +10,6 @@ batch's statistics. The loaded network therefore starts where the exported one e
 
 from __future__ import annotations
 
-import ast
 from pathlib import Path
 
 import numpy as np
@@ -132,12 +131,9 @@ def _measure_norms(net: LSegNet, norms: list[nn.BatchNorm2d], images: np.ndarray
 
 def export_shape(path: Path) -> tuple[float, int]:
     """The ``--width`` and ``--context`` an exported file was trained with (its metadata)."""
-    from adverbnav.perception.lseg_mini import weights_info
+    from adverbnav.perception.lseg_mini import recorded_settings, weights_info
 
-    try:
-        settings = ast.literal_eval(weights_info(Path(path)).get("settings", "{}"))
-    except (ValueError, SyntaxError):
-        settings = {}
+    settings = recorded_settings(weights_info(Path(path)))
     return float(settings.get("width", 1.0)), int(settings.get("context", 0))
 
 
