@@ -37,8 +37,9 @@ MIN_SCORES = (0.0, 0.55, 0.62, 0.65, 0.75)
 DEBOUNCES = ((3, 5), (4, 6), (5, 7), (6, 8))
 """Other debounces (k sightings in the last m frames) compared at the default gate."""
 
-PREVIOUS = (0.65, 3, 5)
-"""Score gate and debounce of the previous release's detector, run beside the default."""
+PREVIOUS = (0.62, 4, 6, 0.0)
+"""Score gate, debounce and extent share (0 = no extent gate) of the previous release's
+detector, run beside the default."""
 
 
 class Variant(NamedTuple):
@@ -49,6 +50,7 @@ class Variant(NamedTuple):
     lookalike_check: bool
     k: int
     m: int
+    min_extent_share: float
 
 
 def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
@@ -128,8 +130,8 @@ def landmarks(
     alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
     default gate without the look-alike check (:class:`~adverbnav.perception.landmarks.
     LookalikeCheck`, as an older release had it), one per other debounce in
-    :data:`DEBOUNCES` and the previous release's detector (:data:`PREVIOUS`: gate 0.65, 3 of
-    5 frames); the variants are compared on identical drives, and the headline figures are
+    :data:`DEBOUNCES` and the previous release's detector (:data:`PREVIOUS`: gate 0.62, 4 of
+    6 frames, no extent gate); the variants are compared on identical drives, and the headline figures are
     the detector's defaults.
 
     ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
@@ -139,7 +141,11 @@ def landmarks(
     from dataclasses import replace
 
     from adverbnav.geometry.camera import Camera
-    from adverbnav.perception.landmarks import LandmarkDetector, LandmarkSettings
+    from adverbnav.perception.landmarks import (
+        LandmarkDetector,
+        LandmarkSettings,
+        reaches_ground,
+    )
     from adverbnav.perception.lookalike import LookalikeCheck
     from adverbnav.perception.postprocess import pool
     from adverbnav.sim.random_world import random_scenario
@@ -148,17 +154,20 @@ def landmarks(
 
     default = LandmarkSettings()
     checked = not truth
-    gate, k, m = default.min_score, default.k, default.m
-    variants = [Variant(g, True, checked, k, m) for g in sorted({*MIN_SCORES, gate})]
-    variants.append(Variant(gate, False, checked, k, m))
+    gate, k, m, e = default.min_score, default.k, default.m, default.min_extent_share
+    variants = [Variant(g, True, checked, k, m, e) for g in sorted({*MIN_SCORES, gate})]
+    variants.append(Variant(gate, False, checked, k, m, e))
     if checked:
-        variants.append(Variant(gate, True, False, k, m))
-    variants += [Variant(gate, True, checked, *d) for d in DEBOUNCES if d != (k, m)]
+        variants.append(Variant(gate, True, False, k, m, e))
+    variants += [Variant(gate, True, checked, *d, e) for d in DEBOUNCES if d != (k, m)]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
         variants.append(previous)
-    headline = variants.index(Variant(gate, True, checked, k, m))
-    settings = [replace(default, min_score=v.min_score, k=v.k, m=v.m) for v in variants]
+    headline = variants.index(Variant(gate, True, checked, k, m, e))
+    settings = [
+        replace(default, min_score=v.min_score, k=v.k, m=v.m, min_extent_share=v.min_extent_share)
+        for v in variants
+    ]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
     rng = np.random.default_rng(seed)
@@ -200,7 +209,13 @@ def landmarks(
                 checks = _frame_checks(lookalikes, frame.image, variants)
                 for g, detector in enumerate(detectors):
                     event = detector.update(
-                        pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g]
+                        pooled.class_map,
+                        index,
+                        camera,
+                        pooled.confidence,
+                        heights[g],
+                        checks[g],
+                        reaches_ground(mark.kind),
                     )
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
@@ -243,7 +258,13 @@ def landmarks(
             checks = _frame_checks(lookalikes, frame.image, variants)
             for g, detector in enumerate(detectors):
                 event = detector.update(
-                    pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g]
+                    pooled.class_map,
+                    index,
+                    camera,
+                    pooled.confidence,
+                    heights[g],
+                    checks[g],
+                    reaches_ground(kind),
                 )
                 if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
@@ -299,15 +320,16 @@ def landmarks(
         "(false = no such landmark within 25 m; phantom = none in the frame at all; "
         "wrong = the blob is mostly something else)"
     )
-    print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'k of m':>6s} {'recall':>7s} {'>15 m':>6s} "
-          f"{'false':>6s} {'/10 min':>8s} {'phantom':>8s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
+    print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'k of m':>6s} {'extent':>6s} "
+          f"{'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} {'phantom':>8s} "
+          f"{'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
         mark = "  <- previous release" if variants[g] == previous else mark
         print(
             f"  {row['min_score']:9.2f} {'yes' if row['typical_height'] else 'no':>6s} "
             f"{'yes' if row['lookalike_check'] else 'no':>6s} "
-            f"{str(row['k']) + '/' + str(row['m']):>6s} "
+            f"{str(row['k']) + '/' + str(row['m']):>6s} {row['min_extent_share']:6.2f} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
             f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "

@@ -17,7 +17,9 @@ along the distance driven (the odometer) and says when the car is level with it.
   (:class:`LookAhead`): one of them seen first ends the legs before its own. Since one such
   sighting skips a whole leg, it must be near (``look_ahead_m``) and, given the object's
   typical height, tall enough for that distance: a far rock whose bottom cell spills below
-  the horizon reads 10 m by its bottom edge, but stands far too short for it.
+  the horizon reads 10 m by its bottom edge, but stands far too short for it; and a blob
+  placed by its top must reach down most of the way to the ground (perception's
+  ``min_extent_share``).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from adverbnav.perception.landmarks import (
     LandmarkSettings,
     Sighting,
     find_blob,
+    reaches_ground,
     typical_height_m,
 )
 from adverbnav.perception.lookalike import LookalikeCheck, Verdict
@@ -123,7 +126,13 @@ class LandmarkTracker:
 
         height = typical_height_m(landmark) if self.settings.typical_heights else None
         seen = self.detector.update(
-            pooled.class_map, query_index, self.camera, pooled.confidence, height, check
+            pooled.class_map,
+            query_index,
+            self.camera,
+            pooled.confidence,
+            height,
+            check,
+            reaches_ground(landmark),
         )
         if seen is not None:
             self.placed_at = odometer + self.ahead(seen)

@@ -19,7 +19,11 @@ thin pole the segmenter misses, a tank on legs). Given the object's typical heig
 (:func:`typical_height_m` knows common landmark words), its distance then comes from its top
 edge instead: the range at which the ray through the top reaches that height. The same
 happens when the blob is too short for the distance its bottom edge gives (a far object whose
-bottom cell spills below the horizon).
+bottom cell spills below the horizon). A blob so placed must reach down over
+``min_extent_share`` of the rows between its top edge and where the object at that distance
+meets the ground, unless the object stands on a thin support (:func:`reaches_ground`): a blob
+high above the horizon, placed a few metres ahead by its top alone, is otherwise mostly sky,
+canopy or roof that the segmenter gives the landmark.
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ __all__ = [
     "Sighting",
     "find_blob",
     "largest_blob",
+    "reaches_ground",
     "typical_height_m",
 ]
 
@@ -62,15 +67,33 @@ TYPICAL_HEIGHTS_M: dict[str, float] = {
 (``fallen tree`` before ``tree``), then its last known word (the head noun)."""
 
 
-def typical_height_m(phrase: str) -> float | None:
-    """Typical height (m) of the object a landmark phrase names, or None for unknown words."""
+ON_THIN_SUPPORT = frozenset({"sign", "board", "tower", "lamp", "pole", "tree", "mailbox"})
+"""Words of :data:`TYPICAL_HEIGHTS_M` for objects whose body stands on a pole, legs or a trunk
+that a coarse segmentation misses, so their blob may end well above the ground."""
+
+
+def _object_word(phrase: str) -> str | None:
+    """The key of :data:`TYPICAL_HEIGHTS_M` a phrase names (see there), or None."""
     words = phrase.lower().replace("-", " ").split()
     for n in range(len(words), 0, -1):
         for start in range(len(words) - n, -1, -1):
             key = " ".join(words[start : start + n])
             if key in TYPICAL_HEIGHTS_M:
-                return TYPICAL_HEIGHTS_M[key]
+                return key
     return None
+
+
+def typical_height_m(phrase: str) -> float | None:
+    """Typical height (m) of the object a landmark phrase names, or None for unknown words."""
+    key = _object_word(phrase)
+    return None if key is None else TYPICAL_HEIGHTS_M[key]
+
+
+def reaches_ground(phrase: str) -> bool:
+    """Whether the object a landmark phrase names shows its body down to the ground (a car, a
+    barn, a fallen tree), not on a thin support (a sign, a water tower, a standing tree);
+    True for unknown words."""
+    return _object_word(phrase) not in ON_THIN_SUPPORT
 
 
 @dataclass(frozen=True)
@@ -99,6 +122,11 @@ class LandmarkSettings:
     object (checked where ``update`` gets a :class:`LookalikeCheck`). Not 0.5: ``lseg-mini``
     gives a blue parked car's pixels to ``blue tent`` as often as not (study 2's car: 0.17-0.6
     over its approach), so only a blob that is mostly another object is turned down."""
+    min_extent_share: float = 0.6
+    """Least share of the rows from a blob's top edge down to where the object meets the
+    ground, at the distance its top gives, that the blob must cover when it is placed by its
+    top (0 = off; objects on thin supports are exempt). On the tuning frames it removed 3 of 10
+    false triggers, placed by the top of canopy and roofs, and no drive-by found."""
 
     def __post_init__(self) -> None:
         if not 1 <= self.k <= self.m:
@@ -107,6 +135,10 @@ class LandmarkSettings:
             raise ConfigError(f"Landmark min_score={self.min_score} must lie in [0, 1].")
         if not 0.0 <= self.min_lead <= 1.0:
             raise ConfigError(f"Landmark min_lead={self.min_lead} must lie in [0, 1].")
+        if not 0.0 <= self.min_extent_share <= 1.0:
+            raise ConfigError(
+                f"Landmark min_extent_share={self.min_extent_share} must lie in [0, 1]."
+            )
         if not 0.0 <= self.min_height_share <= 1.0:
             raise ConfigError(
                 f"Landmark min_height_share={self.min_height_share} must lie in [0, 1]."
@@ -147,12 +179,16 @@ class Sighting:
     lead: float = math.nan
     """Share of the blob's pixels on which the landmark out-scores every look-alike object
     (:class:`LookalikeCheck`); NaN when not checked."""
+    extent: float = math.nan
+    """For a blob placed by its top edge, the share of the rows from that edge down to where
+    the object meets the ground that the blob covers; NaN otherwise (or on a thin support)."""
 
     def counts(self, settings: LandmarkSettings, map_size: int) -> bool:
         """Whether this blob is big and sure enough to be a sighting (distance aside)."""
         sure = math.isnan(self.score) or self.score >= settings.min_score
         leads = math.isnan(self.lead) or self.lead >= settings.min_lead
-        return sure and leads and self.pixels >= settings.pixels_needed(map_size)
+        whole = math.isnan(self.extent) or self.extent >= settings.min_extent_share
+        return sure and leads and whole and self.pixels >= settings.pixels_needed(map_size)
 
 
 @dataclass(frozen=True)
@@ -178,6 +214,7 @@ def find_blob(
     scores: np.ndarray | None = None,
     height_m: float | None = None,
     min_height_share: float = 0.5,
+    grounded: bool = True,
 ) -> Sighting:
     """The largest 8-connected blob of ``query_index`` and where its bottom meets the ground.
 
@@ -189,10 +226,11 @@ def find_blob(
     when at the distance of its bottom edge the blob would stand lower than
     ``min_height_share`` of that height (the landmark's output cells are 4 px, and one cell
     spilling below the horizon puts a landmark 25 m away at 8 m: the short blob betrays it).
-    A top edge on the first row (cut off by the frame) keeps the bottom edge's distance.
+    A top edge on the first row (cut off by the frame) keeps the bottom edge's distance. A blob
+    placed by its top gets its ``extent`` unless ``grounded`` is off (a thin support).
     """
     blob = largest_blob(class_map, query_index)
-    return _describe(blob, camera, scores, height_m, min_height_share)
+    return _describe(blob, camera, scores, height_m, min_height_share, grounded=grounded)
 
 
 def _describe(
@@ -202,6 +240,7 @@ def _describe(
     height_m: float | None,
     min_height_share: float,
     top: np.ndarray | None = None,
+    grounded: bool = True,
 ) -> Sighting:
     """The :class:`Sighting` of a blob's mask (None: no blob; see :func:`find_blob`); ``top``,
     a part of the blob, gives its top edge instead."""
@@ -223,6 +262,7 @@ def _describe(
     ground = (math.nan, math.nan)
     distance = math.inf
     source = "none"
+    extent = math.nan
     if camera is not None:
         h, w = blob.shape
         sx = camera.width / w
@@ -245,8 +285,10 @@ def _describe(
             )
             if source == "none" or too_short:
                 ground, distance, source = _placed_by_top(camera, top_ray, height_m)
+                if source == "top" and grounded:
+                    extent = _extent(camera, ground, top_row, bottom_row, sy, h)
     at_side = bool(cols.min() == 0 or cols.max() == blob.shape[1] - 1)
-    return Sighting(area, (u, v), ground, distance, score, source, at_side)
+    return Sighting(area, (u, v), ground, distance, score, source, at_side, extent=extent)
 
 
 def largest_blob(class_map: np.ndarray, query_index: int) -> np.ndarray | None:
@@ -272,6 +314,21 @@ def _placed_by_top(
         float(camera.position[1] + t * top_ray[1]),
     )
     return ground, float(math.hypot(*ground)), "top"
+
+
+def _extent(
+    camera: Camera,
+    ground: tuple[float, float],
+    top_row: int,
+    bottom_row: int,
+    row_px: float,
+    rows: int,
+) -> float:
+    """Share of the rows from the upper edge of ``top_row`` down to where ``ground`` appears
+    (the frame's lower edge at the most) that the blob, ending with ``bottom_row``, covers."""
+    v = float(camera.ground_to_pixel(np.array([ground]))[0, 1])
+    contact = rows if not math.isfinite(v) else min((v + 0.5) / row_px, float(rows))
+    return float(min(1.0, (bottom_row + 1 - top_row) / max(contact - top_row, 1e-9)))
 
 
 def _height_at(camera: Camera, ray: np.ndarray, ground: tuple[float, float]) -> float:
@@ -307,6 +364,7 @@ class LandmarkDetector:
         scores: np.ndarray | None = None,
         height_m: float | None = None,
         check: Callable[[np.ndarray], Verdict] | None = None,
+        grounded: bool = True,
     ) -> LandmarkEvent | None:
         """Add one frame; the event when the landmark fires in it, else None.
 
@@ -318,6 +376,8 @@ class LandmarkDetector:
         ``check(blob mask) -> Verdict`` (a :class:`LookalikeCheck` bound to the frame) is asked
         on the frames where the blob would otherwise count; the blob then needs its lead, and its
         top edge is that of the part the landmark owns. Without it there is no such gate.
+        ``grounded`` off (``reaches_ground(query)``: a thin support) exempts a blob placed by
+        its top from ``min_extent_share``.
         """
         cfg = self.settings
         if self._query is not None and query_index != self._query:
@@ -330,7 +390,9 @@ class LandmarkDetector:
                 f"LandmarkDetector.update needs a 2-D class map, got shape {class_map.shape}."
             )
         blob = largest_blob(class_map, query_index)
-        sighting = _describe(blob, camera, scores, height_m, cfg.min_height_share)
+        sighting = _describe(
+            blob, camera, scores, height_m, cfg.min_height_share, grounded=grounded
+        )
         seen = sighting.counts(cfg, class_map.size) and (
             camera is None or sighting.distance_m <= cfg.max_distance_m
         )
@@ -338,7 +400,7 @@ class LandmarkDetector:
             verdict = check(blob)
             if verdict.own is not None and height_m is not None:
                 sighting = _describe(
-                    blob, camera, scores, height_m, cfg.min_height_share, top=verdict.own
+                    blob, camera, scores, height_m, cfg.min_height_share, verdict.own, grounded
                 )
             sighting = replace(sighting, lead=float(verdict.lead))
             seen = sighting.counts(cfg, class_map.size) and (

@@ -11,6 +11,7 @@ from adverbnav.perception.landmarks import (
     LandmarkDetector,
     LandmarkSettings,
     find_blob,
+    reaches_ground,
     typical_height_m,
 )
 from adverbnav.perception.lookalike import (
@@ -72,7 +73,34 @@ def test_a_blob_above_the_horizon_is_placed_by_its_top_edge_and_typical_height()
     near = _floating_panel(camera, 10.0, top_m=2.2, bottom_m=1.5)
     detector = LandmarkDetector(LandmarkSettings(k=1, m=1, min_pixels=30, max_distance_m=15.0))
     assert detector.update(near, 2, camera) is None
-    assert detector.update(near, 2, camera, height_m=2.2) is not None
+    assert detector.update(near, 2, camera, height_m=2.2, grounded=False) is not None
+
+
+def test_objects_on_thin_supports_need_not_reach_the_ground():
+    assert not reaches_ground("the red stop sign") and not reaches_ground("water tower")
+    assert not reaches_ground("tree")
+    assert reaches_ground("fallen tree") and reaches_ground("parked car")
+    assert reaches_ground("glowing orb")
+
+
+def test_a_blob_placed_by_its_top_must_reach_most_of_the_way_to_the_ground():
+    camera = Camera()
+    # a car's roof alone, 10 m ahead: its top places it there, but the blob ends far above
+    # where the car would meet the ground
+    roof = _floating_panel(camera, 10.0, top_m=1.5, bottom_m=1.2)
+    sighting = find_blob(roof, 2, camera, height_m=1.5)
+    assert sighting.distance_from == "top" and sighting.extent < 0.6
+    assert np.isnan(find_blob(roof, 2, camera, height_m=1.5, grounded=False).extent)
+    settings = LandmarkSettings(k=1, m=1, min_pixels=30, max_distance_m=15.0)
+    assert LandmarkDetector(settings).update(roof, 2, camera, height_m=1.5) is None
+    off = LandmarkSettings(k=1, m=1, min_pixels=30, max_distance_m=15.0, min_extent_share=0.0)
+    with pytest.raises(ConfigError, match="min_extent_share"):
+        LandmarkSettings(min_extent_share=-0.1)
+    assert LandmarkDetector(off).update(roof, 2, camera, height_m=1.5) is not None
+    # the whole car, down to its wheels, is placed by its contact and passes
+    whole = _floating_panel(camera, 10.0, top_m=1.5, bottom_m=0.05)
+    assert find_blob(whole, 2, camera, height_m=1.5).distance_from == "contact"
+    assert LandmarkDetector(settings).update(whole, 2, camera, height_m=1.5) is not None
 
 
 def _upright(camera: Camera, top_at_m: float, height_m: float, bottom_at_m: float) -> np.ndarray:
@@ -92,6 +120,7 @@ def test_a_blob_too_short_for_its_contact_distance_is_placed_by_its_top_edge():
     assert find_blob(spilled, 2, camera).distance_m == pytest.approx(8.5, rel=0.1)
     placed = find_blob(spilled, 2, camera, height_m=1.5)
     assert placed.distance_from == "top" and placed.distance_m == pytest.approx(25.0, rel=0.15)
+    assert placed.extent == 1.0  # it reaches below where the car meets the ground
     # a car that does stand 8.5 m away keeps the distance of its bottom edge
     near = _upright(camera, top_at_m=8.5, height_m=1.5, bottom_at_m=8.5)
     kept = find_blob(near, 2, camera, height_m=1.5)
