@@ -5,7 +5,8 @@ seed stay close enough together that the mean of their weights is a network of i
 one that no longer depends on which seed was drawn (a uniform "model soup"). The exports'
 graphs must be the same but for their weights (nodes and constants alike): every float
 initializer is averaged, and the rest, the metadata of the first export included, is kept. The
-soup's metadata records the SHA-256 of each ingredient (``SOUP_KEY``) and how it was made.
+soup's metadata records the SHA-256 of each ingredient (``SOUP_KEY``), the command that made
+each (``SOUP_COMMANDS_KEY``, so the soup can be made again from scratch) and its own command.
 Batch norms are folded into the convolutions of an export, so the mean is taken over the
 folded weights: for fine-tunes this near each other the difference is second order.
 """
@@ -23,10 +24,13 @@ from adverbnav.eval.results import replace_atomically
 from adverbnav.perception.lseg_mini import file_sha256, recorded_settings, text_cache_path
 from adverbnav.training.quantize import load_float_export
 
-__all__ = ["SOUP_KEY", "average_exports"]
+__all__ = ["SOUP_COMMANDS_KEY", "SOUP_KEY", "average_exports"]
 
 SOUP_KEY = "soup_sha256"
 """Metadata key of a soup: the SHA-256 of each export averaged, comma-separated."""
+
+SOUP_COMMANDS_KEY = "soup_commands"
+"""Metadata key of a soup: the command that made each export averaged, one per line."""
 
 _SHAPE_KEYS = ("input_height", "input_width", "classes", "parameters")
 """Metadata every ingredient must share (the same network, trained on the same classes)."""
@@ -63,6 +67,7 @@ def average_exports(sources: Sequence[Path], out: Path, command: str = "") -> Pa
             SOUP_KEY: ",".join(file_sha256(s) for s in sources),
             "soup_of": ",".join(s.name for s in sources),
             "soup_seeds": ",".join(_seed(m) for m in metas),
+            SOUP_COMMANDS_KEY: "\n".join(m.get("command", "?") for m in metas),
             "command": command or meta.get("command", ""),
         }
     )

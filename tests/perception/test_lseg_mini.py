@@ -142,7 +142,7 @@ def test_shipped_weights_are_small_and_know_every_listed_phrase_without_minilm()
     total = DEFAULT_WEIGHTS.stat().st_size + text_cache_path(DEFAULT_WEIGHTS).stat().st_size
     assert total <= 20 * 2**20
     seg = LSegMini()
-    assert seg.metadata["command"].startswith("adverbnav train-seg")
+    assert seg.metadata["command"].startswith(("adverbnav train-seg", "adverbnav soup-seg"))
     phrases = [
         n
         for table in (synonyms.TRAIN_NAMES, synonyms.HELD_OUT_NAMES)
@@ -153,11 +153,16 @@ def test_shipped_weights_are_small_and_know_every_listed_phrase_without_minilm()
     assert not seg._encoder.loaded
 
 
-def test_the_perception_page_names_the_command_that_made_the_shipped_weights():
+def test_the_perception_page_names_the_commands_that_made_the_shipped_weights():
+    """The shipped file's own command, and for a soup each ingredient's training command."""
     from pathlib import Path
 
     from adverbnav.perception.lseg_mini import weights_info
+    from adverbnav.training.soup import SOUP_COMMANDS_KEY
 
-    command = weights_info()["command"]
-    page = Path(__file__).resolve().parents[2] / "docs" / "perception.md"
-    assert command.startswith("adverbnav train-seg ") and f"`{command}`" in page.read_text("utf-8")
+    meta = weights_info()
+    commands = [meta["command"], *meta.get(SOUP_COMMANDS_KEY, "").splitlines()]
+    page = (Path(__file__).resolve().parents[2] / "docs" / "perception.md").read_text("utf-8")
+    assert commands[0].startswith(("adverbnav train-seg ", "adverbnav soup-seg "))
+    assert all(c.startswith("adverbnav train-seg ") for c in commands[1:])
+    assert [c for c in commands if f"`{c}`" not in page] == []

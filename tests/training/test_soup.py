@@ -11,7 +11,7 @@ from onnx import numpy_helper
 from adverbnav.errors import ConfigError, ModelError
 from adverbnav.perception.lseg_mini import LSegMini, LSegMiniSettings, file_sha256, int8_path
 from adverbnav.training.network import LSegNet, export_onnx
-from adverbnav.training.soup import SOUP_KEY, average_exports
+from adverbnav.training.soup import SOUP_COMMANDS_KEY, SOUP_KEY, average_exports
 from tests.cli_runner import assert_one_line_error, run_cli
 
 QUERIES = ["asphalt road", "grass", "other"]
@@ -21,7 +21,8 @@ def _export(folder, name: str, seed: int, context: int = 0):
     torch.manual_seed(seed)
     net = LSegNet(context=context).eval()
     settings = {"seed": seed, "width": 1.0, "context": context}
-    return export_onnx(net, folder / name, {"settings": str(settings), "note": name})
+    meta = {"settings": str(settings), "note": name, "command": f"train {name}"}
+    return export_onnx(net, folder / name, meta)
 
 
 @pytest.fixture(scope="module")
@@ -48,6 +49,7 @@ def test_the_soup_is_the_mean_of_every_weight_and_says_what_it_is_made_of(export
     assert meta[SOUP_KEY].split(",") == [file_sha256(p) for p in exports]
     assert meta["soup_seeds"] == "1,2,3" and meta["command"] == "made here"
     assert meta["note"] == "s1.onnx"
+    assert meta[SOUP_COMMANDS_KEY].splitlines() == [f"train {p.name}" for p in exports]
 
 
 def test_a_soup_of_one_export_with_itself_segments_as_it_does(exports, tmp_path):
