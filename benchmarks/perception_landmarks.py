@@ -109,6 +109,16 @@ def _frame_checks(lookalikes, image: np.ndarray, variants: list[Variant]) -> lis
     return [check if v.lookalike_check else None for v in variants]
 
 
+def _feed(detectors, pooled, index, camera, heights, checks, grounded) -> list:
+    """Each detector variant's event (or None) on one frame's pooled class map."""
+    return [
+        detector.update(
+            pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g], grounded
+        )
+        for g, detector in enumerate(detectors)
+    ]
+
+
 def landmarks(
     weights: Path,
     n_passes: int,
@@ -207,16 +217,9 @@ def landmarks(
                 )
                 pooled = pool(scores, frame_shape=frame.image.shape[:2])
                 checks = _frame_checks(lookalikes, frame.image, variants)
-                for g, detector in enumerate(detectors):
-                    event = detector.update(
-                        pooled.class_map,
-                        index,
-                        camera,
-                        pooled.confidence,
-                        heights[g],
-                        checks[g],
-                        reaches_ground(mark.kind),
-                    )
+                grounded = reaches_ground(mark.kind)
+                events = _feed(detectors, pooled, index, camera, heights, checks, grounded)
+                for g, event in enumerate(events):
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
                         estimates[g].append((event_distance[g], event.distance_m))
@@ -256,16 +259,8 @@ def landmarks(
             )
             pooled = pool(scores, frame_shape=frame.image.shape[:2])
             checks = _frame_checks(lookalikes, frame.image, variants)
-            for g, detector in enumerate(detectors):
-                event = detector.update(
-                    pooled.class_map,
-                    index,
-                    camera,
-                    pooled.confidence,
-                    heights[g],
-                    checks[g],
-                    reaches_ground(kind),
-                )
+            events = _feed(detectors, pooled, index, camera, heights, checks, reaches_ground(kind))
+            for g, event in enumerate(events):
                 if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
                     false[g] += not near

@@ -9,6 +9,10 @@ same random worlds and poses and prints, through the eval-seg harness:
   40 % of the frame is the target) and ``oracle:all-but=sky`` (every non-sky pixel is it);
 - the model's terrain mIoU over the ten terrain materials (trained names + ``other``).
 
+``--views varied`` renders the frames with ``train-seg --views varied``'s cameras and poses (a
+third off road, tilted horizons at any height, 0.15-1.7 m cameras), where the ``prior``
+baseline loses its footing: a model that learnt where road usually lies loses with it.
+
     python benchmarks/perception_real.py --n 300 --seed 1000 --json real_proxy.json
 """
 
@@ -25,18 +29,20 @@ from adverbnav.eval.harness import EvalSettings, run_evaluation
 from adverbnav.perception.lseg_mini import DEFAULT_WEIGHTS, LSegMini, LSegMiniSettings
 from adverbnav.perception.segmenter import frame_scores
 from adverbnav.sim.classes import CLASS_IDS, TERRAIN_MATERIALS
-from adverbnav.sim.dataset import DatasetConfig, generate_frames
+from adverbnav.sim.dataset import VIEWS, DatasetConfig, generate_frames, view_preset
 
 BASELINES = ("prior:bottom=0.4", "oracle:all-but=sky")
 """Segmenters that know where the target usually is, not what it looks like."""
 
 
-def dice_at_20(weights: Path, family: str, target: str, n: int, seed: int) -> dict[str, float]:
+def dice_at_20(
+    weights: Path, family: str, target: str, n: int, seed: int, views: str = "default"
+) -> dict[str, float]:
     """Mean Dice of ``target`` vs other at coverage >= 20 % per segmenter."""
     model = f"lseg-mini:{weights}"
     result = run_evaluation(
         EvalSettings(
-            dataset=f"sim:{n},textures={family}",
+            dataset=f"sim:{n},textures={family},views={views}",
             queries=f"{target},other",
             segmenters=(model, *BASELINES),
             seed=seed,
@@ -50,14 +56,14 @@ def dice_at_20(weights: Path, family: str, target: str, n: int, seed: int) -> di
     }
 
 
-def terrain_miou(seg: LSegMini, family: str, n: int, seed: int) -> float:
+def terrain_miou(seg: LSegMini, family: str, n: int, seed: int, views: str = "default") -> float:
     """mIoU over the terrain materials present (>= 0.1 % of the pixels)."""
     queries = [*TERRAIN_MATERIALS, "other"]
     ids = [CLASS_IDS[c] for c in TERRAIN_MATERIALS]
     inter = np.zeros(len(queries))
     union = np.zeros(len(queries))
     present = np.zeros(len(queries))
-    config = DatasetConfig(frames_per_world=12, textures=(family,))
+    config = DatasetConfig(frames_per_world=12, textures=(family,), **view_preset(views))
     total = 0
     for frame in generate_frames(n, seed, (320, 240), config):
         truth = np.full(frame.labels.shape, len(queries) - 1)
@@ -86,14 +92,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--families", default="train,heldout", help="texture families, comma-separated"
     )
+    parser.add_argument(
+        "--views", choices=VIEWS, default="default", help="simulator cameras and poses"
+    )
     parser.add_argument("--json", type=Path, help="write the figures as JSON")
     args = parser.parse_args(argv)
     seg = LSegMini(LSegMiniSettings(weights=args.weights))
-    report: dict = {"n": args.n, "seed": args.seed, "weights": args.weights.name, "families": {}}
+    report: dict = {
+        "n": args.n, "seed": args.seed, "weights": args.weights.name, "views": args.views,
+        "families": {},
+    }  # fmt: skip
     for family in args.families.split(","):
-        road = dice_at_20(args.weights, family, "road", args.n, args.seed)
-        grass = dice_at_20(args.weights, family, "grass", args.n, args.seed)
-        miou = terrain_miou(seg, family, args.n, args.seed)
+        road = dice_at_20(args.weights, family, "road", args.n, args.seed, args.views)
+        grass = dice_at_20(args.weights, family, "grass", args.n, args.seed, args.views)
+        miou = terrain_miou(seg, family, args.n, args.seed, args.views)
         report["families"][family] = {"road": road, "grass": grass, "terrain_miou": miou}
     header = f"{'textures':10s} {'segmenter':20s} {'road@20%':>9s} {'grass@20%':>9s} {'mIoU':>6s}"
     print(header)

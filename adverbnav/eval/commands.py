@@ -18,7 +18,9 @@ __all__ = ["register"]
 
 _EPILOG = """\
 datasets: sim:N | mujoco:N | folder:DIR | rugd:DIR | rellis:DIR | goose:DIR
-  sim:N,textures=heldout renders with ground textures training never used (or dir:PATH)
+  sim:N,textures=heldout renders with ground textures training never used (or dir:PATH);
+  sim:N,views=varied with off-road views and tilted horizons at any height (no positional
+  shortcut); options combine: sim:N,textures=heldout,views=varied
 segmenters: a registered name (oracle, lseg-mini, clipseg:DIR, ...) or file:DIR, a folder of
   prediction PNGs named like the images whose pixel values index --queries (0 = first)
 baselines: oracle:all-but=sky (every non-sky pixel is the target), prior:bottom=0.4 (the

@@ -6,6 +6,11 @@ A data set is named by a spec:
     sim:N,textures=FAMILY
                    the same with another ground texture family (``adverbnav.sim.textures``:
                    ``heldout``, never used in training, or ``dir:PATH``); ``+`` joins several
+    sim:N,views=varied
+                   the same with ``train-seg --views varied``'s cameras and poses (a third off
+                   road, tilted horizons at any height, 0.15-1.7 m cameras): where a pixel lies
+                   says little of its class, so a positional shortcut shows; options combine,
+                   ``sim:N,textures=FAMILY,views=varied``
     mujoco:N       N frames rendered on the fly in the MuJoCo world (``adverbnav.sim.mujoco.dataset``)
     folder:DIR     images/<stem>.png|.jpg, masks/<stem>.png (class ids), classes.json or
                    classes.txt; the simulator's export has this layout
@@ -91,23 +96,11 @@ def _open_sim(
         n = -1
     if n <= 0:
         raise DatasetError(f"'{spec}' needs a positive number of frames, e.g. {kind}:200.")
-    textures: tuple[str, ...] = ("train",)
-    if options:
-        key, sep, value = options.partition("=")
-        if key.strip() != "textures" or not sep or not value.strip():
-            raise DatasetError(
-                f"Unknown option '{options}' in '{spec}'; the only one is textures=FAMILY, "
-                "e.g. sim:200,textures=heldout."
-            )
-        from adverbnav.errors import ConfigError
-        from adverbnav.sim.textures import check_family
-
-        try:
-            textures = tuple(check_family(f.strip()) for f in value.split("+"))
-        except ConfigError as exc:
-            raise DatasetError(f"In '{spec}': {exc}") from exc
     if options and kind == "mujoco":
-        raise DatasetError(f"'{spec}' takes no options; textures=FAMILY is for sim:N.")
+        raise DatasetError(
+            f"'{spec}' takes no options; textures=FAMILY and views=varied are for sim:N."
+        )
+    textures, views = _sim_options(spec, options)
     try:
         from adverbnav.sim import dataset as simdata
     except ModuleNotFoundError as exc:
@@ -120,5 +113,30 @@ def _open_sim(
     world = "mujoco" if kind == "mujoco" else "raster"
     return Dataset(
         spec, kind, classes, groups, n,
-        _sim=(n, seed, (int(size[0]), int(size[1])), textures), _world=world,
+        _sim=(n, seed, (int(size[0]), int(size[1])), textures, views), _world=world,
     )  # fmt: skip
+
+
+def _sim_options(spec: str, options: str) -> tuple[tuple[str, ...], str]:
+    """The texture families and camera views a ``sim:N,KEY=VALUE,...`` spec asks for."""
+    from adverbnav.errors import ConfigError
+    from adverbnav.sim.dataset import VIEWS
+    from adverbnav.sim.textures import check_family
+
+    textures: tuple[str, ...] = ("train",)
+    views = "default"
+    for option in filter(None, (o.strip() for o in options.split(","))):
+        key, sep, value = (part.strip() for part in option.partition("="))
+        if key == "textures" and sep and value:
+            try:
+                textures = tuple(check_family(f.strip()) for f in value.split("+"))
+            except ConfigError as exc:
+                raise DatasetError(f"In '{spec}': {exc}") from exc
+        elif key == "views" and value in VIEWS:
+            views = value
+        else:
+            raise DatasetError(
+                f"Unknown option '{option}' in '{spec}'; use textures=FAMILY or "
+                f"views={'|'.join(VIEWS)}, e.g. sim:200,textures=heldout,views=varied."
+            )
+    return textures, views

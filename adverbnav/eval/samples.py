@@ -75,7 +75,10 @@ class Dataset:
     size: int
     """Number of samples."""
     _samples: tuple[Sample, ...] = field(default=(), repr=False)
-    _sim: tuple[int, int, tuple[int, int], tuple[str, ...]] | None = field(default=None, repr=False)
+    _sim: tuple[int, int, tuple[int, int], tuple[str, ...], str] | None = field(
+        default=None, repr=False
+    )
+    """``sim`` frames: count, seed, size (width, height), texture families, camera views."""
     _world: str = field(default="raster", repr=False)
     """Which simulator renders ``sim`` frames: raster or mujoco."""
 
@@ -87,16 +90,15 @@ class Dataset:
         if self._sim is None:
             yield from self._samples
             return
-        n, seed, size, textures = self._sim
+        n, seed, size, textures, views = self._sim
         if self._world == "mujoco":
             from adverbnav.sim.mujoco.dataset import generate_frames as mujoco_frames
 
             frames = mujoco_frames(n, seed=seed, size=size)
         else:
-            from adverbnav.sim.dataset import DatasetConfig, generate_frames
+            from adverbnav.sim.dataset import DatasetConfig, generate_frames, view_preset
 
-            frames = generate_frames(
-                n, seed=seed, size=size, config=DatasetConfig(textures=textures)
-            )
+            config = DatasetConfig(textures=textures, **view_preset(views))
+            frames = generate_frames(n, seed=seed, size=size, config=config)
         for index, frame in enumerate(frames):
             yield Sample(key=f"{index:06d}", image=frame.image, labels=frame.labels)

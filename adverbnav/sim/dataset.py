@@ -43,6 +43,8 @@ __all__ = [
     "CLASSES",
     "GROUPS",
     "POSE_KINDS",
+    "VARIED_VIEWS",
+    "VIEWS",
     "DatasetConfig",
     "Frame",
     "classes_json",
@@ -50,6 +52,7 @@ __all__ = [
     "generate_frames",
     "pose_ok",
     "sample_pose",
+    "view_preset",
 ]
 
 POSE_KINDS = ("road", "mixed", "junction", "offroad", "landmark")
@@ -84,6 +87,34 @@ class DatasetConfig:
     """Scale of the sensor noise (grey levels)."""
     textures: tuple[str, ...] = ("train",)
     """Texture families of the ground (``sim.textures``); each world takes one at random."""
+
+
+VIEWS = ("default", "varied")
+"""Camera and pose presets of simulator frames (``train-seg --views``, ``eval-seg``'s
+``sim:N,views=...``)."""
+
+VARIED_VIEWS: dict[str, object] = {
+    "pose_weights": (0.14, 0.22, 0.10, 0.34, 0.20),
+    "height_m": (0.15, 1.7),
+    "pitch_deg": (-6.0, 30.0),
+    "hfov_deg": (60.0, 110.0),
+    "roll_std_deg": 8.0,
+    "hood_share": 0.4,
+    "blur_share": 0.2,
+    "noise_std": 5.0,
+}
+"""``views=varied``: a third of the frames off road (ground below the horizon that is not
+road at all), road seen across and at the sides, the horizon tilted (roll) and anywhere from
+the top to below the middle of the frame (pitch), cameras from a small rover (15 cm) to a
+car roof (1.7 m), fields of view 60-110 deg; so where a pixel lies says little of its class."""
+
+
+def view_preset(views: str) -> dict[str, object]:
+    """The :class:`DatasetConfig` fields of a camera preset of :data:`VIEWS` ({} for
+    ``default``)."""
+    if views not in VIEWS:
+        raise DatasetError(f"Unknown views '{views}'; use one of: {', '.join(VIEWS)}.")
+    return dict(VARIED_VIEWS) if views == "varied" else {}
 
 
 def classes_json() -> dict:

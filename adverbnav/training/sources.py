@@ -2,7 +2,7 @@
 
     sim            frames of random simulator worlds (``adverbnav.sim.dataset``), rendered here;
                    ``textures`` picks their ground texture families, ``views`` their cameras
-                   (``varied``: no positional shortcut, see ``VARIED_VIEWS``)
+                   (``varied``: no positional shortcut, see ``sim.dataset.VARIED_VIEWS``)
     mujoco         frames of the same random worlds with hills, rendered in the MuJoCo world
                    (``adverbnav.sim.mujoco.dataset``); ``views`` applies, the ground texture
                    is the MuJoCo world's own (its ``train`` family)
@@ -31,8 +31,6 @@ from adverbnav.perception.lseg_mini import INPUT_HEIGHT, INPUT_WIDTH
 __all__ = [
     "SHARD_WORLDS",
     "SIM_WORLDS",
-    "VARIED_VIEWS",
-    "VIEWS",
     "DatasetFrames",
     "FrameSet",
     "FrameSource",
@@ -81,32 +79,13 @@ def _shrink(image: np.ndarray, label: np.ndarray) -> tuple[np.ndarray, np.ndarra
     )
 
 
-VIEWS = ("default", "varied")
-"""Camera and pose presets of simulator training frames."""
-
-VARIED_VIEWS: dict[str, object] = {
-    "pose_weights": (0.14, 0.22, 0.10, 0.34, 0.20),
-    "height_m": (0.15, 1.7),
-    "pitch_deg": (-6.0, 30.0),
-    "hfov_deg": (60.0, 110.0),
-    "roll_std_deg": 8.0,
-    "hood_share": 0.4,
-    "blur_share": 0.2,
-    "noise_std": 5.0,
-}
-"""``views=varied``: a third of the frames off road (ground below the horizon that is not
-road at all), road seen across and at the sides, the horizon tilted (roll) and anywhere from
-the top to below the middle of the frame (pitch), cameras from a small rover (15 cm) to a
-car roof (1.7 m), fields of view 60-110 deg; so where a pixel lies says little of its class."""
-
-
 def dataset_config(frames_per_world: int, textures: tuple[str, ...], views: str) -> object:
     """The simulator's ``DatasetConfig`` for these training options."""
-    from adverbnav.sim.dataset import DatasetConfig
+    from adverbnav.sim.dataset import VIEWS, DatasetConfig, view_preset
 
     if views not in VIEWS:
         raise DatasetError(f"Unknown views '{views}'; use one of: {', '.join(VIEWS)}.")
-    extra = VARIED_VIEWS if views == "varied" else {}
+    extra = view_preset(views)
     return DatasetConfig(frames_per_world=frames_per_world, textures=tuple(textures), **extra)
 
 

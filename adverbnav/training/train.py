@@ -100,7 +100,7 @@ class TrainSettings:
     """Ground texture families of simulator frames (``sim.textures``: ``train``, ``heldout``,
     ``dir:PATH``); each world takes one at random."""
     views: str = "default"
-    """Simulator cameras and poses: ``default`` or ``varied`` (``sources.VARIED_VIEWS``)."""
+    """Simulator cameras and poses: ``default`` or ``varied`` (``sim.dataset.VARIED_VIEWS``)."""
     augment: str = "light"
     """Photometric randomisation: ``light`` (gain, contrast, tint), ``heavy``
     (``training.augment``: hue, saturation, exposure, white balance, shadows, haze, blur,

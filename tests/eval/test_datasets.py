@@ -181,7 +181,9 @@ def test_goose_image_without_label(tmp_path: Path) -> None:
         ("folder:", "Unknown dataset"),
         ("sim:0", "positive number"),
         ("sim:many", "positive number"),
-        ("sim:5,seed=3", "only one is textures"),
+        ("sim:5,seed=3", "use textures=FAMILY or views=default|varied"),
+        ("sim:5,views=sideways", "Unknown option 'views=sideways'"),
+        ("mujoco:5,views=varied", "takes no options"),
         ("sim:5,textures=marble", "Unknown texture family 'marble'"),
         ("folder:/does/not/exist", "does not exist"),
     ],
@@ -211,3 +213,22 @@ def test_sim_with_heldout_textures_keeps_the_labels() -> None:
         (image_a, labels_a), (image_b, labels_b) = a.load(), b.load()
         np.testing.assert_array_equal(labels_a, labels_b)
         assert not np.array_equal(image_a, image_b)
+
+
+def test_sim_with_varied_views_sees_ground_that_is_not_road_below_the_horizon() -> None:
+    """``views=varied`` renders train-seg's varied cameras: many frames off road, where the
+    lower part of the frame, mostly road on the default views, holds little of it."""
+    from adverbnav.sim.classes import CLASS_IDS, GROUPS
+
+    road = [CLASS_IDS[n] for n in GROUPS["road"]]
+
+    def road_low(spec: str) -> list[float]:
+        shares = []
+        for sample in open_dataset(spec, seed=4, size=(64, 48)):
+            labels = sample.load()[1]
+            shares.append(float(np.isin(labels[-19:], road).mean()))
+        return shares
+
+    default, varied = road_low("sim:48"), road_low("sim:48,textures=heldout,views=varied")
+    assert sum(s < 0.05 for s in varied) > sum(s < 0.05 for s in default)
+    assert np.mean(varied) < np.mean(default)
