@@ -100,7 +100,6 @@ def _open_sim(
         raise DatasetError(
             f"'{spec}' takes no options; textures=FAMILY and views=varied are for sim:N."
         )
-    textures, views = _sim_options(spec, options)
     try:
         from adverbnav.sim import dataset as simdata
     except ModuleNotFoundError as exc:
@@ -108,6 +107,7 @@ def _open_sim(
             "The simulator's dataset module (adverbnav.sim.dataset) is not available in this "
             "install; use a folder: dataset instead."
         ) from exc
+    textures, views = _sim_options(spec, options)
     classes = class_table(simdata.CLASSES, spec)
     groups = {str(k): tuple(str(v) for v in vals) for k, vals in dict(simdata.GROUPS).items()}
     world = "mujoco" if kind == "mujoco" else "raster"

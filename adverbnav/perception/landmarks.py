@@ -125,8 +125,9 @@ class LandmarkSettings:
     min_extent_share: float = 0.6
     """Least share of the rows from a blob's top edge down to where the object meets the
     ground, at the distance its top gives, that the blob must cover when it is placed by its
-    top (0 = off; objects on thin supports are exempt). On the tuning frames it removed 3 of 10
-    false triggers, placed by the top of canopy and roofs, and no drive-by found."""
+    top (0 = off; objects on thin supports are exempt). On fresh seeds it gave a quarter fewer
+    false triggers (canopy and roofs placed by their top) for one drive-by in 384; see
+    ``docs/perception.md``."""
 
     def __post_init__(self) -> None:
         if not 1 <= self.k <= self.m:
