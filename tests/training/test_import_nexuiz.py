@@ -1,0 +1,43 @@
+"""Sorting Nexuiz's textures into material folders (a data tree written by the test)."""
+
+from __future__ import annotations
+
+import numpy as np
+from PIL import Image
+
+from adverbnav.sim.classes import TERRAIN_MATERIALS
+from adverbnav.sim.photo_textures import photo_library
+from adverbnav.training.import_nexuiz import MATERIALS, main, sort_textures
+from tests.training.photos import write_photo
+
+
+def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
+    data = tmp_path / "nexuiz"
+    write_photo(data / "textures" / "evil1_floors" / "asphalt.jpg")
+    write_photo(data / "textures" / "terrain_data" / "grass01.tga", (1024, 1024))
+    write_photo(data / "textures" / "terrain_data" / "grass01_bump.tga")  # not a material
+    (data / "textures" / "terrain_data" / "sand.tga").write_bytes(b"not an image")
+    out = tmp_path / "nx"
+    assert sort_textures(data, out) == {"asphalt road": 1, "grass": 1}
+    assert sorted(p.name for p in (out / "grass").iterdir()) == ["grass01.png"]
+    with Image.open(out / "grass" / "grass01.png") as img:
+        assert max(img.size) == 512
+    assert not (out / "sandy_road").exists()
+    assert "Nexuiz" in (out / "SOURCE.txt").read_text()
+    tiles = photo_library(str(out)).world_textures(np.random.default_rng(1), 0.08)
+    assert set(tiles) == {"asphalt road", "grass"}
+
+
+def test_every_material_is_one_the_simulator_knows_and_no_file_is_named_twice() -> None:
+    assert set(MATERIALS) <= set(TERRAIN_MATERIALS)
+    names = [n.rsplit("/", 1)[-1].rsplit(".", 1)[0] for files in MATERIALS.values() for n in files]
+    assert len(names) == len(set(names))  # one PNG per name in the family
+
+
+def test_a_folder_without_the_textures_is_refused_in_one_sentence(tmp_path, capsys) -> None:
+    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "install nexuiz-textures" in err and err.count("\n") == 1
+    (tmp_path / "textures" / "terrain_data").mkdir(parents=True)
+    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists()
