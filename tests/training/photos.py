@@ -13,3 +13,24 @@ def write_photo(path: Path, size: tuple[int, int] = (600, 300), seed: int = 0) -
     path.parent.mkdir(parents=True, exist_ok=True)
     pixels = np.random.default_rng(seed).integers(0, 255, (size[1], size[0], 3), dtype=np.uint8)
     Image.fromarray(pixels).save(path)
+
+
+def assert_material_table(materials: dict[str, tuple[str, ...]]) -> None:
+    """An importer's table names only materials the simulator knows, and no file name twice
+    (each becomes one PNG of the family, named by its stem)."""
+    from adverbnav.sim.classes import TERRAIN_MATERIALS
+
+    assert set(materials) <= set(TERRAIN_MATERIALS)
+    names = [n.rsplit("/", 1)[-1].rsplit(".", 1)[0] for files in materials.values() for n in files]
+    assert len(names) == len(set(names))
+
+
+def assert_refused_without(main, tmp_path: Path, capsys, marker: str, hint: str) -> None:
+    """An importer given a folder without ``marker``, or with an empty one, says so in one
+    sentence naming ``hint`` and writes nothing."""
+    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert hint in err and err.count("\n") == 1
+    (tmp_path / marker).mkdir(parents=True)
+    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists()

@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 from PIL import Image
 
-from adverbnav.sim.classes import TERRAIN_MATERIALS
 from adverbnav.sim.photo_textures import photo_library
 from adverbnav.training.import_nexuiz import MATERIALS, main, sort_textures
-from tests.training.photos import write_photo
+from tests.training.photos import assert_material_table, assert_refused_without, write_photo
 
 
 def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
@@ -29,15 +28,10 @@ def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
 
 
 def test_every_material_is_one_the_simulator_knows_and_no_file_is_named_twice() -> None:
-    assert set(MATERIALS) <= set(TERRAIN_MATERIALS)
-    names = [n.rsplit("/", 1)[-1].rsplit(".", 1)[0] for files in MATERIALS.values() for n in files]
-    assert len(names) == len(set(names))  # one PNG per name in the family
+    assert_material_table(MATERIALS)
 
 
 def test_a_folder_without_the_textures_is_refused_in_one_sentence(tmp_path, capsys) -> None:
-    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
-    err = capsys.readouterr().err
-    assert "install nexuiz-textures" in err and err.count("\n") == 1
-    (tmp_path / "textures" / "terrain_data").mkdir(parents=True)
-    assert main([str(tmp_path), str(tmp_path / "out")]) == 2
-    assert not (tmp_path / "out").exists()
+    assert_refused_without(
+        main, tmp_path, capsys, "textures/terrain_data", "install nexuiz-textures"
+    )
