@@ -305,11 +305,13 @@ def command_parsers(
 
 
 def _add_examples(parser: argparse.ArgumentParser) -> None:
-    """Each command's help ends with its example; a command without one is a bug (tested)."""
+    """Each command's help ends with its example, after the notes of its own epilog if it has
+    one; a command without an example is a bug (tested)."""
     for path, command in command_parsers(parser):
         example = EXAMPLES.get(path)
         if example is not None:
-            command.epilog = f"example:\n  {example}"
+            notes = f"{command.epilog.rstrip()}\n\n" if command.epilog else ""
+            command.epilog = f"{notes}example:\n  {example}"
             command.formatter_class = argparse.RawDescriptionHelpFormatter
 
 

@@ -176,3 +176,11 @@ def test_every_command_says_what_it_does_and_shows_an_example():
         argv = _argv(EXAMPLES[path])
         with contextlib.redirect_stderr(io.StringIO()):
             build_parser().parse_args(argv)  # a wrong example exits 2 here
+
+
+def test_a_command_keeps_its_own_notes_above_its_example():
+    from adverbnav.cli import command_parsers
+
+    help_text = dict(command_parsers(build_parser()))["eval-seg"].format_help()
+    assert "views=varied" in help_text and "prior:bottom=0.4" in help_text
+    assert help_text.index("views=varied") < help_text.index("example:")
