@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from adverbnav.errors import DatasetError
+from adverbnav.errors import ConfigError, DatasetError
 from adverbnav.eval.folders import (
     class_table,
     open_folder,
@@ -119,7 +119,6 @@ def _open_sim(
 
 def _sim_options(spec: str, options: str) -> tuple[tuple[str, ...], str]:
     """The texture families and camera views a ``sim:N,KEY=VALUE,...`` spec asks for."""
-    from adverbnav.errors import ConfigError
     from adverbnav.sim.dataset import VIEWS
     from adverbnav.sim.textures import check_family
 

@@ -81,11 +81,9 @@ def _shrink(image: np.ndarray, label: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 def dataset_config(frames_per_world: int, textures: tuple[str, ...], views: str) -> object:
     """The simulator's ``DatasetConfig`` for these training options."""
-    from adverbnav.sim.dataset import VIEWS, DatasetConfig, view_preset
+    from adverbnav.sim.dataset import DatasetConfig, view_preset
 
-    if views not in VIEWS:
-        raise DatasetError(f"Unknown views '{views}'; use one of: {', '.join(VIEWS)}.")
-    extra = view_preset(views)
+    extra = view_preset(views)  # an unknown name is a DatasetError there
     return DatasetConfig(frames_per_world=frames_per_world, textures=tuple(textures), **extra)
 
 
