@@ -34,3 +34,15 @@ def assert_refused_without(main, tmp_path: Path, capsys, marker: str, hint: str)
     (tmp_path / marker).mkdir(parents=True)
     assert main([str(tmp_path), str(tmp_path / "out")]) == 2
     assert not (tmp_path / "out").exists()
+
+
+def assert_written_family(out: Path, scaled: Path, source: str, materials: set[str]) -> None:
+    """A sorted family in ``out``: ``scaled`` (from a 1024 px input) is 512 px on its long side,
+    ``SOURCE.txt`` names ``source``, and the simulator draws exactly ``materials`` from it."""
+    from adverbnav.sim.photo_textures import photo_library
+
+    with Image.open(scaled) as img:
+        assert max(img.size) == 512
+    assert source in (out / "SOURCE.txt").read_text()
+    tiles = photo_library(str(out)).world_textures(np.random.default_rng(1), 0.08)
+    assert set(tiles) == materials

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import numpy as np
-from PIL import Image
-
-from adverbnav.sim.photo_textures import photo_library
 from adverbnav.training.import_redeclipse import MATERIALS, main, sort_textures
-from tests.training.photos import assert_material_table, assert_refused_without, write_photo
+from tests.training.photos import (
+    assert_material_table,
+    assert_refused_without,
+    assert_written_family,
+    write_photo,
+)
 
 
 def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
@@ -20,12 +21,10 @@ def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
     out = tmp_path / "re"
     assert sort_textures(data, out) == {"asphalt road": 1, "grass": 1}
     assert sorted(p.name for p in (out / "grass").iterdir()) == ["wickedgrass02.png"]
-    with Image.open(out / "grass" / "wickedgrass02.png") as img:
-        assert max(img.size) == 512
     assert not (out / "sandy_road").exists()
-    assert "Red Eclipse" in (out / "SOURCE.txt").read_text()
-    tiles = photo_library(str(out)).world_textures(np.random.default_rng(1), 0.08)
-    assert set(tiles) == {"asphalt road", "grass"}
+    assert_written_family(
+        out, out / "grass" / "wickedgrass02.png", "Red Eclipse", {"asphalt road", "grass"}
+    )
 
 
 def test_every_material_is_one_the_simulator_knows_and_no_file_is_named_twice() -> None:

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import numpy as np
-from PIL import Image
-
-from adverbnav.sim.photo_textures import photo_library
 from adverbnav.training.import_ufoai import MATERIALS, main, sort_textures
-from tests.training.photos import assert_material_table, assert_refused_without, write_photo
+from tests.training.photos import (
+    assert_material_table,
+    assert_refused_without,
+    assert_written_family,
+    write_photo,
+)
 
 
 def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
@@ -19,12 +20,13 @@ def test_the_named_files_are_sorted_and_make_a_texture_family(tmp_path) -> None:
     out = tmp_path / "ufo"
     assert sort_textures(data, out) == {"asphalt road": 1, "tall grass": 1}
     assert sorted(p.name for p in (out / "tall_grass").iterdir()) == ["grass_tall_green_a.png"]
-    with Image.open(out / "tall_grass" / "grass_tall_green_a.png") as img:
-        assert max(img.size) == 512
     assert not (out / "sandy_road").exists()
-    assert "UFO: Alien Invasion" in (out / "SOURCE.txt").read_text()
-    tiles = photo_library(str(out)).world_textures(np.random.default_rng(1), 0.08)
-    assert set(tiles) == {"asphalt road", "tall grass"}
+    assert_written_family(
+        out,
+        out / "tall_grass" / "grass_tall_green_a.png",
+        "UFO: Alien Invasion",
+        {"asphalt road", "tall grass"},
+    )
 
 
 def test_every_material_is_one_the_simulator_knows_and_no_file_is_named_twice() -> None:
