@@ -1,4 +1,5 @@
-"""Sort Nexuiz's ground textures into material folders, an evaluation family never trained on.
+"""Sort Nexuiz's ground textures into material folders (a texture family; in the shipped
+weights' training since the sixteenth session, an evaluation family never trained on before).
 
 Nexuiz (Debian ``nexuiz-textures`` 2.5.2, 456 MB download; GPL-2+) ships its textures in
 ``textures.pk3``, a zip archive. Its ``terrain_data`` folder holds photograph-based close-ups

@@ -1,4 +1,5 @@
-"""Sort Red Eclipse's ground textures into material folders, an evaluation family never trained on.
+"""Sort Red Eclipse's ground textures into material folders (a texture family; in the shipped
+weights' training since the sixteenth session, an evaluation family never trained on before).
 
 Red Eclipse (Debian ``redeclipse-data``, 0.86 GB; textures under CC BY-SA 3.0, CC BY 3.0 and
 CC0, named in each author's ``readme.txt``) ships photograph-based textures per author in
