@@ -37,6 +37,10 @@ MIN_SCORES = (0.0, 0.55, 0.62, 0.65, 0.75)
 DEBOUNCES = ((3, 5), (4, 6), (5, 7), (6, 8))
 """Other debounces (k sightings in the last m frames) compared at the default gate."""
 
+LONGER_AT_LOWER_GATES = ((0.55, 5, 7), (0.58, 5, 7), (0.55, 6, 8), (0.58, 6, 8))
+"""Score gate and debounce pairs also compared: a longer debounce quiets the detector and
+loses drive-bys, which a lower gate may win back."""
+
 PREVIOUS = (0.62, 4, 6, 0.0)
 """Score gate, debounce and extent share (0 = no extent gate) of the previous release's
 detector, run beside the default."""
@@ -140,9 +144,10 @@ def landmarks(
     alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
     default gate without the look-alike check (:class:`~adverbnav.perception.landmarks.
     LookalikeCheck`, as an older release had it), one per other debounce in
-    :data:`DEBOUNCES` and the previous release's detector (:data:`PREVIOUS`: gate 0.62, 4 of
-    6 frames, no extent gate); the variants are compared on identical drives, and the headline figures are
-    the detector's defaults.
+    :data:`DEBOUNCES`, one per gate and debounce in :data:`LONGER_AT_LOWER_GATES` and the
+    previous release's detector (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate);
+    the variants are compared on identical drives, and the headline figures are the
+    detector's defaults.
 
     ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
     to check the detector and this benchmark apart from the model. ``query_set``: see
@@ -170,6 +175,7 @@ def landmarks(
     if checked:
         variants.append(Variant(gate, True, False, k, m, e))
     variants += [Variant(gate, True, checked, *d, e) for d in DEBOUNCES if d != (k, m)]
+    variants += [Variant(g, True, checked, *d, e) for g, *d in LONGER_AT_LOWER_GATES]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
         variants.append(previous)
