@@ -41,6 +41,10 @@ LONGER_AT_LOWER_GATES = ((0.55, 5, 7), (0.58, 5, 7), (0.55, 6, 8), (0.58, 6, 8))
 """Score gate and debounce pairs also compared: a longer debounce quiets the detector and
 loses drive-bys, which a lower gate may win back."""
 
+EARLY_WITHIN_M = 30.0
+"""A false trigger is also counted as early when the landmark stands within this distance:
+the drive-bys start 30 m before the landmark and credit a fire anywhere on the approach."""
+
 PREVIOUS = (0.62, 4, 6, 0.0)
 """Score gate, debounce and extent share (0 = no extent gate) of the previous release's
 detector, run beside the default."""
@@ -135,7 +139,8 @@ def landmarks(
 
     A trigger on the road drive is false when no landmark of the queried kind stands within
     25 m; it is a phantom when, besides, the kind covers fewer than 30 true pixels of the
-    frame (nothing of it in view). Apart from distance, a trigger is on a wrong object when
+    frame (nothing of it in view), and early when one stands within 30 m (where a drive-by
+    starts, so a drive-by would count the same fire as a hit). Apart from distance, a trigger is on a wrong object when
     less than half of its blob is truly that landmark (a blue tent taken for a parked car),
     whereas a real landmark farther than 25 m whose blob's bottom edge projects too near (a
     pixel or two near the horizon is many metres) is false but not a wrong object. The same
@@ -241,6 +246,7 @@ def landmarks(
     # false triggers: drive along roads with a query for a landmark kind that is not near
     false = np.zeros(len(variants), int)
     phantom = np.zeros(len(variants), int)
+    early = np.zeros(len(variants), int)
     wrong = np.zeros(len(variants), int)
     false_kinds: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
     frames_driven = 0
@@ -273,6 +279,9 @@ def landmarks(
                     false_kinds[kind][0] += g == headline and not near
                     truly = frame.labels == CLASS_IDS[kind]
                     phantom[g] += not near and int(truly.sum()) < 30
+                    early[g] += not near and any(
+                        o.kind == kind for o in world.objects_near(x, y, EARLY_WITHIN_M)
+                    )
                     wrong[g] += _blob_share(pooled.class_map == index, truly) < 0.5
             s += speed_mps * dt
             frames_driven += 1
@@ -296,6 +305,7 @@ def landmarks(
                 "false_per_10_min": float(10 * false[g] / max(minutes, 1e-9)),
                 "phantom_triggers": int(phantom[g]),
                 "phantom_per_10_min": float(10 * phantom[g] / max(minutes, 1e-9)),
+                "early_triggers": int(early[g]),
                 "wrong_object_triggers": int(wrong[g]),
                 "wrong_object_per_10_min": float(10 * wrong[g] / max(minutes, 1e-9)),
             }
@@ -319,11 +329,11 @@ def landmarks(
         f"\nlandmarks, {query_set} queries ({', '.join(result['queries_example'])}): "
         f"{tries} drive-bys (recall within 15 m), {minutes:.1f} min of road driving "
         "(false = no such landmark within 25 m; phantom = none in the frame at all; "
-        "wrong = the blob is mostly something else)"
+        "early = one within 30 m; wrong = the blob is mostly something else)"
     )
     print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'k of m':>6s} {'extent':>6s} "
           f"{'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} {'phantom':>8s} "
-          f"{'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
+          f"{'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
         mark = "  <- previous release" if variants[g] == previous else mark
@@ -333,7 +343,8 @@ def landmarks(
             f"{str(row['k']) + '/' + str(row['m']):>6s} {row['min_extent_share']:6.2f} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
-            f"{row['phantom_triggers']:8d} {row['wrong_object_triggers']:6d} "
+            f"{row['phantom_triggers']:8d} {row['early_triggers']:6d} "
+            f"{row['wrong_object_triggers']:6d} "
             f"{row['wrong_object_per_10_min']:8.2f}{mark}"
         )
     kinds = []
