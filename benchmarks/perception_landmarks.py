@@ -8,6 +8,7 @@ import path).
 from __future__ import annotations
 
 import math
+from collections import Counter
 from pathlib import Path
 from typing import NamedTuple
 
@@ -41,6 +42,10 @@ LONGER_AT_LOWER_GATES = ((0.55, 5, 7), (0.58, 5, 7), (0.55, 6, 8), (0.58, 6, 8))
 """Score gate and debounce pairs also compared: a longer debounce quiets the detector and
 loses drive-bys, which a lower gate may win back."""
 
+OBSTACLES_ASIDE = ((0.62, 4, 6), (0.66, 4, 6), (0.70, 4, 6), (0.70, 5, 7))
+"""Score gate and debounce pairs also compared with the gate's score taken among the queries
+that are not the landmark's look-alikes (:func:`_gate_scores`)."""
+
 EARLY_WITHIN_M = 30.0
 """A false trigger is also counted as early when the landmark stands within this distance:
 the drive-bys start 30 m before the landmark and credit a fire anywhere on the approach."""
@@ -59,6 +64,36 @@ class Variant(NamedTuple):
     k: int
     m: int
     min_extent_share: float
+    obstacles_aside: bool = False
+    """The score gate leaves the landmark's look-alikes among the queries out (the
+    ``aside`` column; see :func:`_gate_scores`)."""
+
+
+def _resized(mask: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """A boolean mask on the grid ``shape`` (nearest neighbour)."""
+    import cv2
+
+    if mask.shape == tuple(shape):
+        return mask
+    size = (shape[1], shape[0])
+    return cv2.resize(mask.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST) > 0
+
+
+def _why_not(sighting, settings, map_size: int) -> str:
+    """The first reason the detector's blob in one frame is no sighting (``counts`` if it is)."""
+    if sighting is None or sighting.pixels == 0:
+        return "no blob"
+    if sighting.pixels < settings.pixels_needed(map_size):
+        return "small"
+    if sighting.score < settings.min_score:
+        return "score"
+    if sighting.lead < settings.min_lead:
+        return "look-alike"
+    if sighting.extent < settings.min_extent_share:
+        return "extent"
+    if sighting.distance_m > settings.max_distance_m:
+        return "distance"
+    return "counts"
 
 
 def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
@@ -69,10 +104,7 @@ def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
     if n < 2:
         return 0.0
     blob = labels == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    if blob.shape != truly.shape:
-        size = (truly.shape[1], truly.shape[0])
-        blob = cv2.resize(blob.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST) > 0
-    return float(truly[blob].mean())
+    return float(truly[_resized(blob, truly.shape)].mean())
 
 
 def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
@@ -117,11 +149,25 @@ def _frame_checks(lookalikes, image: np.ndarray, variants: list[Variant]) -> lis
     return [check if v.lookalike_check else None for v in variants]
 
 
-def _feed(detectors, pooled, index, camera, heights, checks, grounded) -> list:
+def _gate_scores(pooled, scores: np.ndarray, index: int, rivals: list[int], variants) -> list:
+    """Per detector variant, the scores its gate sees: the pooled confidence, or for a variant
+    with ``obstacles_aside`` that confidence with the raw scores of the landmark's look-alikes
+    among the queries (``rivals``: a barrier beside a stop sign, a rock beside a sculpture)
+    taken out of the whole, so the gate asks landmark or ground, and the look-alike check asks
+    which object."""
+    aside = None
+    if any(v.obstacles_aside for v in variants):
+        rest = 1.0 - scores[rivals].sum(axis=0) if rivals else np.ones(scores.shape[1:])
+        aside = np.minimum(pooled.confidence / np.maximum(rest, 1e-6), 1.0)
+        aside[pooled.class_map != index] = pooled.confidence[pooled.class_map != index]
+    return [aside if v.obstacles_aside else pooled.confidence for v in variants]
+
+
+def _feed(detectors, pooled, index, camera, heights, checks, grounded, gate_scores) -> list:
     """Each detector variant's event (or None) on one frame's pooled class map."""
     return [
         detector.update(
-            pooled.class_map, index, camera, pooled.confidence, heights[g], checks[g], grounded
+            pooled.class_map, index, camera, gate_scores[g], heights[g], checks[g], grounded
         )
         for g, detector in enumerate(detectors)
     ]
@@ -140,10 +186,11 @@ def landmarks(
     A trigger on the road drive is false when no landmark of the queried kind stands within
     25 m; it is a phantom when, besides, the kind covers fewer than 30 true pixels of the
     frame (nothing of it in view), and early when one stands within 30 m (where a drive-by
-    starts, so a drive-by would count the same fire as a hit). Apart from distance, a trigger is on a wrong object when
-    less than half of its blob is truly that landmark (a blue tent taken for a parked car),
-    whereas a real landmark farther than 25 m whose blob's bottom edge projects too near (a
-    pixel or two near the horizon is many metres) is false but not a wrong object. The same
+    starts, so a drive-by would count the same fire as a hit). Apart from distance, a trigger
+    is on a wrong object when less than half of its blob is truly that landmark (a blue tent
+    taken for a parked car), whereas a real landmark farther than 25 m whose blob's bottom
+    edge projects too near (a pixel or two near the horizon is many metres) is false but not a
+    wrong object. The same
     frames feed one detector per score gate in :data:`MIN_SCORES`, one at the default gate
     that is not told the landmark's typical height (so blobs are placed by their bottom edge
     alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
@@ -152,7 +199,10 @@ def landmarks(
     :data:`DEBOUNCES`, one per gate and debounce in :data:`LONGER_AT_LOWER_GATES` and the
     previous release's detector (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate);
     the variants are compared on identical drives, and the headline figures are the
-    detector's defaults.
+    detector's defaults. For the drive-bys the default misses, it gives per kind why the
+    frames within 15 m with the landmark in view do not count (:func:`_why_not`), and per
+    kind the mean score of each query over the landmark's true pixels within 15 m (which
+    query takes the landmark's score).
 
     ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
     to check the detector and this benchmark apart from the model. ``query_set``: see
@@ -181,6 +231,7 @@ def landmarks(
         variants.append(Variant(gate, True, False, k, m, e))
     variants += [Variant(gate, True, checked, *d, e) for d in DEBOUNCES if d != (k, m)]
     variants += [Variant(g, True, checked, *d, e) for g, *d in LONGER_AT_LOWER_GATES]
+    variants += [Variant(g, True, checked, *d, e, True) for g, *d in OBSTACLES_ASIDE]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
         variants.append(previous)
@@ -197,6 +248,8 @@ def landmarks(
     fired_far = np.zeros(len(variants), int)
     estimates: list[list[tuple[float, float]]] = [[] for _ in variants]
     per_kind: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
+    why_missed: dict[str, Counter] = {k: Counter() for k in LANDMARKS}
+    score_sums: dict[str, list] = {}
     tries = 0
     world_seed = seed
     while tries < n_passes:
@@ -214,9 +267,11 @@ def landmarks(
             queries, index = _landmark_queries(mark.kind, query_set)
             heights = _heights(mark.kind, variants)
             lookalikes = LookalikeCheck(seg, mark.kind)
+            rivals = [i for i, q in enumerate(queries) if q in lookalikes.rivals]
             detectors = [LandmarkDetector(s) for s in settings]
             light = Lighting.sample(rng, 1.0, 2.0, 0.0)
             event_distance: list[float | None] = [None] * len(variants)
+            reasons: list[str] = []
             for step in range(int(40.0 / speed_mps / dt)):
                 along = -30.0 + step * speed_mps * dt
                 x, y = px + along * ux, py + along * uy
@@ -229,11 +284,24 @@ def landmarks(
                 pooled = pool(scores, frame_shape=frame.image.shape[:2])
                 checks = _frame_checks(lookalikes, frame.image, variants)
                 grounded = reaches_ground(mark.kind)
-                events = _feed(detectors, pooled, index, camera, heights, checks, grounded)
+                gates = _gate_scores(pooled, scores, index, rivals, variants)
+                events = _feed(detectors, pooled, index, camera, heights, checks, grounded, gates)
                 for g, event in enumerate(events):
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
                         estimates[g].append((event_distance[g], event.distance_m))
+                truly = frame.labels == CLASS_IDS[mark.kind]
+                within = math.hypot(mark.x - x, mark.y - y) - mark.radius
+                if within <= default.max_distance_m and int(truly.sum()) >= 30:
+                    sighting = detectors[headline].last_sighting
+                    reasons.append(_why_not(sighting, default, pooled.class_map.size))
+                    on_grid = _resized(truly, scores.shape[1:])
+                    if on_grid.any():
+                        sums = score_sums.setdefault(
+                            mark.kind, [queries, np.zeros(len(queries)), 0]
+                        )
+                        sums[1] += scores[:, on_grid].mean(axis=1)
+                        sums[2] += 1
                 if along > 2.0:
                     break
             tries += 1
@@ -243,6 +311,8 @@ def landmarks(
                     hits[g] += 1
                     fired_far[g] += distance > 15.0
             per_kind[mark.kind][0] += event_distance[headline] is not None
+            if event_distance[headline] is None:
+                why_missed[mark.kind].update(reasons)
     # false triggers: drive along roads with a query for a landmark kind that is not near
     false = np.zeros(len(variants), int)
     phantom = np.zeros(len(variants), int)
@@ -262,6 +332,7 @@ def landmarks(
         queries, index = _landmark_queries(kind, query_set)
         heights = _heights(kind, variants)
         lookalikes = LookalikeCheck(seg, kind)
+        rivals = [i for i, q in enumerate(queries) if q in lookalikes.rivals]
         s = 0.0
         while s < road.length and frames_driven < steps_total:
             x, y, h = road.place(s, 0.0)
@@ -271,7 +342,9 @@ def landmarks(
             )
             pooled = pool(scores, frame_shape=frame.image.shape[:2])
             checks = _frame_checks(lookalikes, frame.image, variants)
-            events = _feed(detectors, pooled, index, camera, heights, checks, reaches_ground(kind))
+            gates = _gate_scores(pooled, scores, index, rivals, variants)
+            grounded = reaches_ground(kind)
+            events = _feed(detectors, pooled, index, camera, heights, checks, grounded, gates)
             for g, event in enumerate(events):
                 if event is not None:
                     near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
@@ -322,6 +395,15 @@ def landmarks(
             for k, v in false_kinds.items()
             if v[1]
         },
+        "missed_frames_by_kind": {
+            k: {"frames": sum(c.values()), **{r: n / sum(c.values()) for r, n in c.items()}}
+            for k, c in why_missed.items()
+            if c
+        },
+        "score_share_by_kind": {
+            k: {q: float(v / n) for q, v in zip(qs, total, strict=True)}
+            for k, (qs, total, n) in score_sums.items()
+        },
         "previous_release": table[variants.index(previous)],
         "by_min_score": table,
     }
@@ -331,14 +413,15 @@ def landmarks(
         "(false = no such landmark within 25 m; phantom = none in the frame at all; "
         "early = one within 30 m; wrong = the blob is mostly something else)"
     )
-    print(f"  {'min_score':>9s} {'height':>6s} {'check':>6s} {'k of m':>6s} {'extent':>6s} "
-          f"{'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} {'phantom':>8s} "
-          f"{'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
+    print(f"  {'min_score':>9s} {'aside':>5s} {'height':>6s} {'check':>6s} {'k of m':>6s} "
+          f"{'extent':>6s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
+          f"{'phantom':>8s} {'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
         mark = "  <- previous release" if variants[g] == previous else mark
         print(
-            f"  {row['min_score']:9.2f} {'yes' if row['typical_height'] else 'no':>6s} "
+            f"  {row['min_score']:9.2f} {'yes' if row['obstacles_aside'] else 'no':>5s} "
+            f"{'yes' if row['typical_height'] else 'no':>6s} "
             f"{'yes' if row['lookalike_check'] else 'no':>6s} "
             f"{str(row['k']) + '/' + str(row['m']):>6s} {row['min_extent_share']:6.2f} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
@@ -358,4 +441,13 @@ def landmarks(
             )
     print("  by kind (default): found/drive-bys, false triggers while it was asked for")
     print("    " + "; ".join(kinds))
+    print("  missed drive-bys (default): why their frames within 15 m with the landmark in view "
+          "do not count")  # fmt: skip
+    for k, shares in result["missed_frames_by_kind"].items():
+        why = ", ".join(f"{r} {s:.2f}" for r, s in shares.items() if r != "frames")
+        print(f"    {k} ({shares['frames']} frames): {why}")
+    print("  mean score of each query over the landmark's true pixels within 15 m (top three)")
+    for k, shares in result["score_share_by_kind"].items():
+        top = sorted(shares.items(), key=lambda item: -item[1])[:3]
+        print(f"    {k}: " + ", ".join(f"{q} {s:.2f}" for q, s in top))
     return result
