@@ -73,6 +73,6 @@ def test_truth_run_gives_every_kind_its_own_score_and_counts_early_triggers(benc
         assert math.isclose(sum(by_query.values()), 1.0, abs_tol=1e-5)
     for row in result["by_min_score"]:
         assert 0 <= row["early_triggers"] <= row["false_triggers"]
-    for kind, why in result["missed_frames_by_kind"].items():
+    for why in result["missed_frames_by_kind"].values():
         assert why["frames"] > 0
         assert sum(v for r, v in why.items() if r != "frames") == pytest.approx(1.0)
