@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.benchmarks import load_benchmark
+
 KEYS = (
     "mpc_median_ms",
     "mpc_p99_ms",
@@ -21,20 +21,10 @@ KEYS = (
 )
 
 
-def load_benchmark():
-    spec = importlib.util.spec_from_file_location(
-        "control_benchmark", ROOT / "benchmarks" / "control.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.slow
 def test_benchmark_writes_every_key_and_matches_dompc(tmp_path: Path, capsys) -> None:
     pytest.importorskip("do_mpc")
-    bench = load_benchmark()
+    bench = load_benchmark("control")
     out = tmp_path / "control.json"
     assert bench.main(["--steps", "60", "--json", str(out)]) == 0
     result = json.loads(out.read_text())

@@ -5,19 +5,12 @@ fixes, so they join the gold set here; ``people_test3`` is still unseen and is o
 the safety targets.
 """
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
 from adverbnav.language.rules import RulesParser
+from tests.benchmarks import load_benchmark
 
-ROOT = Path(__file__).resolve().parents[2]
-_spec = importlib.util.spec_from_file_location(
-    "parser_accuracy", ROOT / "benchmarks" / "parser_accuracy.py"
-)
-bench = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bench)
+bench = load_benchmark("parser_accuracy")
 
 
 class _Args:
