@@ -190,19 +190,21 @@ def landmarks(
     is on a wrong object when less than half of its blob is truly that landmark (a blue tent
     taken for a parked car), whereas a real landmark farther than 25 m whose blob's bottom
     edge projects too near (a pixel or two near the horizon is many metres) is false but not a
-    wrong object. The same
-    frames feed one detector per score gate in :data:`MIN_SCORES`, one at the default gate
-    that is not told the landmark's typical height (so blobs are placed by their bottom edge
-    alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`), and one at the
-    default gate without the look-alike check (:class:`~adverbnav.perception.landmarks.
-    LookalikeCheck`, as an older release had it), one per other debounce in
-    :data:`DEBOUNCES`, one per gate and debounce in :data:`LONGER_AT_LOWER_GATES` and the
-    previous release's detector (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate);
-    the variants are compared on identical drives, and the headline figures are the
-    detector's defaults. For the drive-bys the default misses, it gives per kind why the
-    frames within 15 m with the landmark in view do not count (:func:`_why_not`), and per
-    kind the mean score of each query over the landmark's true pixels within 15 m (which
-    query takes the landmark's score).
+    wrong object.
+
+    The same frames feed one detector per score gate in :data:`MIN_SCORES`, one at the
+    default gate that is not told the landmark's typical height (so blobs are placed by their
+    bottom edge alone, as before :func:`~adverbnav.perception.landmarks.typical_height_m`),
+    one at the default gate without the look-alike check
+    (:class:`~adverbnav.perception.lookalike.LookalikeCheck`, as an older release had it), one
+    per other debounce in :data:`DEBOUNCES`, one per gate and debounce in
+    :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, and the previous release's
+    detector (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate); the variants are
+    compared on identical drives, and the headline figures are the detector's defaults. For
+    the drive-bys the default misses, it gives per kind why the frames within 15 m with the
+    landmark in view do not count (:func:`_why_not`), and per kind the mean score of each
+    query over the landmark's true pixels within 15 m (which query takes the landmark's
+    score).
 
     ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
     to check the detector and this benchmark apart from the model. ``query_set``: see
