@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from adverbnav.perception.lseg_mini import LSegMini, LSegMiniSettings
-from adverbnav.sim.classes import CLASS_IDS, GROUPS, LANDMARKS
+from adverbnav.sim.classes import CLASS_IDS, CLASSES, GROUPS, LANDMARKS
 
 __all__ = ["MIN_SCORES", "landmarks"]
 
@@ -105,6 +105,19 @@ def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
         return 0.0
     blob = labels == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
     return float(truly[_resized(blob, truly.shape)].mean())
+
+
+def _blob_truth(mask: np.ndarray, labels: np.ndarray) -> Counter:
+    """True classes (by name) under the largest 8-connected blob of ``mask``, as pixel counts
+    on the label grid: what a false trigger's blob really is."""
+    import cv2
+
+    n, blobs, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    if n < 2:
+        return Counter()
+    blob = _resized(blobs == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA])), labels.shape)
+    ids, counts = np.unique(labels[blob], return_counts=True)
+    return Counter({CLASSES[int(i)]: int(c) for i, c in zip(ids, counts, strict=True)})
 
 
 def _landmark_queries(kind: str, query_set: str) -> tuple[list[str], int]:
@@ -321,6 +334,8 @@ def landmarks(
     early = np.zeros(len(variants), int)
     wrong = np.zeros(len(variants), int)
     false_kinds: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
+    false_truth: dict[str, Counter] = {}
+    false_placed: dict[str, Counter] = {}
     frames_driven = 0
     steps_total = int(drive_minutes * 60 / dt)
     while frames_driven < steps_total:
@@ -358,6 +373,12 @@ def landmarks(
                         o.kind == kind for o in world.objects_near(x, y, EARLY_WITHIN_M)
                     )
                     wrong[g] += _blob_share(pooled.class_map == index, truly) < 0.5
+                    if g == headline and not near:
+                        under = _blob_truth(pooled.class_map == index, frame.labels)
+                        false_truth.setdefault(kind, Counter()).update(under)
+                        sighting = detectors[headline].last_sighting
+                        placed = sighting.distance_from if sighting is not None else "none"
+                        false_placed.setdefault(kind, Counter())[placed] += 1
             s += speed_mps * dt
             frames_driven += 1
             false_kinds[kind][1] += 1
@@ -406,6 +427,12 @@ def landmarks(
             k: {q: float(v / n) for q, v in zip(qs, total, strict=True)}
             for k, (qs, total, n) in score_sums.items()
         },
+        "false_blob_truth_by_kind": {
+            k: {name: n / sum(c.values()) for name, n in c.most_common()}
+            for k, c in false_truth.items()
+            if c
+        },
+        "false_placed_by_kind": {k: dict(c) for k, c in false_placed.items()},
         "previous_release": table[variants.index(previous)],
         "by_min_score": table,
     }
@@ -452,4 +479,9 @@ def landmarks(
     for k, shares in result["score_share_by_kind"].items():
         top = sorted(shares.items(), key=lambda item: -item[1])[:3]
         print(f"    {k}: " + ", ".join(f"{q} {s:.2f}" for q, s in top))
+    print("  false triggers (default): what their blobs truly are, share of pixels (top three)")
+    for k, shares in result["false_blob_truth_by_kind"].items():
+        top = list(shares.items())[:3]
+        placed = ", ".join(f"{n} by {how}" for how, n in result["false_placed_by_kind"][k].items())
+        print(f"    {k}: " + ", ".join(f"{name} {s:.2f}" for name, s in top) + f" ({placed})")
     return result

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from adverbnav.perception.landmarks import LandmarkSettings, Sighting
@@ -65,3 +66,14 @@ def test_truth_run_gives_every_kind_its_own_score_and_counts_early_triggers(benc
     for why in result["missed_frames_by_kind"].values():
         assert why["frames"] > 0
         assert sum(v for r, v in why.items() if r != "frames") == pytest.approx(1.0)
+
+
+def test_blob_truth_counts_the_true_classes_under_the_largest_blob_only(bench) -> None:
+    labels = np.zeros((8, 8), np.uint8)
+    labels[2:, :] = 6  # grass, class id 6
+    mask = np.zeros((4, 4), bool)
+    mask[0:2, 0:2] = True  # the large blob, on a coarser grid: label rows and columns 0-3
+    mask[3, 3] = True  # a one-cell blob apart from it (on grass), not counted
+    under = bench._blob_truth(mask, labels)
+    assert under == {"sky": 8, "grass": 8}
+    assert bench._blob_truth(np.zeros((4, 4), bool), labels) == {}
