@@ -14,6 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from adverbnav.perception.landmarks import LandmarkSettings
 from adverbnav.perception.lseg_mini import LSegMini, LSegMiniSettings
 from adverbnav.sim.classes import CLASS_IDS, CLASSES, GROUPS, LANDMARKS
 
@@ -46,6 +47,14 @@ OBSTACLES_ASIDE = ((0.62, 4, 6), (0.66, 4, 6), (0.70, 4, 6), (0.70, 5, 7))
 """Score gate and debounce pairs also compared with the gate's score taken among the queries
 that are not the landmark's look-alikes (:func:`_gate_scores`)."""
 
+LEAD_GATES = (0.4, 0.5, 0.6)
+"""Least look-alike leads also compared at the default gate and debounce (the detector's
+``min_lead``: the share of a blob on which the landmark must beat every look-alike object)."""
+
+OBJECT_LEADS = (0.3, 0.4, 0.5)
+"""Least look-alike leads also compared with the lead taken over the blob's pixels where an
+object out-scores the sky (the detector's ``lead_on_objects``; the ``obj`` column)."""
+
 EARLY_WITHIN_M = 30.0
 """A false trigger is also counted as early when the landmark stands within this distance:
 the drive-bys start 30 m before the landmark and credit a fire anywhere on the approach."""
@@ -67,6 +76,10 @@ class Variant(NamedTuple):
     obstacles_aside: bool = False
     """The score gate leaves the landmark's look-alikes among the queries out (the
     ``aside`` column; see :func:`_gate_scores`)."""
+    min_lead: float = LandmarkSettings().min_lead
+    """Least share of the blob the landmark must win against its look-alikes (``lead``)."""
+    lead_on_objects: bool = LandmarkSettings().lead_on_objects
+    """The lead is taken where an object out-scores the sky (``obj``)."""
 
 
 def _resized(mask: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
@@ -211,9 +224,10 @@ def landmarks(
     one at the default gate without the look-alike check
     (:class:`~adverbnav.perception.lookalike.LookalikeCheck`, as an older release had it), one
     per other debounce in :data:`DEBOUNCES`, one per gate and debounce in
-    :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, and the previous release's
-    detector (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate); the variants are
-    compared on identical drives, and the headline figures are the detector's defaults. For
+    :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, one per look-alike lead in
+    :data:`LEAD_GATES` and in :data:`OBJECT_LEADS`, and the previous release's detector
+    (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate); the variants are compared on
+    identical drives, and the headline figures are the detector's defaults. For
     the drive-bys the default misses, it gives per kind why the frames within 15 m with the
     landmark in view do not count (:func:`_why_not`), and per kind the mean score of each
     query over the landmark's true pixels within 15 m (which query takes the landmark's
@@ -226,11 +240,7 @@ def landmarks(
     from dataclasses import replace
 
     from adverbnav.geometry.camera import Camera
-    from adverbnav.perception.landmarks import (
-        LandmarkDetector,
-        LandmarkSettings,
-        reaches_ground,
-    )
+    from adverbnav.perception.landmarks import LandmarkDetector, reaches_ground
     from adverbnav.perception.lookalike import LookalikeCheck
     from adverbnav.perception.postprocess import pool
     from adverbnav.sim.random_world import random_scenario
@@ -247,12 +257,25 @@ def landmarks(
     variants += [Variant(gate, True, checked, *d, e) for d in DEBOUNCES if d != (k, m)]
     variants += [Variant(g, True, checked, *d, e) for g, *d in LONGER_AT_LOWER_GATES]
     variants += [Variant(g, True, checked, *d, e, True) for g, *d in OBSTACLES_ASIDE]
+    if checked:
+        variants += [Variant(gate, True, True, k, m, e, False, lead) for lead in LEAD_GATES]
+        variants += [
+            Variant(gate, True, True, k, m, e, False, lead, True) for lead in OBJECT_LEADS
+        ]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
         variants.append(previous)
     headline = variants.index(Variant(gate, True, checked, k, m, e))
     settings = [
-        replace(default, min_score=v.min_score, k=v.k, m=v.m, min_extent_share=v.min_extent_share)
+        replace(
+            default,
+            min_score=v.min_score,
+            k=v.k,
+            m=v.m,
+            min_extent_share=v.min_extent_share,
+            min_lead=v.min_lead,
+            lead_on_objects=v.lead_on_objects,
+        )
         for v in variants
     ]
     seg = LSegMini(LSegMiniSettings(weights=weights))
@@ -443,7 +466,7 @@ def landmarks(
         "early = one within 30 m; wrong = the blob is mostly something else)"
     )
     print(f"  {'min_score':>9s} {'aside':>5s} {'height':>6s} {'check':>6s} {'k of m':>6s} "
-          f"{'extent':>6s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
+          f"{'extent':>6s} {'lead':>5s} {'obj':>4s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
           f"{'phantom':>8s} {'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
@@ -453,6 +476,7 @@ def landmarks(
             f"{'yes' if row['typical_height'] else 'no':>6s} "
             f"{'yes' if row['lookalike_check'] else 'no':>6s} "
             f"{str(row['k']) + '/' + str(row['m']):>6s} {row['min_extent_share']:6.2f} "
+            f"{row['min_lead']:5.2f} {'yes' if row['lead_on_objects'] else 'no':>4s} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
             f"{row['phantom_triggers']:8d} {row['early_triggers']:6d} "

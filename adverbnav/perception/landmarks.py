@@ -82,6 +82,11 @@ class LandmarkSettings:
     object (checked where ``update`` gets a :class:`LookalikeCheck`). Not 0.5: ``lseg-mini``
     gives a blue parked car's pixels to ``blue tent`` as often as not (study 2's car: 0.17-0.6
     over its approach), so only a blob that is mostly another object is turned down."""
+    lead_on_objects: bool = False
+    """Take the look-alike lead over the blob's pixels where some object out-scores the sky
+    (:attr:`~adverbnav.perception.lookalike.Verdict.object_lead`), not over the whole blob:
+    the navigator's queries have no sky, so a blob can be mostly sky that the landmark wins
+    there against the look-alikes, on top of another object."""
     min_extent_share: float = 0.6
     """Least share of the rows from a blob's top edge down to where the object meets the
     ground, at the distance its top gives, that the blob must cover when it is placed by its
@@ -363,7 +368,8 @@ class LandmarkDetector:
                 sighting = _describe(
                     blob, camera, scores, height_m, cfg.min_height_share, verdict.own, grounded
                 )
-            sighting = replace(sighting, lead=float(verdict.lead))
+            lead = verdict.object_lead if cfg.lead_on_objects else verdict.lead
+            sighting = replace(sighting, lead=float(lead))
             seen = sighting.counts(cfg, class_map.size) and (
                 camera is None or sighting.distance_m <= cfg.max_distance_m
             )

@@ -288,6 +288,34 @@ def test_the_lookalike_check_measures_where_the_landmark_beats_every_other_objec
     assert check(image, blob).lead == 1.0
 
 
+class _SkyOverSignSegmenter:
+    """Scores for a blob whose upper half is sky (where the landmark still beats every other
+    object) and whose lower half is a stop sign."""
+
+    def segment(self, image, queries):
+        h, w = image.shape[:2]
+        scores = np.full((len(queries), h, w), 0.01, np.float32)
+        scores[-1, : h // 2], scores[0, : h // 2] = 0.8, 0.1  # sky; the landmark next
+        scores[queries.index("stop sign"), h // 2 :] = 0.8
+        return scores / scores.sum(axis=0, keepdims=True)
+
+
+def test_the_object_lead_leaves_out_the_sky_a_blob_took_with_it():
+    check = LookalikeCheck(_SkyOverSignSegmenter(), "animal sculpture")
+    image = np.zeros((H, W, 3), np.uint8)
+    blob = np.ones((H, W), bool)
+    verdict = check(image, blob)
+    assert verdict.lead == pytest.approx(0.5, abs=0.02)  # the sculpture wins the sky half
+    assert verdict.object_lead == 0.0  # but none of the part where an object beats the sky
+    assert verdict.own is None
+    camera = Camera()
+    seen = _map_with_object(camera, 9.0)
+    whole = LandmarkSettings(k=1, m=1)
+    on_objects = LandmarkSettings(k=1, m=1, lead_on_objects=True)
+    assert LandmarkDetector(whole).update(seen, 2, camera, check=lambda b: verdict) is not None
+    assert LandmarkDetector(on_objects).update(seen, 2, camera, check=lambda b: verdict) is None
+
+
 def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
     camera = Camera()
     seen = _map_with_object(camera, 9.0)
