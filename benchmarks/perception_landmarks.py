@@ -259,9 +259,7 @@ def landmarks(
     variants += [Variant(g, True, checked, *d, e, True) for g, *d in OBSTACLES_ASIDE]
     if checked:
         variants += [Variant(gate, True, True, k, m, e, False, lead) for lead in LEAD_GATES]
-        variants += [
-            Variant(gate, True, True, k, m, e, False, lead, True) for lead in OBJECT_LEADS
-        ]
+        variants += [Variant(gate, True, True, k, m, e, False, lead, True) for lead in OBJECT_LEADS]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
         variants.append(previous)
