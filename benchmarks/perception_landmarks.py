@@ -55,6 +55,10 @@ OBJECT_LEADS = (0.3, 0.4, 0.5)
 """Least look-alike leads also compared with the lead taken over the blob's pixels where an
 object out-scores the sky (the detector's ``lead_on_objects``; the ``obj`` column)."""
 
+HEIGHT_RATIOS = (2.0, 3.0, 4.0)
+"""Most a blob placed by its bottom edge may stand, in typical heights of the object, also
+compared at the default gate and debounce (the detector's ``max_height_ratio``; ``tall``)."""
+
 EARLY_WITHIN_M = 30.0
 """A false trigger is also counted as early when the landmark stands within this distance:
 the drive-bys start 30 m before the landmark and credit a fire anywhere on the approach."""
@@ -80,6 +84,8 @@ class Variant(NamedTuple):
     """Least share of the blob the landmark must win against its look-alikes (``lead``)."""
     lead_on_objects: bool = LandmarkSettings().lead_on_objects
     """The lead is taken where an object out-scores the sky (``obj``)."""
+    max_height_ratio: float = LandmarkSettings().max_height_ratio
+    """Most a blob placed by its bottom edge may stand, in typical heights (``tall``, 0 off)."""
 
 
 def _resized(mask: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
@@ -225,7 +231,8 @@ def landmarks(
     (:class:`~adverbnav.perception.lookalike.LookalikeCheck`, as an older release had it), one
     per other debounce in :data:`DEBOUNCES`, one per gate and debounce in
     :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, one per look-alike lead in
-    :data:`LEAD_GATES` and in :data:`OBJECT_LEADS`, and the previous release's detector
+    :data:`LEAD_GATES` and in :data:`OBJECT_LEADS`, one per height ratio in
+    :data:`HEIGHT_RATIOS`, and the previous release's detector
     (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate); the variants are compared on
     identical drives, and the headline figures are the detector's defaults. For
     the drive-bys the default misses, it gives per kind why the frames within 15 m with the
@@ -260,6 +267,10 @@ def landmarks(
     if checked:
         variants += [Variant(gate, True, True, k, m, e, False, lead) for lead in LEAD_GATES]
         variants += [Variant(gate, True, True, k, m, e, False, lead, True) for lead in OBJECT_LEADS]
+    lead = default.min_lead
+    variants += [
+        Variant(gate, True, checked, k, m, e, False, lead, False, r) for r in HEIGHT_RATIOS
+    ]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
         variants.append(previous)
@@ -273,6 +284,7 @@ def landmarks(
             min_extent_share=v.min_extent_share,
             min_lead=v.min_lead,
             lead_on_objects=v.lead_on_objects,
+            max_height_ratio=v.max_height_ratio,
         )
         for v in variants
     ]
@@ -285,6 +297,7 @@ def landmarks(
     estimates: list[list[tuple[float, float]]] = [[] for _ in variants]
     per_kind: dict[str, list[int]] = {k: [0, 0] for k in LANDMARKS}
     why_missed: dict[str, Counter] = {k: Counter() for k in LANDMARKS}
+    stands: dict[str, list[float]] = {"hits": [], "false": []}
     score_sums: dict[str, list] = {}
     tries = 0
     world_seed = seed
@@ -326,6 +339,8 @@ def landmarks(
                     if event is not None and event_distance[g] is None:
                         event_distance[g] = math.hypot(mark.x - x, mark.y - y) - mark.radius
                         estimates[g].append((event_distance[g], event.distance_m))
+                        if g == headline:
+                            stands["hits"].append(detectors[g].last_sighting.stands)
                 truly = frame.labels == CLASS_IDS[mark.kind]
                 within = math.hypot(mark.x - x, mark.y - y) - mark.radius
                 if within <= default.max_distance_m and int(truly.sum()) >= 30:
@@ -400,6 +415,8 @@ def landmarks(
                         sighting = detectors[headline].last_sighting
                         placed = sighting.distance_from if sighting is not None else "none"
                         false_placed.setdefault(kind, Counter())[placed] += 1
+                        if sighting is not None:
+                            stands["false"].append(sighting.stands)
             s += speed_mps * dt
             frames_driven += 1
             false_kinds[kind][1] += 1
@@ -454,6 +471,14 @@ def landmarks(
             if c
         },
         "false_placed_by_kind": {k: dict(c) for k, c in false_placed.items()},
+        "stands_at_fire": {
+            "note": "how tall the default's blob stood at firing, in typical heights (None: "
+            "not placed by its bottom edge or no height known)",
+            **{
+                who: [None if math.isnan(x) else round(float(x), 2) for x in values]
+                for who, values in stands.items()
+            },
+        },
         "previous_release": table[variants.index(previous)],
         "by_min_score": table,
     }
@@ -464,7 +489,7 @@ def landmarks(
         "early = one within 30 m; wrong = the blob is mostly something else)"
     )
     print(f"  {'min_score':>9s} {'aside':>5s} {'height':>6s} {'check':>6s} {'k of m':>6s} "
-          f"{'extent':>6s} {'lead':>5s} {'obj':>4s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
+          f"{'extent':>6s} {'lead':>5s} {'obj':>4s} {'tall':>4s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
           f"{'phantom':>8s} {'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
@@ -475,6 +500,7 @@ def landmarks(
             f"{'yes' if row['lookalike_check'] else 'no':>6s} "
             f"{str(row['k']) + '/' + str(row['m']):>6s} {row['min_extent_share']:6.2f} "
             f"{row['min_lead']:5.2f} {'yes' if row['lead_on_objects'] else 'no':>4s} "
+            f"{row['max_height_ratio']:4.1f} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
             f"{row['phantom_triggers']:8d} {row['early_triggers']:6d} "

@@ -23,7 +23,8 @@ bottom cell spills below the horizon). A blob so placed must reach down over
 ``min_extent_share`` of the rows between its top edge and where the object at that distance
 meets the ground, unless the object stands on a thin support (:func:`reaches_ground`): a blob
 high above the horizon, placed a few metres ahead by its top alone, is otherwise mostly sky,
-canopy or roof that the segmenter gives the landmark.
+canopy or roof that the segmenter gives the landmark. Given ``max_height_ratio``, a blob placed
+by its bottom edge may stand at most that many times the object's typical height there.
 """
 
 from __future__ import annotations
@@ -87,6 +88,11 @@ class LandmarkSettings:
     (:attr:`~adverbnav.perception.lookalike.Verdict.object_lead`), not over the whole blob:
     the navigator's queries have no sky, so a blob can be mostly sky that the landmark wins
     there against the look-alikes, on top of another object."""
+    max_height_ratio: float = 0.0
+    """Most a blob placed by its bottom edge may stand at that distance, as a multiple of the
+    object's typical height (0 = off): a blob far taller than the object is ground or sky the
+    segmenter gives it (tall grass taken for a fallen tree up to the horizon), not the object.
+    Judged after the look-alike check, on the part the landmark owns."""
     min_extent_share: float = 0.6
     """Least share of the rows from a blob's top edge down to where the object meets the
     ground, at the distance its top gives, that the blob must cover when it is placed by its
@@ -101,6 +107,10 @@ class LandmarkSettings:
             raise ConfigError(f"Landmark min_score={self.min_score} must lie in [0, 1].")
         if not 0.0 <= self.min_lead <= 1.0:
             raise ConfigError(f"Landmark min_lead={self.min_lead} must lie in [0, 1].")
+        if self.max_height_ratio < 0.0:
+            raise ConfigError(
+                f"Landmark max_height_ratio={self.max_height_ratio} must be 0 (off) or more."
+            )
         if not 0.0 <= self.min_extent_share <= 1.0:
             raise ConfigError(
                 f"Landmark min_extent_share={self.min_extent_share} must lie in [0, 1]."
@@ -148,13 +158,23 @@ class Sighting:
     extent: float = math.nan
     """For a blob placed by its top edge, the share of the rows from that edge down to where
     the object meets the ground that the blob covers; NaN otherwise (or on a thin support)."""
+    stands: float = math.nan
+    """For a blob placed by its bottom edge, how tall it stands there as a multiple of the
+    object's typical height; NaN otherwise (no height known, or its top cut off by the
+    frame)."""
 
     def counts(self, settings: LandmarkSettings, map_size: int) -> bool:
         """Whether this blob is big and sure enough to be a sighting (distance aside)."""
         sure = math.isnan(self.score) or self.score >= settings.min_score
         leads = math.isnan(self.lead) or self.lead >= settings.min_lead
         whole = math.isnan(self.extent) or self.extent >= settings.min_extent_share
-        return sure and leads and whole and self.pixels >= settings.pixels_needed(map_size)
+        upright = (
+            math.isnan(self.stands)
+            or settings.max_height_ratio <= 0.0
+            or self.stands <= settings.max_height_ratio
+        )
+        big = self.pixels >= settings.pixels_needed(map_size)
+        return sure and leads and whole and upright and big
 
 
 @dataclass(frozen=True)
@@ -229,6 +249,7 @@ def _describe(
     distance = math.inf
     source = "none"
     extent = math.nan
+    stands = math.nan
     if camera is not None:
         h, w = blob.shape
         sx = camera.width / w
@@ -253,8 +274,12 @@ def _describe(
                 ground, distance, source = _placed_by_top(camera, top_ray, height_m)
                 if source == "top" and grounded:
                     extent = _extent(camera, ground, top_row, bottom_row, sy, h)
+            elif top_row > 0:
+                stands = _height_at(camera, top_ray, ground) / height_m
     at_side = bool(cols.min() == 0 or cols.max() == blob.shape[1] - 1)
-    return Sighting(area, (u, v), ground, distance, score, source, at_side, extent=extent)
+    return Sighting(
+        area, (u, v), ground, distance, score, source, at_side, extent=extent, stands=stands
+    )
 
 
 def largest_blob(class_map: np.ndarray, query_index: int) -> np.ndarray | None:
@@ -359,7 +384,8 @@ class LandmarkDetector:
         sighting = _describe(
             blob, camera, scores, height_m, cfg.min_height_share, grounded=grounded
         )
-        seen = sighting.counts(cfg, class_map.size) and (
+        first = replace(sighting, stands=math.nan) if check is not None else sighting
+        seen = first.counts(cfg, class_map.size) and (
             camera is None or sighting.distance_m <= cfg.max_distance_m
         )
         if seen and check is not None:

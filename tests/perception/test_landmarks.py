@@ -316,6 +316,27 @@ def test_the_object_lead_leaves_out_the_sky_a_blob_took_with_it():
     assert LandmarkDetector(on_objects).update(seen, 2, camera, check=lambda b: verdict) is None
 
 
+def test_a_blob_far_taller_than_its_object_is_no_sighting_when_the_ratio_is_set():
+    """Bushes and sky taken for a fallen tree (0.6 m): the blob's bottom edge says 9 m, and
+    there it stands 2.5 m tall."""
+    camera = Camera()
+    height = typical_height_m("fallen tree")
+    _, v_top = _pixel(camera, 9.0, 0.0, 2.5)
+    _, v = camera.ground_to_pixel(np.array([[9.0, 0.0]]))[0]
+    tall = _map_with_object(camera, 9.0, width_px=40, height_px=int(round(v - v_top)))
+    upright = LandmarkSettings(k=1, m=1, max_height_ratio=3.0)
+    assert LandmarkDetector(LandmarkSettings(k=1, m=1)).update(tall, 2, camera, height_m=height)
+    detector = LandmarkDetector(upright)
+    assert detector.update(tall, 2, camera, height_m=height) is None
+    assert detector.last_sighting.distance_from == "contact"
+    assert detector.last_sighting.stands > 3.0
+    _, v_trunk = _pixel(camera, 9.0, 0.0, height)
+    trunk = _map_with_object(camera, 9.0, width_px=40, height_px=int(round(v - v_trunk)))
+    assert LandmarkDetector(upright).update(trunk, 2, camera, height_m=height) is not None
+    with pytest.raises(ConfigError, match="max_height_ratio"):
+        LandmarkSettings(max_height_ratio=-1.0)
+
+
 def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
     camera = Camera()
     seen = _map_with_object(camera, 9.0)
