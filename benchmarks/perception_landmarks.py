@@ -59,6 +59,11 @@ HEIGHT_RATIOS = (2.0, 3.0, 4.0)
 """Most a blob placed by its bottom edge may stand, in typical heights of the object, also
 compared at the default gate and debounce (the detector's ``max_height_ratio``; ``tall``)."""
 
+LOW_OBJECT_DEBOUNCES = ((3.0, 5, 7), (3.0, 6, 8), (3.0, 5, 8))
+"""Debounces for low objects (typical height at most this many camera heights: the fallen
+tree and the cone from the 0.28 m camera) also compared, every other kind at the default
+(the detector's ``low_ratio``, ``low_k`` and ``low_m``; the ``low`` column)."""
+
 EARLY_WITHIN_M = 30.0
 """A false trigger is also counted as early when the landmark stands within this distance:
 the drive-bys start 30 m before the landmark and credit a fire anywhere on the approach."""
@@ -86,6 +91,12 @@ class Variant(NamedTuple):
     """The lead is taken where an object out-scores the sky (``obj``)."""
     max_height_ratio: float = LandmarkSettings().max_height_ratio
     """Most a blob placed by its bottom edge may stand, in typical heights (``tall``, 0 off)."""
+    low_ratio: float = LandmarkSettings().low_ratio
+    """Typical height, in camera heights, up to which an object is low (0: none)."""
+    low_k: int = LandmarkSettings().low_k
+    """Sightings a low object needs among the last ``low_m`` frames."""
+    low_m: int = LandmarkSettings().low_m
+    """Length of a low object's window."""
 
 
 def _resized(mask: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
@@ -232,7 +243,8 @@ def landmarks(
     per other debounce in :data:`DEBOUNCES`, one per gate and debounce in
     :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, one per look-alike lead in
     :data:`LEAD_GATES` and in :data:`OBJECT_LEADS`, one per height ratio in
-    :data:`HEIGHT_RATIOS`, and the previous release's detector
+    :data:`HEIGHT_RATIOS`, one per low objects' debounce in :data:`LOW_OBJECT_DEBOUNCES`, and
+    the previous release's detector
     (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate); the variants are compared on
     identical drives, and the headline figures are the detector's defaults. For
     the drive-bys the default misses, it gives per kind why the frames within 15 m with the
@@ -271,6 +283,10 @@ def landmarks(
     variants += [
         Variant(gate, True, checked, k, m, e, False, lead, False, r) for r in HEIGHT_RATIOS
     ]
+    variants += [
+        Variant(gate, True, checked, k, m, e, False, lead, False, 0.0, *low)
+        for low in LOW_OBJECT_DEBOUNCES
+    ]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
         variants.append(previous)
@@ -285,6 +301,9 @@ def landmarks(
             min_lead=v.min_lead,
             lead_on_objects=v.lead_on_objects,
             max_height_ratio=v.max_height_ratio,
+            low_ratio=v.low_ratio,
+            low_k=v.low_k,
+            low_m=v.low_m,
         )
         for v in variants
     ]
@@ -489,7 +508,7 @@ def landmarks(
         "early = one within 30 m; wrong = the blob is mostly something else)"
     )
     print(f"  {'min_score':>9s} {'aside':>5s} {'height':>6s} {'check':>6s} {'k of m':>6s} "
-          f"{'extent':>6s} {'lead':>5s} {'obj':>4s} {'tall':>4s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
+          f"{'extent':>6s} {'lead':>5s} {'obj':>4s} {'tall':>4s} {'low':>5s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
           f"{'phantom':>8s} {'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
@@ -501,6 +520,7 @@ def landmarks(
             f"{str(row['k']) + '/' + str(row['m']):>6s} {row['min_extent_share']:6.2f} "
             f"{row['min_lead']:5.2f} {'yes' if row['lead_on_objects'] else 'no':>4s} "
             f"{row['max_height_ratio']:4.1f} "
+            f"{str(row['low_k']) + '/' + str(row['low_m']) if row['low_ratio'] else '-':>5s} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "
             f"{row['phantom_triggers']:8d} {row['early_triggers']:6d} "

@@ -69,6 +69,14 @@ class LandmarkSettings:
     ``docs/perception.md``)."""
     m: int = 6
     """Length of the sliding window of frames."""
+    low_ratio: float = 0.0
+    """An object whose typical height is at most this many camera heights is low (0 = none):
+    it rises only a few pixels above the horizon, so its blob's shape cannot tell it from the
+    ground about it, and it needs ``low_k`` of the last ``low_m`` frames instead."""
+    low_k: int = 5
+    """Frames with a sighting needed among the last ``low_m`` for a low object."""
+    low_m: int = 7
+    """Length of the sliding window for a low object."""
     max_distance_m: float = 15.0
     """Farthest ground distance (m) of the blob's bottom edge that counts as a sighting."""
     rearm_frames: int = 20
@@ -103,6 +111,12 @@ class LandmarkSettings:
     def __post_init__(self) -> None:
         if not 1 <= self.k <= self.m:
             raise ConfigError(f"Landmark k={self.k} must lie between 1 and m={self.m}.")
+        if not 1 <= self.low_k <= self.low_m:
+            raise ConfigError(
+                f"Landmark low_k={self.low_k} must lie between 1 and low_m={self.low_m}."
+            )
+        if self.low_ratio < 0.0:
+            raise ConfigError(f"Landmark low_ratio={self.low_ratio} must be 0 (off) or more.")
         if not 0.0 <= self.min_score <= 1.0:
             raise ConfigError(f"Landmark min_score={self.min_score} must lie in [0, 1].")
         if not 0.0 <= self.min_lead <= 1.0:
@@ -340,7 +354,7 @@ class LandmarkDetector:
 
     def reset(self) -> None:
         """Forget the window and re-arm (e.g. when the plan moves to the next landmark)."""
-        self._window: deque[bool] = deque(maxlen=self.settings.m)
+        self._window: deque[bool] = deque(maxlen=max(self.settings.m, self.settings.low_m))
         self._armed = True
         self._unseen = 0
         self._frame = -1
@@ -405,7 +419,13 @@ class LandmarkDetector:
         if not self._armed and self._unseen >= cfg.rearm_frames:
             self._armed = True
             self._window.clear()
-        if self._armed and seen and sum(self._window) >= cfg.k:
+        low = (
+            camera is not None
+            and height_m is not None
+            and height_m <= cfg.low_ratio * float(camera.position[2])
+        )
+        k, m = (cfg.low_k, cfg.low_m) if low else (cfg.k, cfg.m)
+        if self._armed and seen and sum(list(self._window)[-m:]) >= k:
             self._armed = False
             return LandmarkEvent(
                 query_index, sighting.distance_m, sighting.ground, sighting.pixels, self._frame

@@ -321,20 +321,48 @@ def test_a_blob_far_taller_than_its_object_is_no_sighting_when_the_ratio_is_set(
     there it stands 2.5 m tall."""
     camera = Camera()
     height = typical_height_m("fallen tree")
-    _, v_top = _pixel(camera, 9.0, 0.0, 2.5)
-    _, v = camera.ground_to_pixel(np.array([[9.0, 0.0]]))[0]
-    tall = _map_with_object(camera, 9.0, width_px=40, height_px=int(round(v - v_top)))
+    tall = _standing(camera, 9.0, 2.5)
     upright = LandmarkSettings(k=1, m=1, max_height_ratio=3.0)
     assert LandmarkDetector(LandmarkSettings(k=1, m=1)).update(tall, 2, camera, height_m=height)
     detector = LandmarkDetector(upright)
     assert detector.update(tall, 2, camera, height_m=height) is None
     assert detector.last_sighting.distance_from == "contact"
     assert detector.last_sighting.stands > 3.0
-    _, v_trunk = _pixel(camera, 9.0, 0.0, height)
-    trunk = _map_with_object(camera, 9.0, width_px=40, height_px=int(round(v - v_trunk)))
+    trunk = _standing(camera, 9.0, height)
     assert LandmarkDetector(upright).update(trunk, 2, camera, height_m=height) is not None
     with pytest.raises(ConfigError, match="max_height_ratio"):
         LandmarkSettings(max_height_ratio=-1.0)
+
+
+def _standing(camera: Camera, distance_m: float, height_m: float) -> np.ndarray:
+    """A class map with an object ``height_m`` tall standing ``distance_m`` ahead."""
+    _, v_top = _pixel(camera, distance_m, 0.0, height_m)
+    _, v = camera.ground_to_pixel(np.array([[distance_m, 0.0]]))[0]
+    return _map_with_object(camera, distance_m, width_px=40, height_px=int(round(v - v_top)))
+
+
+def frames_to_fire(settings: LandmarkSettings, landmark: str) -> int | None:
+    """Frames of one steady sighting after which the landmark fires (None: never in 12)."""
+    camera = Camera()
+    height = typical_height_m(landmark)
+    frame = _standing(camera, 9.0, height)
+    detector = LandmarkDetector(settings)
+    for n in range(1, 13):
+        if detector.update(frame, 2, camera, height_m=height) is not None:
+            return n
+    return None
+
+
+def test_a_low_object_needs_the_longer_debounce_and_a_tall_one_does_not():
+    low = LandmarkSettings(low_ratio=3.0, low_k=5, low_m=7)
+    assert frames_to_fire(low, "fallen tree") == 5  # 0.6 m: 2.1 camera heights
+    assert frames_to_fire(low, "orange cone") == 5
+    assert frames_to_fire(low, "parked car") == 4  # 1.5 m: the default 4 of 6
+    assert frames_to_fire(LandmarkSettings(), "fallen tree") == 4
+    with pytest.raises(ConfigError, match="low_k"):
+        LandmarkSettings(low_k=8, low_m=7)
+    with pytest.raises(ConfigError, match="low_ratio"):
+        LandmarkSettings(low_ratio=-1.0)
 
 
 def test_a_blob_that_is_mostly_another_object_is_not_a_sighting():
