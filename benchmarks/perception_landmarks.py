@@ -51,14 +51,6 @@ LEAD_GATES = (0.4, 0.5, 0.6)
 """Least look-alike leads also compared at the default gate and debounce (the detector's
 ``min_lead``: the share of a blob on which the landmark must beat every look-alike object)."""
 
-OBJECT_LEADS = (0.3, 0.4, 0.5)
-"""Least look-alike leads also compared with the lead taken over the blob's pixels where an
-object out-scores the sky (the detector's ``lead_on_objects``; the ``obj`` column)."""
-
-HEIGHT_RATIOS = (2.0, 3.0, 4.0)
-"""Most a blob placed by its bottom edge may stand, in typical heights of the object, also
-compared at the default gate and debounce (the detector's ``max_height_ratio``; ``tall``)."""
-
 LOW_OBJECT_DEBOUNCES = ((3.0, 5, 7), (3.0, 6, 8), (3.0, 5, 8))
 """Debounces for low objects (typical height at most this many camera heights: the fallen
 tree and the cone from the 0.28 m camera) also compared, every other kind at the default
@@ -87,10 +79,6 @@ class Variant(NamedTuple):
     ``aside`` column; see :func:`_gate_scores`)."""
     min_lead: float = LandmarkSettings().min_lead
     """Least share of the blob the landmark must win against its look-alikes (``lead``)."""
-    lead_on_objects: bool = LandmarkSettings().lead_on_objects
-    """The lead is taken where an object out-scores the sky (``obj``)."""
-    max_height_ratio: float = LandmarkSettings().max_height_ratio
-    """Most a blob placed by its bottom edge may stand, in typical heights (``tall``, 0 off)."""
     low_ratio: float = LandmarkSettings().low_ratio
     """Typical height, in camera heights, up to which an object is low (0: none)."""
     low_k: int = LandmarkSettings().low_k
@@ -242,9 +230,8 @@ def landmarks(
     (:class:`~adverbnav.perception.lookalike.LookalikeCheck`, as an older release had it), one
     per other debounce in :data:`DEBOUNCES`, one per gate and debounce in
     :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, one per look-alike lead in
-    :data:`LEAD_GATES` and in :data:`OBJECT_LEADS`, one per height ratio in
-    :data:`HEIGHT_RATIOS`, one per low objects' debounce in :data:`LOW_OBJECT_DEBOUNCES`, and
-    the previous release's detector
+    :data:`LEAD_GATES`, one per low objects' debounce in :data:`LOW_OBJECT_DEBOUNCES`, and the
+    previous release's detector
     (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate); the variants are compared on
     identical drives, and the headline figures are the detector's defaults. For
     the drive-bys the default misses, it gives per kind why the frames within 15 m with the
@@ -278,14 +265,9 @@ def landmarks(
     variants += [Variant(g, True, checked, *d, e, True) for g, *d in OBSTACLES_ASIDE]
     if checked:
         variants += [Variant(gate, True, True, k, m, e, False, lead) for lead in LEAD_GATES]
-        variants += [Variant(gate, True, True, k, m, e, False, lead, True) for lead in OBJECT_LEADS]
     lead = default.min_lead
     variants += [
-        Variant(gate, True, checked, k, m, e, False, lead, False, r) for r in HEIGHT_RATIOS
-    ]
-    variants += [
-        Variant(gate, True, checked, k, m, e, False, lead, False, 0.0, *low)
-        for low in LOW_OBJECT_DEBOUNCES
+        Variant(gate, True, checked, k, m, e, False, lead, *low) for low in LOW_OBJECT_DEBOUNCES
     ]
     previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
     if previous not in variants:
@@ -299,8 +281,6 @@ def landmarks(
             m=v.m,
             min_extent_share=v.min_extent_share,
             min_lead=v.min_lead,
-            lead_on_objects=v.lead_on_objects,
-            max_height_ratio=v.max_height_ratio,
             low_ratio=v.low_ratio,
             low_k=v.low_k,
             low_m=v.low_m,
@@ -508,7 +488,7 @@ def landmarks(
         "early = one within 30 m; wrong = the blob is mostly something else)"
     )
     print(f"  {'min_score':>9s} {'aside':>5s} {'height':>6s} {'check':>6s} {'k of m':>6s} "
-          f"{'extent':>6s} {'lead':>5s} {'obj':>4s} {'tall':>4s} {'low':>5s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
+          f"{'extent':>6s} {'lead':>5s} {'low':>5s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
           f"{'phantom':>8s} {'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""
@@ -518,8 +498,7 @@ def landmarks(
             f"{'yes' if row['typical_height'] else 'no':>6s} "
             f"{'yes' if row['lookalike_check'] else 'no':>6s} "
             f"{str(row['k']) + '/' + str(row['m']):>6s} {row['min_extent_share']:6.2f} "
-            f"{row['min_lead']:5.2f} {'yes' if row['lead_on_objects'] else 'no':>4s} "
-            f"{row['max_height_ratio']:4.1f} "
+            f"{row['min_lead']:5.2f} "
             f"{str(row['low_k']) + '/' + str(row['low_m']) if row['low_ratio'] else '-':>5s} "
             f"{row['recall']:7.3f} {row['fired_beyond_15m']:6d} "
             f"{row['false_triggers']:6d} {row['false_per_10_min']:8.2f} "

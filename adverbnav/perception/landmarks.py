@@ -23,8 +23,11 @@ bottom cell spills below the horizon). A blob so placed must reach down over
 ``min_extent_share`` of the rows between its top edge and where the object at that distance
 meets the ground, unless the object stands on a thin support (:func:`reaches_ground`): a blob
 high above the horizon, placed a few metres ahead by its top alone, is otherwise mostly sky,
-canopy or roof that the segmenter gives the landmark. Given ``max_height_ratio``, a blob placed
-by its bottom edge may stand at most that many times the object's typical height there.
+canopy or roof that the segmenter gives the landmark.
+
+A low object (typical height at most ``low_ratio`` camera heights) rises only a few pixels above
+the horizon, where a blob of the ground about it looks the same: it needs ``low_k`` of the last
+``low_m`` frames.
 """
 
 from __future__ import annotations
@@ -91,16 +94,6 @@ class LandmarkSettings:
     object (checked where ``update`` gets a :class:`LookalikeCheck`). Not 0.5: ``lseg-mini``
     gives a blue parked car's pixels to ``blue tent`` as often as not (study 2's car: 0.17-0.6
     over its approach), so only a blob that is mostly another object is turned down."""
-    lead_on_objects: bool = False
-    """Take the look-alike lead over the blob's pixels where some object out-scores the sky
-    (:attr:`~adverbnav.perception.lookalike.Verdict.object_lead`), not over the whole blob:
-    the navigator's queries have no sky, so a blob can be mostly sky that the landmark wins
-    there against the look-alikes, on top of another object."""
-    max_height_ratio: float = 0.0
-    """Most a blob placed by its bottom edge may stand at that distance, as a multiple of the
-    object's typical height (0 = off): a blob far taller than the object is ground or sky the
-    segmenter gives it (tall grass taken for a fallen tree up to the horizon), not the object.
-    Judged after the look-alike check, on the part the landmark owns."""
     min_extent_share: float = 0.6
     """Least share of the rows from a blob's top edge down to where the object meets the
     ground, at the distance its top gives, that the blob must cover when it is placed by its
@@ -121,10 +114,6 @@ class LandmarkSettings:
             raise ConfigError(f"Landmark min_score={self.min_score} must lie in [0, 1].")
         if not 0.0 <= self.min_lead <= 1.0:
             raise ConfigError(f"Landmark min_lead={self.min_lead} must lie in [0, 1].")
-        if self.max_height_ratio < 0.0:
-            raise ConfigError(
-                f"Landmark max_height_ratio={self.max_height_ratio} must be 0 (off) or more."
-            )
         if not 0.0 <= self.min_extent_share <= 1.0:
             raise ConfigError(
                 f"Landmark min_extent_share={self.min_extent_share} must lie in [0, 1]."
@@ -182,13 +171,7 @@ class Sighting:
         sure = math.isnan(self.score) or self.score >= settings.min_score
         leads = math.isnan(self.lead) or self.lead >= settings.min_lead
         whole = math.isnan(self.extent) or self.extent >= settings.min_extent_share
-        upright = (
-            math.isnan(self.stands)
-            or settings.max_height_ratio <= 0.0
-            or self.stands <= settings.max_height_ratio
-        )
-        big = self.pixels >= settings.pixels_needed(map_size)
-        return sure and leads and whole and upright and big
+        return sure and leads and whole and self.pixels >= settings.pixels_needed(map_size)
 
 
 @dataclass(frozen=True)
@@ -398,8 +381,7 @@ class LandmarkDetector:
         sighting = _describe(
             blob, camera, scores, height_m, cfg.min_height_share, grounded=grounded
         )
-        first = replace(sighting, stands=math.nan) if check is not None else sighting
-        seen = first.counts(cfg, class_map.size) and (
+        seen = sighting.counts(cfg, class_map.size) and (
             camera is None or sighting.distance_m <= cfg.max_distance_m
         )
         if seen and check is not None:
@@ -408,8 +390,7 @@ class LandmarkDetector:
                 sighting = _describe(
                     blob, camera, scores, height_m, cfg.min_height_share, verdict.own, grounded
                 )
-            lead = verdict.object_lead if cfg.lead_on_objects else verdict.lead
-            sighting = replace(sighting, lead=float(lead))
+            sighting = replace(sighting, lead=float(verdict.lead))
             seen = sighting.counts(cfg, class_map.size) and (
                 camera is None or sighting.distance_m <= cfg.max_distance_m
             )

@@ -83,9 +83,6 @@ class Verdict:
     own: np.ndarray | None = None
     """The blob's pixels (on the blob's grid) on which the landmark out-scores every rival and
     the sky; None when it wins none."""
-    object_lead: float = 1.0
-    """``lead`` over the blob's pixels where the landmark or a rival out-scores the sky only
-    (0 when there are none): the sky a blob takes with it does not count for the landmark."""
 
 
 class LookalikeCheck:
@@ -127,10 +124,7 @@ class LookalikeCheck:
         if not inside.any():
             return Verdict(1.0, None)
         lead = float(beats_rivals[inside].mean())
-        best_object = np.maximum(mine, rivals.max(axis=0)) if self.rivals else mine
-        on_object = inside & (best_object > sky)
-        object_lead = float(beats_rivals[on_object].mean()) if on_object.any() else 0.0
         wins = (beats_rivals & (mine > sky)).astype(np.uint8)
         back = (blob.shape[1], blob.shape[0])
         own = blob & (cv2.resize(wins, back, interpolation=cv2.INTER_NEAREST) > 0)
-        return Verdict(lead, own if own.any() else None, object_lead)
+        return Verdict(lead, own if own.any() else None)

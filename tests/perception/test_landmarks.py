@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -288,50 +290,19 @@ def test_the_lookalike_check_measures_where_the_landmark_beats_every_other_objec
     assert check(image, blob).lead == 1.0
 
 
-class _SkyOverSignSegmenter:
-    """Scores for a blob whose upper half is sky (where the landmark still beats every other
-    object) and whose lower half is a stop sign."""
-
-    def segment(self, image, queries):
-        h, w = image.shape[:2]
-        scores = np.full((len(queries), h, w), 0.01, np.float32)
-        scores[-1, : h // 2], scores[0, : h // 2] = 0.8, 0.1  # sky; the landmark next
-        scores[queries.index("stop sign"), h // 2 :] = 0.8
-        return scores / scores.sum(axis=0, keepdims=True)
-
-
-def test_the_object_lead_leaves_out_the_sky_a_blob_took_with_it():
-    check = LookalikeCheck(_SkyOverSignSegmenter(), "animal sculpture")
-    image = np.zeros((H, W, 3), np.uint8)
-    blob = np.ones((H, W), bool)
-    verdict = check(image, blob)
-    assert verdict.lead == pytest.approx(0.5, abs=0.02)  # the sculpture wins the sky half
-    assert verdict.object_lead == 0.0  # but none of the part where an object beats the sky
-    assert verdict.own is None
-    camera = Camera()
-    seen = _map_with_object(camera, 9.0)
-    whole = LandmarkSettings(k=1, m=1)
-    on_objects = LandmarkSettings(k=1, m=1, lead_on_objects=True)
-    assert LandmarkDetector(whole).update(seen, 2, camera, check=lambda b: verdict) is not None
-    assert LandmarkDetector(on_objects).update(seen, 2, camera, check=lambda b: verdict) is None
-
-
-def test_a_blob_far_taller_than_its_object_is_no_sighting_when_the_ratio_is_set():
-    """Bushes and sky taken for a fallen tree (0.6 m): the blob's bottom edge says 9 m, and
-    there it stands 2.5 m tall."""
+def test_a_sighting_says_how_tall_its_blob_stands_in_typical_heights():
+    """Bushes and sky taken for a fallen tree (0.6 m) stand 2.5 m tall at the 9 m their
+    bottom edge says; the trunk itself about its typical height."""
     camera = Camera()
     height = typical_height_m("fallen tree")
-    tall = _standing(camera, 9.0, 2.5)
-    upright = LandmarkSettings(k=1, m=1, max_height_ratio=3.0)
-    assert LandmarkDetector(LandmarkSettings(k=1, m=1)).update(tall, 2, camera, height_m=height)
-    detector = LandmarkDetector(upright)
-    assert detector.update(tall, 2, camera, height_m=height) is None
+    detector = LandmarkDetector(LandmarkSettings(k=1, m=1))
+    assert detector.update(_standing(camera, 9.0, 2.5), 2, camera, height_m=height)
     assert detector.last_sighting.distance_from == "contact"
-    assert detector.last_sighting.stands > 3.0
-    trunk = _standing(camera, 9.0, height)
-    assert LandmarkDetector(upright).update(trunk, 2, camera, height_m=height) is not None
-    with pytest.raises(ConfigError, match="max_height_ratio"):
-        LandmarkSettings(max_height_ratio=-1.0)
+    assert detector.last_sighting.stands == pytest.approx(2.5 / height, rel=0.1)
+    detector.update(_standing(camera, 9.0, height), 2, camera, height_m=height)
+    assert detector.last_sighting.stands == pytest.approx(1.0, rel=0.15)
+    detector.update(_standing(camera, 9.0, height), 2, camera)
+    assert math.isnan(detector.last_sighting.stands)  # no typical height given
 
 
 def _standing(camera: Camera, distance_m: float, height_m: float) -> np.ndarray:
