@@ -60,9 +60,9 @@ EARLY_WITHIN_M = 30.0
 """A false trigger is also counted as early when the landmark stands within this distance:
 the drive-bys start 30 m before the landmark and credit a fire anywhere on the approach."""
 
-PREVIOUS = (0.62, 4, 6, 0.0)
-"""Score gate, debounce and extent share (0 = no extent gate) of the previous release's
-detector, run beside the default."""
+PREVIOUS = (0.62, 4, 6, 0.6, 0.0)
+"""Score gate, debounce, extent share (0 = no extent gate) and low ratio (0 = no low objects)
+of the previous release's detector (E), run beside the default."""
 
 
 class Variant(NamedTuple):
@@ -231,10 +231,9 @@ def landmarks(
     per other debounce in :data:`DEBOUNCES`, one per gate and debounce in
     :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, one per look-alike lead in
     :data:`LEAD_GATES`, one per low objects' debounce in :data:`LOW_OBJECT_DEBOUNCES`, and the
-    previous release's detector
-    (:data:`PREVIOUS`: gate 0.62, 4 of 6 frames, no extent gate); the variants are compared on
-    identical drives, and the headline figures are the detector's defaults. For
-    the drive-bys the default misses, it gives per kind why the frames within 15 m with the
+    previous release's detector (:data:`PREVIOUS`: E, the same without the low objects'
+    debounce); the variants are compared on identical drives, and the headline figures are
+    the detector's defaults. For the drive-bys the default misses, it gives per kind why the frames within 15 m with the
     landmark in view do not count (:func:`_why_not`), and per kind the mean score of each
     query over the landmark's true pixels within 15 m (which query takes the landmark's
     score).
@@ -266,27 +265,19 @@ def landmarks(
     if checked:
         variants += [Variant(gate, True, True, k, m, e, False, lead) for lead in LEAD_GATES]
     lead = default.min_lead
+    low_default = (default.low_ratio, default.low_k, default.low_m)
     variants += [
-        Variant(gate, True, checked, k, m, e, False, lead, *low) for low in LOW_OBJECT_DEBOUNCES
+        Variant(gate, True, checked, k, m, e, False, lead, *low)
+        for low in LOW_OBJECT_DEBOUNCES
+        if low != low_default
     ]
-    previous = Variant(PREVIOUS[0], True, checked, *PREVIOUS[1:])
+    p_gate, p_k, p_m, p_extent, p_low = PREVIOUS
+    previous = Variant(p_gate, True, checked, p_k, p_m, p_extent, False, lead, p_low)
     if previous not in variants:
         variants.append(previous)
     headline = variants.index(Variant(gate, True, checked, k, m, e))
-    settings = [
-        replace(
-            default,
-            min_score=v.min_score,
-            k=v.k,
-            m=v.m,
-            min_extent_share=v.min_extent_share,
-            min_lead=v.min_lead,
-            low_ratio=v.low_ratio,
-            low_k=v.low_k,
-            low_m=v.low_m,
-        )
-        for v in variants
-    ]
+    tuned = ("min_score", "k", "m", "min_extent_share", "min_lead", "low_ratio", "low_k", "low_m")
+    settings = [replace(default, **{name: getattr(v, name) for name in tuned}) for v in variants]
     seg = LSegMini(LSegMiniSettings(weights=weights))
     camera = Camera()
     rng = np.random.default_rng(seed)
@@ -488,7 +479,8 @@ def landmarks(
         "early = one within 30 m; wrong = the blob is mostly something else)"
     )
     print(f"  {'min_score':>9s} {'aside':>5s} {'height':>6s} {'check':>6s} {'k of m':>6s} "
-          f"{'extent':>6s} {'lead':>5s} {'low':>5s} {'recall':>7s} {'>15 m':>6s} {'false':>6s} {'/10 min':>8s} "
+          f"{'extent':>6s} {'lead':>5s} {'low':>5s} {'recall':>7s} {'>15 m':>6s} "
+          f"{'false':>6s} {'/10 min':>8s} "
           f"{'phantom':>8s} {'early':>6s} {'wrong':>6s} {'/10 min':>8s}")  # fmt: skip
     for g, row in enumerate(table):
         mark = "  <- default" if g == headline else ""

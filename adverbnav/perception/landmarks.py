@@ -72,13 +72,16 @@ class LandmarkSettings:
     ``docs/perception.md``)."""
     m: int = 6
     """Length of the sliding window of frames."""
-    low_ratio: float = 0.0
-    """An object whose typical height is at most this many camera heights is low (0 = none):
-    it rises only a few pixels above the horizon, so its blob's shape cannot tell it from the
-    ground about it, and it needs ``low_k`` of the last ``low_m`` frames instead."""
-    low_k: int = 5
+    low_ratio: float = 3.0
+    """An object whose typical height is at most this many camera heights is low (0 = none;
+    from the 0.28 m camera the fallen tree and the cone): it rises only a few pixels above the
+    horizon, so its blob's shape cannot tell it from the ground about it, and it needs
+    ``low_k`` of the last ``low_m`` frames instead. 6 of 8 for low objects gave 6 false
+    triggers where 4 of 6 gave 7 on fresh seeds, for the same drive-bys; see
+    ``docs/perception-real.md``, rule 16."""
+    low_k: int = 6
     """Frames with a sighting needed among the last ``low_m`` for a low object."""
-    low_m: int = 7
+    low_m: int = 8
     """Length of the sliding window for a low object."""
     max_distance_m: float = 15.0
     """Farthest ground distance (m) of the blob's bottom edge that counts as a sighting."""

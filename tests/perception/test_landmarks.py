@@ -295,7 +295,7 @@ def test_a_sighting_says_how_tall_its_blob_stands_in_typical_heights():
     bottom edge says; the trunk itself about its typical height."""
     camera = Camera()
     height = typical_height_m("fallen tree")
-    detector = LandmarkDetector(LandmarkSettings(k=1, m=1))
+    detector = LandmarkDetector(LandmarkSettings(k=1, m=1, low_ratio=0.0))
     assert detector.update(_standing(camera, 9.0, 2.5), 2, camera, height_m=height)
     assert detector.last_sighting.distance_from == "contact"
     assert detector.last_sighting.stands == pytest.approx(2.5 / height, rel=0.1)
@@ -329,7 +329,8 @@ def test_a_low_object_needs_the_longer_debounce_and_a_tall_one_does_not():
     assert frames_to_fire(low, "fallen tree") == 5  # 0.6 m: 2.1 camera heights
     assert frames_to_fire(low, "orange cone") == 5
     assert frames_to_fire(low, "parked car") == 4  # 1.5 m: the default 4 of 6
-    assert frames_to_fire(LandmarkSettings(), "fallen tree") == 4
+    assert frames_to_fire(LandmarkSettings(), "fallen tree") == 6  # the default: 6 of 8
+    assert frames_to_fire(LandmarkSettings(low_ratio=0.0), "fallen tree") == 4
     with pytest.raises(ConfigError, match="low_k"):
         LandmarkSettings(low_k=8, low_m=7)
     with pytest.raises(ConfigError, match="low_ratio"):
