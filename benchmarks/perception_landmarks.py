@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adverbnav.perception.landmarks import LandmarkSettings
+from adverbnav.perception.landmarks import LandmarkSettings, largest_blob
 from adverbnav.perception.lseg_mini import LSegMini, LSegMiniSettings
 from adverbnav.sim.classes import CLASS_IDS, CLASSES, GROUPS, LANDMARKS
 
@@ -114,27 +114,24 @@ def _why_not(sighting, settings, map_size: int) -> str:
     return "counts"
 
 
+def _largest(mask: np.ndarray) -> np.ndarray | None:
+    """The largest 8-connected blob of a boolean mask (None when it is empty)."""
+    return largest_blob(np.asarray(mask, np.uint8), 1)
+
+
 def _blob_share(mask: np.ndarray, truly: np.ndarray) -> float:
     """Share of the largest 8-connected blob of ``mask`` (any grid) that ``truly`` covers."""
-    import cv2
-
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-    if n < 2:
-        return 0.0
-    blob = labels == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    return float(truly[_resized(blob, truly.shape)].mean())
+    blob = _largest(mask)
+    return 0.0 if blob is None else float(truly[_resized(blob, truly.shape)].mean())
 
 
 def _blob_truth(mask: np.ndarray, labels: np.ndarray) -> Counter:
     """True classes (by name) under the largest 8-connected blob of ``mask``, as pixel counts
     on the label grid: what a false trigger's blob really is."""
-    import cv2
-
-    n, blobs, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-    if n < 2:
+    blob = _largest(mask)
+    if blob is None:
         return Counter()
-    blob = _resized(blobs == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA])), labels.shape)
-    ids, counts = np.unique(labels[blob], return_counts=True)
+    ids, counts = np.unique(labels[_resized(blob, labels.shape)], return_counts=True)
     return Counter({CLASSES[int(i)]: int(c) for i, c in zip(ids, counts, strict=True)})
 
 
@@ -233,10 +230,10 @@ def landmarks(
     :data:`LEAD_GATES`, one per low objects' debounce in :data:`LOW_OBJECT_DEBOUNCES`, and the
     previous release's detector (:data:`PREVIOUS`: E, the same without the low objects'
     debounce); the variants are compared on identical drives, and the headline figures are
-    the detector's defaults. For the drive-bys the default misses, it gives per kind why the frames within 15 m with the
-    landmark in view do not count (:func:`_why_not`), and per kind the mean score of each
-    query over the landmark's true pixels within 15 m (which query takes the landmark's
-    score).
+    the detector's defaults. For the drive-bys the default misses, it gives per kind why the
+    frames within 15 m with the landmark in view do not count (:func:`_why_not`), and per kind
+    the mean score of each query over the landmark's true pixels within 15 m (which query
+    takes the landmark's score).
 
     ``truth`` replaces the segmenter by the true labels (and leaves the look-alike check out),
     to check the detector and this benchmark apart from the model. ``query_set``: see
@@ -307,6 +304,7 @@ def landmarks(
             heights = _heights(mark.kind, variants)
             lookalikes = LookalikeCheck(seg, mark.kind)
             rivals = [i for i, q in enumerate(queries) if q in lookalikes.rivals]
+            grounded = reaches_ground(mark.kind)
             detectors = [LandmarkDetector(s) for s in settings]
             light = Lighting.sample(rng, 1.0, 2.0, 0.0)
             event_distance: list[float | None] = [None] * len(variants)
@@ -322,7 +320,6 @@ def landmarks(
                 )
                 pooled = pool(scores, frame_shape=frame.image.shape[:2])
                 checks = _frame_checks(lookalikes, frame.image, variants)
-                grounded = reaches_ground(mark.kind)
                 gates = _gate_scores(pooled, scores, index, rivals, variants)
                 events = _feed(detectors, pooled, index, camera, heights, checks, grounded, gates)
                 for g, event in enumerate(events):
@@ -376,6 +373,7 @@ def landmarks(
         heights = _heights(kind, variants)
         lookalikes = LookalikeCheck(seg, kind)
         rivals = [i for i, q in enumerate(queries) if q in lookalikes.rivals]
+        grounded = reaches_ground(kind)
         s = 0.0
         while s < road.length and frames_driven < steps_total:
             x, y, h = road.place(s, 0.0)
@@ -386,27 +384,30 @@ def landmarks(
             pooled = pool(scores, frame_shape=frame.image.shape[:2])
             checks = _frame_checks(lookalikes, frame.image, variants)
             gates = _gate_scores(pooled, scores, index, rivals, variants)
-            grounded = reaches_ground(kind)
             events = _feed(detectors, pooled, index, camera, heights, checks, grounded, gates)
-            for g, event in enumerate(events):
-                if event is not None:
-                    near = [o for o in world.objects_near(x, y, 25.0) if o.kind == kind]
+            fired = [g for g, event in enumerate(events) if event is not None]
+            if fired:  # every variant sees the same class map, so the same blob
+                near = any(o.kind == kind for o in world.objects_near(x, y, 25.0))
+                truly = frame.labels == CLASS_IDS[kind]
+                is_phantom = not near and int(truly.sum()) < 30
+                is_early = not near and any(
+                    o.kind == kind for o in world.objects_near(x, y, EARLY_WITHIN_M)
+                )
+                is_wrong = _blob_share(pooled.class_map == index, truly) < 0.5
+                for g in fired:
                     false[g] += not near
-                    false_kinds[kind][0] += g == headline and not near
-                    truly = frame.labels == CLASS_IDS[kind]
-                    phantom[g] += not near and int(truly.sum()) < 30
-                    early[g] += not near and any(
-                        o.kind == kind for o in world.objects_near(x, y, EARLY_WITHIN_M)
-                    )
-                    wrong[g] += _blob_share(pooled.class_map == index, truly) < 0.5
-                    if g == headline and not near:
-                        under = _blob_truth(pooled.class_map == index, frame.labels)
-                        false_truth.setdefault(kind, Counter()).update(under)
-                        sighting = detectors[headline].last_sighting
-                        placed = sighting.distance_from if sighting is not None else "none"
-                        false_placed.setdefault(kind, Counter())[placed] += 1
-                        if sighting is not None:
-                            stands["false"].append(sighting.stands)
+                    phantom[g] += is_phantom
+                    early[g] += is_early
+                    wrong[g] += is_wrong
+                if headline in fired and not near:
+                    false_kinds[kind][0] += 1
+                    under = _blob_truth(pooled.class_map == index, frame.labels)
+                    false_truth.setdefault(kind, Counter()).update(under)
+                    sighting = detectors[headline].last_sighting
+                    placed = sighting.distance_from if sighting is not None else "none"
+                    false_placed.setdefault(kind, Counter())[placed] += 1
+                    if sighting is not None:
+                        stands["false"].append(sighting.stands)
             s += speed_mps * dt
             frames_driven += 1
             false_kinds[kind][1] += 1
