@@ -51,7 +51,7 @@ LEAD_GATES = (0.4, 0.5, 0.6)
 """Least look-alike leads also compared at the default gate and debounce (the detector's
 ``min_lead``: the share of a blob on which the landmark must beat every look-alike object)."""
 
-LOW_OBJECT_DEBOUNCES = ((3.0, 5, 7), (3.0, 6, 8), (3.0, 5, 8))
+LOW_OBJECT_DEBOUNCES = ((3.0, 5, 7), (3.0, 6, 8), (3.0, 5, 8), (3.0, 7, 9), (3.0, 8, 10), (3.0, 7, 10))
 """Debounces for low objects (typical height at most this many camera heights: the fallen
 tree and the cone from the 0.28 m camera) also compared, every other kind at the default
 (the detector's ``low_ratio``, ``low_k`` and ``low_m``; the ``low`` column)."""
