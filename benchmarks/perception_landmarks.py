@@ -51,18 +51,26 @@ LEAD_GATES = (0.4, 0.5, 0.6)
 """Least look-alike leads also compared at the default gate and debounce (the detector's
 ``min_lead``: the share of a blob on which the landmark must beat every look-alike object)."""
 
-LOW_OBJECT_DEBOUNCES = ((3.0, 5, 7), (3.0, 6, 8), (3.0, 5, 8), (3.0, 7, 9), (3.0, 8, 10), (3.0, 7, 10))
+LOW_OBJECT_DEBOUNCES = (
+    (0.0, 8, 10),
+    (3.0, 5, 7),
+    (3.0, 6, 8),
+    (3.0, 7, 9),
+    (3.0, 8, 10),
+    (3.0, 7, 10),
+)
 """Debounces for low objects (typical height at most this many camera heights: the fallen
 tree and the cone from the 0.28 m camera) also compared, every other kind at the default
-(the detector's ``low_ratio``, ``low_k`` and ``low_m``; the ``low`` column)."""
+(the detector's ``low_ratio``, ``low_k`` and ``low_m``; the ``low`` column). A ratio of 0 is
+no low objects at all: E, the release before L."""
 
 EARLY_WITHIN_M = 30.0
 """A false trigger is also counted as early when the landmark stands within this distance:
 the drive-bys start 30 m before the landmark and credit a fire anywhere on the approach."""
 
-PREVIOUS = (0.62, 4, 6, 0.6, 0.0)
-"""Score gate, debounce, extent share (0 = no extent gate) and low ratio (0 = no low objects)
-of the previous release's detector (E), run beside the default."""
+PREVIOUS = (0.62, 4, 6, 0.6, 3.0, 6, 8)
+"""Score gate, debounce, extent share (0 = no extent gate), low ratio (0 = no low objects)
+and low objects' debounce of the previous release's detector (L), run beside the default."""
 
 
 class Variant(NamedTuple):
@@ -228,8 +236,8 @@ def landmarks(
     per other debounce in :data:`DEBOUNCES`, one per gate and debounce in
     :data:`LONGER_AT_LOWER_GATES` and in :data:`OBSTACLES_ASIDE`, one per look-alike lead in
     :data:`LEAD_GATES`, one per low objects' debounce in :data:`LOW_OBJECT_DEBOUNCES`, and the
-    previous release's detector (:data:`PREVIOUS`: E, the same without the low objects'
-    debounce); the variants are compared on identical drives, and the headline figures are
+    previous release's detector (:data:`PREVIOUS`: L, 6 of 8 frames for low objects); the
+    variants are compared on identical drives, and the headline figures are
     the detector's defaults. For the drive-bys the default misses, it gives per kind why the
     frames within 15 m with the landmark in view do not count (:func:`_why_not`), and per kind
     the mean score of each query over the landmark's true pixels within 15 m (which query
@@ -268,8 +276,8 @@ def landmarks(
         for low in LOW_OBJECT_DEBOUNCES
         if low != low_default
     ]
-    p_gate, p_k, p_m, p_extent, p_low = PREVIOUS
-    previous = Variant(p_gate, True, checked, p_k, p_m, p_extent, False, lead, p_low)
+    p_gate, p_k, p_m, p_extent, *p_low = PREVIOUS
+    previous = Variant(p_gate, True, checked, p_k, p_m, p_extent, False, lead, *p_low)
     if previous not in variants:
         variants.append(previous)
     headline = variants.index(Variant(gate, True, checked, k, m, e))

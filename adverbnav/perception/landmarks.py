@@ -76,12 +76,12 @@ class LandmarkSettings:
     """An object whose typical height is at most this many camera heights is low (0 = none;
     from the 0.28 m camera the fallen tree and the cone): it rises only a few pixels above the
     horizon, so its blob's shape cannot tell it from the ground about it, and it needs
-    ``low_k`` of the last ``low_m`` frames instead. 6 of 8 for low objects gave 6 false
-    triggers where 4 of 6 gave 7 on fresh seeds, for the same drive-bys; see
-    ``docs/perception-real.md``, rule 16."""
-    low_k: int = 6
+    ``low_k`` of the last ``low_m`` frames instead. 8 of 10 for low objects gave 11 false
+    triggers where 6 of 8 gave 12 and 4 of 6 gave 15 on fresh seeds, for one drive-by in 384;
+    see ``docs/perception-real.md``, rules 16 and 17."""
+    low_k: int = 8
     """Frames with a sighting needed among the last ``low_m`` for a low object."""
-    low_m: int = 8
+    low_m: int = 10
     """Length of the sliding window for a low object."""
     max_distance_m: float = 15.0
     """Farthest ground distance (m) of the blob's bottom edge that counts as a sighting."""

@@ -329,10 +329,10 @@ def test_a_low_object_needs_the_longer_debounce_and_a_tall_one_does_not():
     assert frames_to_fire(low, "fallen tree") == 5  # 0.6 m: 2.1 camera heights
     assert frames_to_fire(low, "orange cone") == 5
     assert frames_to_fire(low, "parked car") == 4  # 1.5 m: the default 4 of 6
-    assert frames_to_fire(LandmarkSettings(), "fallen tree") == 6  # the default: 6 of 8
+    assert frames_to_fire(LandmarkSettings(), "fallen tree") == 8  # the default: 8 of 10
     assert frames_to_fire(LandmarkSettings(low_ratio=0.0), "fallen tree") == 4
     with pytest.raises(ConfigError, match="low_k"):
-        LandmarkSettings(low_k=8, low_m=7)
+        LandmarkSettings(low_k=11, low_m=10)
     with pytest.raises(ConfigError, match="low_ratio"):
         LandmarkSettings(low_ratio=-1.0)
 
