@@ -50,12 +50,7 @@ def dice_per_photo(folder: Path, target: str, specs: tuple[str, ...]) -> dict[st
     )
     table: dict[str, dict] = {spec: {} for spec in specs}
     for image in result.images:
-        counts = image.counts
-        table[image.segmenter][image.key] = (
-            float(2 * counts.intersection / (counts.predicted + counts.truth))
-            if counts.truth
-            else None
-        )
+        table[image.segmenter][image.key] = image.counts.dice if image.counts.truth else None
     return table
 
 
@@ -68,13 +63,14 @@ def grass_called_road(folder: Path, specs: tuple[str, ...]) -> dict[str, dict]:
     for spec in specs:
         segmenter = create(spec)
         table[spec] = {}
-        for image_path in sorted((folder / "images").glob("*.png")):
-            image = np.asarray(Image.open(image_path).convert("RGB"))
-            labels = np.asarray(Image.open(folder / "masks" / image_path.name))
-            best = frame_scores(segmenter.segment(image, queries), *labels.shape).argmax(0)
-            grass = labels == GRASS_ID
-            table[spec][image_path.stem] = float((best[grass] == 0).mean())
-        segmenter.close()
+        try:
+            for image_path in sorted((folder / "images").glob("*.png")):
+                image = np.asarray(Image.open(image_path).convert("RGB"))
+                labels = np.asarray(Image.open(folder / "masks" / image_path.name))
+                best = frame_scores(segmenter.segment(image, queries), *labels.shape).argmax(0)
+                table[spec][image_path.stem] = float((best[labels == GRASS_ID] == 0).mean())
+        finally:
+            segmenter.close()
     return table
 
 
@@ -106,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
         road = dice_per_photo(folder, "road", specs)
         grass = dice_per_photo(folder, "grass", specs)
         called_road = grass_called_road(folder, tuple(models.values()))
-    photos = [photo.name.replace(" ", "_") for photo in PHOTOS]
+    photos = [photo.stem for photo in PHOTOS]
     report: dict = {"weights": str(args.weights.name), "photos": {}}
     print(f"{'photo':14s} {'segmenter':20s} {'road':>6s} {'grass':>6s} {'grass->road':>11s}")
     for photo in photos:

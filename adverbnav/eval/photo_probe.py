@@ -68,6 +68,11 @@ class ProbePhoto:
     regions: tuple[tuple[str, Polygon], ...]
     """(class name, polygon) pairs, painted in order: a later one covers an earlier one."""
 
+    @property
+    def stem(self) -> str:
+        """The file name (no suffix) of its image and mask in the probe folder."""
+        return self.name.replace(" ", "_")
+
 
 PHOTOS: tuple[ProbePhoto, ...] = (
     ProbePhoto(
@@ -216,12 +221,10 @@ def build_probe(root: Path, out: Path, photos: tuple[ProbePhoto, ...] = PHOTOS) 
     try:
         (staging / "images").mkdir()
         (staging / "masks").mkdir()
-        names = []
         for photo, frame in frames:
-            stem = photo.name.replace(" ", "_")
-            Image.fromarray(frame).save(staging / "images" / f"{stem}.png")
-            Image.fromarray(label_image(photo.regions)).save(staging / "masks" / f"{stem}.png")
-            names.append(stem)
+            Image.fromarray(frame).save(staging / "images" / f"{photo.stem}.png")
+            mask = label_image(photo.regions)
+            Image.fromarray(mask).save(staging / "masks" / f"{photo.stem}.png")
         classes = [{"id": k, "name": v} for k, v in CLASSES.items()]
         (staging / "classes.json").write_text(
             json.dumps({"classes": classes, "groups": GROUPS}, indent=1), encoding="utf-8"
@@ -235,7 +238,7 @@ def build_probe(root: Path, out: Path, photos: tuple[ProbePhoto, ...] = PHOTOS) 
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise
-    return [out / "images" / f"{name}.png" for name in names]
+    return [out / "images" / f"{photo.stem}.png" for photo in photos]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -36,6 +36,7 @@ import math
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from itertools import islice
 from typing import TYPE_CHECKING
 
 import cv2
@@ -409,7 +410,7 @@ class LandmarkDetector:
             and height_m <= cfg.low_ratio * float(camera.position[2])
         )
         k, m = (cfg.low_k, cfg.low_m) if low else (cfg.k, cfg.m)
-        if self._armed and seen and sum(list(self._window)[-m:]) >= k:
+        if self._armed and seen and sum(islice(reversed(self._window), m)) >= k:
             self._armed = False
             return LandmarkEvent(
                 query_index, sighting.distance_m, sighting.ground, sighting.pixels, self._frame
