@@ -7,7 +7,8 @@ a forest floor of grass and moss (``plasma-workspace-wallpapers``, LGPL-3, Risto
 motorway with a grass verge under a storm (``mate-backgrounds``, GPL-2+, Sergey Nazarov).
 :data:`PHOTOS` names each file by package, path and SHA-256 and labels it coarsely with
 polygons on the 320x240 frame cut from its centre (4:3). The labels were drawn by the project
-on the photographs before any segmenter was scored on them; a band of
+before any Dice was computed on them (after a first look at which classes two weights files
+gave the lower halves), and nothing was tuned on them; a band of
 :data:`BOUNDARY_BAND_PX` pixels along every label edge is ``void`` (left out of every score),
 since the polygons follow the edges only roughly.
 
